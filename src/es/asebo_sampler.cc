@@ -99,10 +99,10 @@ void AseboSampler::Refresh() {
 void AseboSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   SampleRequest req = request;
   if (options_.fixed_norm) req.normalization = Normalization::kExactNorm;
+  const TableSlices slices(req, n_);
   if (mode_ != AseboMode::kSubspace) {
     for (int i = 0; i < req.count; ++i) {
-      Rng rng(req.seed, req.domain, req.stream, req.first_index + static_cast<std::uint64_t>(i));
-      AppendFullSpaceDirection(rng, req, n_, out);
+      AppendFullSpaceDirection(slices(req.first_index + static_cast<std::uint64_t>(i)), req, n_, out);
     }
     return;
   }
@@ -118,10 +118,9 @@ void AseboSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   auto buffer = out->buffer.leftCols(m);
   if (independent) z_.resize(r, m);
   for (int i = 0; i < m; ++i) {
-    Rng rng(req.seed, req.domain, req.stream, req.first_index + static_cast<std::uint64_t>(i));
-    const auto offset =
-        static_cast<std::int64_t>(rng.Below(static_cast<std::uint64_t>(table.size() - n_ + 1)));
-    const Eigen::Map<const Eigen::VectorXd> e(table.data(offset), n_);
+    const std::uint64_t index = req.first_index + static_cast<std::uint64_t>(i);
+    Rng rng(req.seed, req.domain, req.stream, index);
+    const Eigen::Map<const Eigen::VectorXd> e(slices(index), n_);
     if (independent) {
       // z is a table slice too (r^2 normals per iteration would cost more than the rest of the draw).
       buffer.col(i) = sa * e;

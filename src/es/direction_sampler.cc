@@ -12,10 +12,17 @@ void DirectionSampler::LoadState(const nlohmann::json& state) {
   if (!state.is_object()) throw std::invalid_argument(name() + ": sampler state must be an object");
 }
 
-void AppendFullSpaceDirection(Rng& rng, const SampleRequest& request, int n, DirectionSet* out) {
-  const NoiseTable& table = *request.table;
-  const auto offset = static_cast<std::int64_t>(rng.Below(static_cast<std::uint64_t>(table.size() - n + 1)));
-  const double* raw = table.data(offset);
+TableSlices::TableSlices(const SampleRequest& request, int n)
+    : table_(request.table),
+      base_(0),
+      span_(static_cast<std::uint64_t>(request.table->size() - n + 1)),
+      n_(static_cast<std::uint64_t>(n)) {
+  // The last index of the direction streams is never a direction's: its first number is the base.
+  Rng rng(request.seed, request.domain, request.stream, std::numeric_limits<std::uint64_t>::max());
+  base_ = rng.Below(span_);
+}
+
+void AppendFullSpaceDirection(const double* raw, const SampleRequest& request, int n, DirectionSet* out) {
   double scale = 1.0;
   if (request.normalization == Normalization::kExactNorm) {
     scale = std::sqrt(static_cast<double>(n)) / Eigen::Map<const Eigen::VectorXd>(raw, n).norm();

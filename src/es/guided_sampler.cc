@@ -85,11 +85,10 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
       ClearSurrogates();
     }
   }
+  const TableSlices slices(request, n_);
   if (!subspace_active() || options_.alpha == 1.0) {
     for (int i = 0; i < request.count; ++i) {
-      Rng rng(request.seed, request.domain, request.stream,
-              request.first_index + static_cast<std::uint64_t>(i));
-      AppendFullSpaceDirection(rng, request, n_, out);
+      AppendFullSpaceDirection(slices(request.first_index + static_cast<std::uint64_t>(i)), request, n_, out);
     }
     return;
   }
@@ -100,18 +99,16 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   const double a = options_.alpha;
   const double sub_scale = std::sqrt(static_cast<double>(n_) * (1.0 - a) / r);
   const double full_scale = std::sqrt(a);
-  // Per direction, from its own stream: the noise-table offset of e, then that of z (r entries). Slicing z
-  // from the table too costs nothing; drawing r normals per direction cost as much as the product below.
+  // Per direction: e is its slice of the iteration's run; z (r entries) is sliced from the table at an
+  // offset from the direction's own stream (drawing r normals per direction cost as much as the product).
   out->buffer.resize(n_, m);
   z_.resize(r, m);
   for (int i = 0; i < m; ++i) {
-    Rng rng(request.seed, request.domain, request.stream,
-            request.first_index + static_cast<std::uint64_t>(i));
-    const auto e_offset =
-        static_cast<std::int64_t>(rng.Below(static_cast<std::uint64_t>(table.size() - n_ + 1)));
+    const std::uint64_t index = request.first_index + static_cast<std::uint64_t>(i);
+    Rng rng(request.seed, request.domain, request.stream, index);
     const auto z_offset =
         static_cast<std::int64_t>(rng.Below(static_cast<std::uint64_t>(table.size() - r + 1)));
-    out->buffer.col(i) = full_scale * Eigen::Map<const Eigen::VectorXd>(table.data(e_offset), n_);
+    out->buffer.col(i) = full_scale * Eigen::Map<const Eigen::VectorXd>(slices(index), n_);
     z_.col(i) = Eigen::Map<const Eigen::VectorXd>(table.data(z_offset), r);
   }
   // buffer = full_scale * E + sub_scale * G (C Z).

@@ -3,9 +3,9 @@
 namespace sges {
 
 void IsotropicSampler::Sample(const SampleRequest& request, DirectionSet* out) {
+  const TableSlices slices(request, n_);
   for (int i = 0; i < request.count; ++i) {
-    Rng rng(request.seed, request.domain, request.stream, request.first_index + static_cast<std::uint64_t>(i));
-    AppendFullSpaceDirection(rng, request, n_, out);
+    AppendFullSpaceDirection(slices(request.first_index + static_cast<std::uint64_t>(i)), request, n_, out);
   }
 }
 

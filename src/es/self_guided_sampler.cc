@@ -50,10 +50,10 @@ bool SelfGuidedSampler::subspace_active() const {
 }
 
 void SelfGuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
+  const TableSlices slices(request, n_);
   if (!subspace_active()) {
     for (int i = 0; i < request.count; ++i) {
-      Rng rng(request.seed, request.domain, request.stream, request.first_index + static_cast<std::uint64_t>(i));
-      AppendFullSpaceDirection(rng, request, n_, out);
+      AppendFullSpaceDirection(slices(request.first_index + static_cast<std::uint64_t>(i)), request, n_, out);
     }
     return;
   }
@@ -64,7 +64,8 @@ void SelfGuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) 
   std::vector<const double*> complement_src;
   int num_sub = 0;
   for (int i = 0; i < request.count; ++i) {
-    Rng rng(request.seed, request.domain, request.stream, request.first_index + static_cast<std::uint64_t>(i));
+    const std::uint64_t index = request.first_index + static_cast<std::uint64_t>(i);
+    Rng rng(request.seed, request.domain, request.stream, index);
     if (rng.Uniform() < alpha_) {
       for (int j = 0; j < r; ++j) z_(j, num_sub) = rng.Normal();
       ++num_sub;
@@ -72,14 +73,12 @@ void SelfGuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) 
       out->scale.push_back(0.0);
       out->origin.push_back(Origin::kSubspace);
     } else if (complement) {
-      const auto offset =
-          static_cast<std::int64_t>(rng.Below(static_cast<std::uint64_t>(request.table->size() - n_ + 1)));
-      complement_src.push_back(request.table->data(offset));
+      complement_src.push_back(slices(index));
       out->raw.push_back(nullptr);
       out->scale.push_back(0.0);
       out->origin.push_back(Origin::kComplement);
     } else {
-      AppendFullSpaceDirection(rng, request, n_, out);
+      AppendFullSpaceDirection(slices(index), request, n_, out);
     }
   }
   const int num_comp = static_cast<int>(complement_src.size());

@@ -57,7 +57,31 @@ class DirectionSampler {
   virtual void LoadState(const nlohmann::json& state);
 };
 
-/// Appends one full-space direction drawn from rng: a noise-table slice, scaled per normalization.
-void AppendFullSpaceDirection(Rng& rng, const SampleRequest& request, int n, DirectionSet* out);
+/// The noise-table slices of one request's full-space directions.
+///
+/// Direction index reads n entries from (base + index * n) mod (size - n + 1), base drawn from
+/// (seed, domain, stream): consecutive directions of an iteration take consecutive, disjoint slices, so an
+/// iteration streams through one run of the table instead of jumping to a random place per direction
+/// (random slices of a table larger than the cache ran the paper's Vanilla ES at twice the cost).
+class TableSlices {
+ public:
+  /// Draws the base of request's run of slices of length n.
+  TableSlices(const SampleRequest& request, int n);
+  /// Returns the offset of direction index's slice.
+  std::int64_t offset(std::uint64_t index) const {
+    return static_cast<std::int64_t>((base_ + (index % span_) * n_) % span_);
+  }
+  /// Returns direction index's slice (n entries).
+  const double* operator()(std::uint64_t index) const { return table_->data(offset(index)); }
+
+ private:
+  const NoiseTable* table_;
+  std::uint64_t base_;
+  std::uint64_t span_;  // number of valid slice starts, size - n + 1
+  std::uint64_t n_;
+};
+
+/// Appends the full-space direction raw (n entries of the noise table), scaled per request.normalization.
+void AppendFullSpaceDirection(const double* raw, const SampleRequest& request, int n, DirectionSet* out);
 
 }  // namespace sges
