@@ -1,6 +1,7 @@
 #include "sges/es/gradient_archive.h"
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -34,20 +35,45 @@ void GradientArchive::Push(const Eigen::Ref<const Eigen::VectorXd>& g) {
 }
 
 void GradientArchive::RefreshBasis() {
+  // Pivoted Cholesky of the Gram matrix, G_p^T G_p = R^T R over the r columns picked in order of largest
+  // residual norm, then U = G_p R^{-1}: k^3/3 flops instead of an eigendecomposition's ~9 k^3.
   const int m = size_;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(gram_.topLeftCorner(m, m));
-  const Eigen::VectorXd& lambda = eig.eigenvalues();  // ascending
-  const double top = m > 0 ? lambda(m - 1) : 0.0;
-  std::vector<int> keep;
-  if (eig.info() == Eigen::Success && std::isfinite(top) && top > 0.0) {
-    for (int i = m - 1; i >= 0; --i) {
-      if (lambda(i) > kRankTolerance * top) keep.push_back(i);
+  perm_.resize(static_cast<size_t>(m));
+  residual_.resize(m);
+  for (int i = 0; i < m; ++i) {
+    perm_[static_cast<size_t>(i)] = i;
+    residual_(i) = gram_(i, i);
+  }
+  const double top = m > 0 ? residual_.maxCoeff() : 0.0;
+  r_factor_.setZero(m, m);
+  int r = 0;
+  if (std::isfinite(top) && top > 0.0) {
+    for (; r < m; ++r) {
+      int p = r;
+      for (int i = r + 1; i < m; ++i) {
+        if (residual_(i) > residual_(p)) p = i;
+      }
+      if (!(residual_(p) > kRankTolerance * top)) break;
+      std::swap(perm_[static_cast<size_t>(r)], perm_[static_cast<size_t>(p)]);
+      std::swap(residual_(r), residual_(p));
+      r_factor_.col(r).head(r).swap(r_factor_.col(p).head(r));
+      const double d = std::sqrt(residual_(r));
+      r_factor_(r, r) = d;
+      const int pr = perm_[static_cast<size_t>(r)];
+      for (int i = r + 1; i < m; ++i) {
+        const int pi = perm_[static_cast<size_t>(i)];
+        const double v = (gram_(pr, pi) - r_factor_.col(r).head(r).dot(r_factor_.col(i).head(r))) / d;
+        r_factor_(r, i) = v;
+        residual_(i) -= v * v;
+      }
     }
   }
-  coef_.resize(m, static_cast<Eigen::Index>(keep.size()));
-  for (size_t c = 0; c < keep.size(); ++c) {
-    coef_.col(static_cast<Eigen::Index>(c)) = eig.eigenvectors().col(keep[c]) / std::sqrt(lambda(keep[c]));
-  }
+  // C = P [R_11^{-1}; 0]: row perm[j] of C is row j of R_11^{-1}.
+  coef_.setZero(m, r);
+  if (r == 0) return;
+  const Eigen::MatrixXd inv = r_factor_.topLeftCorner(r, r).triangularView<Eigen::Upper>().solve(
+      Eigen::MatrixXd::Identity(r, r));
+  for (int j = 0; j < r; ++j) coef_.row(perm_[static_cast<size_t>(j)]) = inv.row(j);
 }
 
 Eigen::MatrixXd GradientArchive::Basis() const { return g_.leftCols(size_) * coef_; }

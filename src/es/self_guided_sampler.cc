@@ -1,5 +1,6 @@
 #include "sges/es/self_guided_sampler.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -62,12 +63,17 @@ void SelfGuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) 
   const bool complement = options_.exploration == Exploration::kComplement;
   z_.resize(r, request.count);
   std::vector<const double*> complement_src;
+  sub_src_.clear();
   int num_sub = 0;
   for (int i = 0; i < request.count; ++i) {
     const std::uint64_t index = request.first_index + static_cast<std::uint64_t>(i);
     Rng rng(request.seed, request.domain, request.stream, index);
     if (rng.Uniform() < alpha_) {
-      for (int j = 0; j < r; ++j) z_(j, num_sub) = rng.Normal();
+      // z is the first r entries of the direction's own slice, which a subspace draw does not otherwise
+      // use: drawing r normals per direction cost as much as the product that forms the directions. The
+      // copy waits until every slice has been asked for, so that the cache misses overlap.
+      sub_src_.push_back(slices(index));
+      for (int j = 0; j < r; j += 8) __builtin_prefetch(sub_src_.back() + j);
       ++num_sub;
       out->raw.push_back(nullptr);
       out->scale.push_back(0.0);
@@ -83,10 +89,14 @@ void SelfGuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) 
   }
   const int num_comp = static_cast<int>(complement_src.size());
   if (num_sub + num_comp == 0) return;
+  for (int j = 0; j < num_sub; ++j) z_.col(j) = Eigen::Map<const Eigen::VectorXd>(sub_src_[j], r);
 
   const auto g = archive_.columns().leftCols(archive_.size());
   const Eigen::MatrixXd& c = archive_.coefficients();
-  out->buffer.resize(n_, num_sub + num_comp);
+  // The buffer only grows: the number of computed directions changes every iteration.
+  if (out->buffer.rows() != n_ || out->buffer.cols() < num_sub + num_comp) {
+    out->buffer.resize(n_, std::max<Eigen::Index>(request.count, num_sub + num_comp));
+  }
   if (num_sub > 0) {
     w_.noalias() = c * z_.leftCols(num_sub);
     out->buffer.leftCols(num_sub).noalias() = g * w_;

@@ -4,15 +4,17 @@
 #include <Eigen/Core>
 
 #include <nlohmann/json_fwd.hpp>
+#include <vector>
 
 namespace sges {
 
 /// A ring buffer G (n x k) of the last k estimates with an orthonormal basis U = G C of span(G).
 ///
-/// The basis comes from the eigendecomposition of the k x k Gram matrix G^T G, which the archive keeps
-/// up to date in O(nk) per push: U = G V L^{-1/2} over the eigenpairs (L, V) above a relative tolerance.
-/// It spans the same space as a thin QR of G and is rank-revealing, but costs O(nk + k^3) per iteration
-/// instead of O(nk^2), and U itself is never formed: callers multiply by G and C.
+/// The basis comes from a pivoted Cholesky factorisation of the k x k Gram matrix G^T G, which the
+/// archive keeps up to date in O(nk) per push: with G_p the r columns picked in order of largest residual
+/// norm and G_p^T G_p = R^T R, U = G_p R^{-1}, stopping where the residual falls below a relative
+/// tolerance. That is the R of a column-pivoted thin QR of G (same span, rank-revealing), but it costs
+/// O(nk + k^3) per iteration instead of O(nk^2), and U itself is never formed: callers multiply by G and C.
 class GradientArchive {
  public:
   /// Creates an empty archive for vectors of length n holding at most capacity of them.
@@ -37,7 +39,7 @@ class GradientArchive {
   /// Writes U^T v (r) into out using only G and C.
   void ProjectCoordinates(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) const;
 
-  /// Relative eigenvalue tolerance below which a direction of the Gram matrix is treated as null.
+  /// Relative squared residual norm below which a column is treated as lying in the span of the others.
   static constexpr double kRankTolerance = 1e-10;
 
   /// Writes the archive (estimates, ring position) to state.
@@ -51,6 +53,9 @@ class GradientArchive {
   Eigen::MatrixXd g_;     // n x k ring buffer
   Eigen::MatrixXd gram_;  // k x k, G^T G over the used columns
   Eigen::MatrixXd coef_;  // size x r
+  Eigen::MatrixXd r_factor_;   // Cholesky factor of the pivoted Gram matrix (scratch)
+  Eigen::VectorXd residual_;   // squared residual norms of the unpicked columns (scratch)
+  std::vector<int> perm_;      // pivot order (scratch)
   int size_ = 0;
   int next_ = 0;  // slot the next push writes
 };

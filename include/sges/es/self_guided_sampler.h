@@ -65,6 +65,7 @@ class SelfGuidedSampler final : public DirectionSampler {
   // Scratch of Sample, kept to avoid allocations.
   Eigen::MatrixXd z_;
   Eigen::MatrixXd w_;
+  std::vector<const double*> sub_src_;  // table slices the subspace draws take z from
 };
 
 }  // namespace sges
