@@ -4,7 +4,8 @@
 //
 //   build/bench/sges_baselines_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //
-// Counters: ratio_to_floor = mean run time / median floor time; ratio_to_sges = mean run time / median
+// Counters: ratio_to_floor = mean run time / median floor time (the core benchmark's floor,
+// bench/paper_floor.h); ratio_to_sges = mean run time / median
 // SGES time (each median of 5 runs taken once per process); final_loss; iterations; directions = the mean
 // number of directions per iteration (ASEBO chooses its own). Aggregates: mean, median, stddev, cv and
 // min (the least disturbed by other load on a shared machine).
@@ -17,6 +18,7 @@
 #include <memory>
 #include <vector>
 
+#include "paper_floor.h"
 #include "sges/driver.h"
 #include "sges/es/factories.h"
 #include "sges/eval/evaluator.h"
@@ -24,10 +26,11 @@
 
 namespace {
 
-constexpr int kN = 1000;
-constexpr int kPairs = 50;
-constexpr int kIterations = 1000;  // 1e5 evaluations
-constexpr std::uint64_t kSeed = 2016;
+using sges_bench::FloorSeconds;
+using sges_bench::kN;
+using sges_bench::kPairs;
+using sges_bench::kSeed;
+using sges_bench::RunFloor;
 
 std::shared_ptr<const sges::NoiseTable> Table() {
   static const auto table = sges::NoiseTable::Shared(kSeed);  // built once, outside every timing
@@ -41,37 +44,6 @@ double Seconds(std::chrono::steady_clock::time_point start) {
 double Median(std::vector<double> t) {
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
-}
-
-// The floor: the 1e5 evaluations any of these runs must make and the estimate they accumulate, with
-// nothing else. The directions are noise-table slices whose offsets are drawn before timing (so they are
-// read from memory as a real run reads them), each pair's points are formed as theta +/- sigma eps in a
-// buffer and evaluated through the virtual Objective interface, g accumulates (f+ - f-) eps, and theta
-// takes the step. No random numbers, sampler, batch bookkeeping or loss recording.
-double RunFloor() {
-  const sges::Sphere f(kN);
-  const sges::Objective& obj = f;
-  const auto table = Table();
-  std::vector<const double*> dirs(static_cast<size_t>(kPairs) * kIterations);
-  for (size_t j = 0; j < dirs.size(); ++j)
-    dirs[j] = table->data(static_cast<std::int64_t>((j * 7919) % (table->size() - kN)));
-  Eigen::VectorXd theta = sges::InitialPoint(kSeed, kN), x(kN), g(kN);
-  const double sigma = 0.01 / std::sqrt(double(kN)), lr = 0.5 / kN;
-  const auto start = std::chrono::steady_clock::now();
-  for (int t = 0; t < kIterations; ++t) {
-    g.setZero();
-    for (int i = 0; i < kPairs; ++i) {
-      const Eigen::Map<const Eigen::VectorXd> eps(dirs[static_cast<size_t>(t) * kPairs + i], kN);
-      x = theta + sigma * eps;
-      const double fp = obj.Evaluate(x, {});
-      x = theta - sigma * eps;
-      const double fm = obj.Evaluate(x, {});
-      g.noalias() += (fp - fm) / (2 * sigma * kPairs) * eps;
-    }
-    theta.noalias() -= lr * g;
-  }
-  benchmark::DoNotOptimize(theta.data());
-  return Seconds(start);
 }
 
 // One full run of a strategy from the seed's starting point, as `sges run` does it (loss recorded).
@@ -122,15 +94,6 @@ std::unique_ptr<sges::GradientEs> MakeAsebo() {
   return sges::MakeAsebo(sges::InitialPoint(kSeed, kN), o, Table());
 }
 
-double FloorSeconds() {
-  static const double median = [] {
-    std::vector<double> t;
-    for (int i = 0; i < 5; ++i) t.push_back(RunFloor());
-    return Median(t);
-  }();
-  return median;
-}
-
 double SgesSeconds() {
   static const double median = [] {
     std::vector<double> t;
@@ -150,6 +113,7 @@ void Report(benchmark::State& state, double total, const RunStats& last) {
 }
 
 void BM_Floor(benchmark::State& state) {
+  sges_bench::FloorPoints();
   double total = 0;
   for (auto _ : state) {
     const double t = RunFloor();

@@ -2,7 +2,8 @@
 // each as a ratio to the function-evaluation floor; plus the pieces that make up the difference.
 //
 //   build/bench/sges_core_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-// ratio_to_floor is each mean time over the median of 7 floor runs.
+// ratio_to_floor is each mean time over the median of 7 floor runs (bench/paper_floor.h);
+// bench/run_core_bench.sh runs it in several processes and prints the median ratios.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/QR>
@@ -11,56 +12,29 @@
 #include <cmath>
 #include <vector>
 
+#include "paper_floor.h"
 #include "sges/driver.h"
 #include "sges/es/factories.h"
 #include "sges/es/gradient_archive.h"
+#include "sges/es/tall_product.h"
 #include "sges/eval/evaluator.h"
 #include "sges/problems/functions.h"
 
 namespace {
 
-constexpr int kN = 1000;
-constexpr int kPairs = 50;
-constexpr int kIterations = 1000;  // 1e5 evaluations
-constexpr std::uint64_t kSeed = 2016;
-
-// The floor, as the issue defines it: evaluate Sphere at 1e5 pre-drawn points (all distinct, drawn
-// before timing, 800 MB) through the same virtual Objective interface and accumulate the antithetic
-// estimate g += (f(x_2i) - f(x_2i+1)) x_2i; no random numbers, no sampler, no bookkeeping.
-struct FloorData {
-  Eigen::MatrixXd points;
-  FloorData() : points(kN, 2 * kPairs * kIterations) {
-    const auto table = sges::NoiseTable::Shared(kSeed);
-    for (Eigen::Index j = 0; j < points.cols(); ++j) {
-      points.col(j) = Eigen::Map<const Eigen::VectorXd>(table->data((j * 7919) % (table->size() - kN)), kN);
-    }
-  }
-};
-const FloorData& Floor() {
-  static const FloorData data;
-  return data;
-}
-
-double RunFloor() {
-  const sges::Sphere f(kN);
-  const sges::Objective& obj = f;
-  const Eigen::MatrixXd& x = Floor().points;
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(kN);
-  const auto start = std::chrono::steady_clock::now();
-  for (Eigen::Index j = 0; j < x.cols(); j += 2) {
-    const double fp = obj.Evaluate(x.col(j), {});
-    const double fm = obj.Evaluate(x.col(j + 1), {});
-    g.noalias() += (fp - fm) * x.col(j);
-  }
-  benchmark::DoNotOptimize(g.data());
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+using sges_bench::FloorSeconds;
+using sges_bench::kIterations;
+using sges_bench::kN;
+using sges_bench::kPairs;
+using sges_bench::kSeed;
+using sges_bench::RunFloor;
 
 // A tighter bound that no ES reaches: the same work on 50 cache-resident directions reused every
 // iteration (points formed as theta +/- sigma eps in a buffer), so that memory traffic is nil.
 double RunCachedFloor() {
   const sges::Sphere f(kN);
-  const Eigen::MatrixXd eps = Eigen::Map<const Eigen::MatrixXd>(sges::NoiseTable::Shared(kSeed)->data(), kN, kPairs);
+  const Eigen::MatrixXd eps =
+      Eigen::Map<const Eigen::MatrixXd>(sges::NoiseTable::Shared(kSeed)->data(), kN, kPairs);
   Eigen::VectorXd theta = sges::InitialPoint(kSeed, kN), x(kN), g(kN);
   const double sigma = 0.01 / std::sqrt(double(kN)), lr = 0.5 / kN;
   const sges::Objective& obj = f;
@@ -80,18 +54,8 @@ double RunCachedFloor() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-double FloorSeconds() {
-  static const double median = [] {
-    std::vector<double> t;
-    for (int i = 0; i < 7; ++i) t.push_back(RunFloor());
-    std::sort(t.begin(), t.end());
-    return t[t.size() / 2];
-  }();
-  return median;
-}
-
 void BM_Floor(benchmark::State& state) {
-  Floor();
+  sges_bench::FloorPoints();
   double total = 0;
   for (auto _ : state) {
     const double t = RunFloor();
@@ -123,9 +87,10 @@ void BM_PaperRun(benchmark::State& state) {
   double total = 0, loss = 0;
   for (auto _ : state) {
     auto evaluator = sges::MakeEvaluator(threads);
-    std::unique_ptr<sges::GradientEs> s = kSgesRun ? sges::MakeSges(sges::InitialPoint(kSeed, kN), o, table)
-                                                   : sges::MakeVanillaEs(sges::InitialPoint(kSeed, kN),
-                                                                         sges::VanillaEsOptions{o.es, o.step}, table);
+    std::unique_ptr<sges::GradientEs> s =
+        kSgesRun
+            ? sges::MakeSges(sges::InitialPoint(kSeed, kN), o, table)
+            : sges::MakeVanillaEs(sges::InitialPoint(kSeed, kN), sges::VanillaEsOptions{o.es, o.step}, table);
     const auto start = std::chrono::steady_clock::now();
     const sges::RunResult r = sges::Minimize(*s, f, *evaluator, run);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -167,13 +132,45 @@ void BM_GramBasisPush(benchmark::State& state) {
   }
 }
 
+// The product forming ~35 subspace directions per iteration: Eigen's general product against the
+// register-blocked one SGES uses.
+void BM_EigenProduct(benchmark::State& state) {
+  const Eigen::MatrixXd g = Eigen::MatrixXd::Random(kN, 20), w = Eigen::MatrixXd::Random(20, 35);
+  Eigen::MatrixXd out(kN, 35);
+  for (auto _ : state) {
+    out.noalias() = g * w;
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+
+void BM_TallProduct(benchmark::State& state) {
+  const Eigen::MatrixXd g = Eigen::MatrixXd::Random(kN, 20), w = Eigen::MatrixXd::Random(20, 35);
+  Eigen::MatrixXd out(kN, 35);
+  for (auto _ : state) {
+    sges::MultiplyTall(g, w, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_Floor)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CachedFloor)->UseManualTime()->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_PaperRun, false)->Name("BM_VanillaEs")->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_PaperRun, true)->Name("BM_Sges")->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_PaperRun, false)
+    ->Name("BM_VanillaEs")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_PaperRun, true)
+    ->Name("BM_Sges")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NoiseTableBuild)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ThinQr)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GramBasisPush)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EigenProduct)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TallProduct)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

@@ -20,8 +20,8 @@ GradientArchive::GradientArchive(int n, int capacity)
 
 void GradientArchive::Push(const Eigen::Ref<const Eigen::VectorXd>& g) {
   if (g.size() != g_.rows()) {
-    throw std::invalid_argument("GradientArchive: estimate has size " + std::to_string(g.size()) + ", expected " +
-                                std::to_string(g_.rows()));
+    throw std::invalid_argument("GradientArchive: estimate has size " + std::to_string(g.size()) +
+                                ", expected " + std::to_string(g_.rows()));
   }
   const int s = next_;
   g_.col(s) = g;
@@ -71,8 +71,8 @@ void GradientArchive::RefreshBasis() {
   // C = P [R_11^{-1}; 0]: row perm[j] of C is row j of R_11^{-1}.
   coef_.setZero(m, r);
   if (r == 0) return;
-  const Eigen::MatrixXd inv = r_factor_.topLeftCorner(r, r).triangularView<Eigen::Upper>().solve(
-      Eigen::MatrixXd::Identity(r, r));
+  const Eigen::MatrixXd inv =
+      r_factor_.topLeftCorner(r, r).triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(r, r));
   for (int j = 0; j < r; ++j) coef_.row(perm_[static_cast<size_t>(j)]) = inv.row(j);
 }
 
@@ -88,7 +88,7 @@ void GradientArchive::SaveState(nlohmann::json* state) const {
   std::vector<double> data(g_.data(), g_.data() + g_.size());
   std::vector<double> gram(gram_.data(), gram_.data() + gram_.size());
   *state = {{"n", g_.rows()}, {"capacity", g_.cols()}, {"size", size_},
-            {"next", next_},  {"columns", data},      {"gram", gram}};
+            {"next", next_},  {"columns", data},       {"gram", gram}};
 }
 
 void GradientArchive::LoadState(const nlohmann::json& state) {
@@ -103,7 +103,8 @@ void GradientArchive::LoadState(const nlohmann::json& state) {
   const auto gram = state.at("gram").get<std::vector<double>>();
   const int size = state.at("size").get<int>();
   const int next = state.at("next").get<int>();
-  if (static_cast<Eigen::Index>(data.size()) != n * k || static_cast<Eigen::Index>(gram.size()) != k * k || size < 0 || size > k || next < 0 || next >= k) {
+  if (static_cast<Eigen::Index>(data.size()) != n * k || static_cast<Eigen::Index>(gram.size()) != k * k ||
+      size < 0 || size > k || next < 0 || next >= k) {
     throw std::invalid_argument("GradientArchive: saved archive is inconsistent");
   }
   g_ = Eigen::Map<const Eigen::MatrixXd>(data.data(), n, k);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "sges/core/format.h"
+#include "sges/es/tall_product.h"
 
 namespace sges {
 
@@ -113,7 +114,7 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   }
   // buffer = full_scale * E + sub_scale * G (C Z).
   w_.noalias() = sub_scale * (guide.coefficients() * z_);
-  out->buffer.noalias() += guide.columns().leftCols(guide.size()) * w_;
+  MultiplyTall(guide.columns().leftCols(guide.size()), w_, out->buffer, /*accumulate=*/true);
   const bool exact = request.normalization == Normalization::kExactNorm;
   for (int i = 0; i < m; ++i) {
     out->raw.push_back(out->buffer.col(i).data());

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "sges/core/format.h"
+#include "sges/es/tall_product.h"
 
 namespace sges {
 
@@ -44,7 +45,10 @@ const SelfGuidedOptions& Validated(const SelfGuidedOptions& options, int n) {
 }  // namespace
 
 SelfGuidedSampler::SelfGuidedSampler(int n, const SelfGuidedOptions& options)
-    : n_(n), options_(Validated(options, n)), archive_(n, options.subspace_dim), alpha_(options.alpha.alpha0) {}
+    : n_(n),
+      options_(Validated(options, n)),
+      archive_(n, options.subspace_dim),
+      alpha_(options.alpha.alpha0) {}
 
 bool SelfGuidedSampler::subspace_active() const {
   return observed_ >= options_.warmup && archive_.rank() > 0;
@@ -99,7 +103,7 @@ void SelfGuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) 
   }
   if (num_sub > 0) {
     w_.noalias() = c * z_.leftCols(num_sub);
-    out->buffer.leftCols(num_sub).noalias() = g * w_;
+    MultiplyTall(g, w_, out->buffer.leftCols(num_sub));
   }
   if (num_comp > 0) {
     auto e = out->buffer.middleCols(num_sub, num_comp);
@@ -142,7 +146,8 @@ void SelfGuidedSampler::ApplyInverseCovariance(Origin origin, Eigen::Ref<Eigen::
   }
   Eigen::VectorXd coords(archive_.rank());
   archive_.ProjectCoordinates(v, coords);
-  const Eigen::VectorXd pv = archive_.columns().leftCols(archive_.size()) * (archive_.coefficients() * coords);
+  const Eigen::VectorXd pv =
+      archive_.columns().leftCols(archive_.size()) * (archive_.coefficients() * coords);
   v = pv * in + (v - pv) / (1.0 - a);
 }
 

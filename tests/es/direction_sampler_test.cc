@@ -9,7 +9,8 @@
 namespace sges {
 namespace {
 
-SampleRequest Request(const NoiseTable& table, std::uint64_t iteration, RngDomain domain = RngDomain::kDirection) {
+SampleRequest Request(const NoiseTable& table, std::uint64_t iteration,
+                      RngDomain domain = RngDomain::kDirection) {
   SampleRequest r;
   r.seed = 7;
   r.domain = domain;
@@ -60,7 +61,8 @@ TEST(TableSlices, StartsAreUniformOverTheTable) {
     ++count[std::min(bins - 1, static_cast<int>(o / span * bins))];
   }
   double chi2 = 0.0;
-  for (int c : count) chi2 += (c - draws / double(bins)) * (c - draws / double(bins)) / (draws / double(bins));
+  for (int c : count)
+    chi2 += (c - draws / double(bins)) * (c - draws / double(bins)) / (draws / double(bins));
   EXPECT_LT(chi2, 37.7);
 }
 

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <limits>
 #include <nlohmann/json_fwd.hpp>
@@ -18,12 +17,12 @@ namespace sges {
 /// Which directions to draw: direction i (first_index <= i < first_index + count) comes from the
 /// stream Rng(seed, domain, stream, i), so any worker can rebuild it from its key.
 struct SampleRequest {
-  std::uint64_t seed = 0;                      ///< The run seed.
-  RngDomain domain = RngDomain::kDirection;    ///< kDirection for the run, kVariance for probes.
-  std::uint64_t stream = 0;                    ///< The iteration.
-  std::uint64_t first_index = 0;               ///< Key index of the first direction.
-  int count = 0;                               ///< Number of directions to append.
-  const NoiseTable* table = nullptr;           ///< Shared table full-space draws are sliced from.
+  std::uint64_t seed = 0;                                  ///< The run seed.
+  RngDomain domain = RngDomain::kDirection;                ///< kDirection for the run, kVariance for probes.
+  std::uint64_t stream = 0;                                ///< The iteration.
+  std::uint64_t first_index = 0;                           ///< Key index of the first direction.
+  int count = 0;                                           ///< Number of directions to append.
+  const NoiseTable* table = nullptr;                       ///< Shared table full-space draws are sliced from.
   Normalization normalization = Normalization::kGaussian;  ///< How directions are scaled.
 };
 

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <nlohmann/json_fwd.hpp>
 #include <vector>
 
@@ -50,12 +49,12 @@ class GradientArchive {
  private:
   void RefreshBasis();
 
-  Eigen::MatrixXd g_;     // n x k ring buffer
-  Eigen::MatrixXd gram_;  // k x k, G^T G over the used columns
-  Eigen::MatrixXd coef_;  // size x r
-  Eigen::MatrixXd r_factor_;   // Cholesky factor of the pivoted Gram matrix (scratch)
-  Eigen::VectorXd residual_;   // squared residual norms of the unpicked columns (scratch)
-  std::vector<int> perm_;      // pivot order (scratch)
+  Eigen::MatrixXd g_;         // n x k ring buffer
+  Eigen::MatrixXd gram_;      // k x k, G^T G over the used columns
+  Eigen::MatrixXd coef_;      // size x r
+  Eigen::MatrixXd r_factor_;  // Cholesky factor of the pivoted Gram matrix (scratch)
+  Eigen::VectorXd residual_;  // squared residual norms of the unpicked columns (scratch)
+  std::vector<int> perm_;     // pivot order (scratch)
   int size_ = 0;
   int next_ = 0;  // slot the next push writes
 };

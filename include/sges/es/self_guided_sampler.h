@@ -25,7 +25,7 @@ struct SelfGuidedOptions {
   int subspace_dim = 20;  ///< k: number of past estimates spanning the subspace.
   int warmup = 20;        ///< Tw >= k: iterations of plain Vanilla ES before the subspace is used.
   Exploration exploration = Exploration::kFullSpace;  ///< What non-subspace draws come from.
-  AlphaRuleOptions alpha;  ///< The adaptive alpha of Eq. 3.
+  AlphaRuleOptions alpha;                             ///< The adaptive alpha of Eq. 3.
 
   /// Returns true if usable for dimension n; otherwise writes the offending field and value to why.
   bool IsValid(int n, std::string* why) const;
