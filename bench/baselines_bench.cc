@@ -4,8 +4,8 @@
 //
 //   build/bench/sges_baselines_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //
-// Counters: ratio_to_floor = mean run time / median floor time (the core benchmark's floor,
-// bench/paper_floor.h); ratio_to_sges = mean run time / median
+// Counters: ratio_to_floor = median of run / floor time ratios, each run timed right after a run of the
+// core benchmark's floor (bench/paper_floor.h); ratio_to_sges = mean run time / median
 // SGES time (each median of 5 runs taken once per process); final_loss; iterations; directions = the mean
 // number of directions per iteration (ASEBO chooses its own). Aggregates: mean, median, stddev, cv and
 // min (the least disturbed by other load on a shared machine).
@@ -103,9 +103,9 @@ double SgesSeconds() {
   return median;
 }
 
-void Report(benchmark::State& state, double total, const RunStats& last) {
+void Report(benchmark::State& state, double total, double ratio_to_floor, const RunStats& last) {
   const double mean = total / static_cast<double>(state.iterations());
-  state.counters["ratio_to_floor"] = mean / FloorSeconds();
+  state.counters["ratio_to_floor"] = ratio_to_floor;
   state.counters["ratio_to_sges"] = mean / SgesSeconds();
   state.counters["final_loss"] = last.final_loss;
   state.counters["iterations"] = static_cast<double>(last.iterations);
@@ -120,19 +120,24 @@ void BM_Floor(benchmark::State& state) {
     state.SetIterationTime(t);
     total += t;
   }
-  Report(state, total, RunStats{});
+  Report(state, total, total / static_cast<double>(state.iterations()) / FloorSeconds(), RunStats{});
 }
 
 template <std::unique_ptr<sges::GradientEs> (*kMake)()>
 void BM_Run(benchmark::State& state) {
+  sges_bench::FloorPoints();
+  sges_bench::SideBySide ratios;
   double total = 0;
   RunStats last;
   for (auto _ : state) {
-    last = RunOnce(kMake);
-    state.SetIterationTime(last.seconds);
-    total += last.seconds;
+    const double t = ratios.Measure([&] {
+      last = RunOnce(kMake);
+      return last.seconds;
+    });
+    state.SetIterationTime(t);
+    total += t;
   }
-  Report(state, total, last);
+  Report(state, total, ratios.median(), last);
 }
 
 // The minimum over repetitions is the least disturbed by other processes on a shared machine.

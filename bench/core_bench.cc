@@ -2,7 +2,8 @@
 // each as a ratio to the function-evaluation floor; plus the pieces that make up the difference.
 //
 //   build/bench/sges_core_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-// ratio_to_floor is each mean time over the median of 7 floor runs (bench/paper_floor.h);
+// ratio_to_floor is the median of run / floor time ratios, each run timed right after a floor run
+// (bench/paper_floor.h); for the floor itself, its mean over the median of 7 floor runs;
 // bench/run_core_bench.sh runs it in several processes and prints the median ratios.
 #include <benchmark/benchmark.h>
 
@@ -84,21 +85,22 @@ void BM_PaperRun(benchmark::State& state) {
   o.es.seed = kSeed;
   o.step.learning_rate = 0.5 / kN;
   sges::RunOptions run;
-  double total = 0, loss = 0;
+  double loss = 0;
+  sges_bench::FloorPoints();
+  sges_bench::SideBySide ratios;
   for (auto _ : state) {
     auto evaluator = sges::MakeEvaluator(threads);
     std::unique_ptr<sges::GradientEs> s =
         kSgesRun
             ? sges::MakeSges(sges::InitialPoint(kSeed, kN), o, table)
             : sges::MakeVanillaEs(sges::InitialPoint(kSeed, kN), sges::VanillaEsOptions{o.es, o.step}, table);
-    const auto start = std::chrono::steady_clock::now();
-    const sges::RunResult r = sges::Minimize(*s, f, *evaluator, run);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    state.SetIterationTime(secs);
-    total += secs;
-    loss = r.final_loss;
+    state.SetIterationTime(ratios.Measure([&] {
+      const auto start = std::chrono::steady_clock::now();
+      loss = sges::Minimize(*s, f, *evaluator, run).final_loss;
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }));
   }
-  state.counters["ratio_to_floor"] = total / state.iterations() / FloorSeconds();
+  state.counters["ratio_to_floor"] = ratios.median();
   state.counters["final_loss"] = loss;
 }
 

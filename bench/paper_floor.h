@@ -60,6 +60,29 @@ inline double RunFloor() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+/// Collects run-time / floor-time ratios measured side by side: each run right after a floor run, so that
+/// both see the same state of a shared machine (whose memory bandwidth varied by 30% within minutes).
+class SideBySide {
+ public:
+  /// Runs the floor, then times run() (which returns its own seconds); returns those seconds.
+  template <typename Run>
+  double Measure(Run&& run) {
+    const double floor = RunFloor();
+    const double t = run();
+    ratios_.push_back(t / floor);
+    return t;
+  }
+  /// Returns the median ratio so far.
+  double median() const {
+    std::vector<double> r = ratios_;
+    std::sort(r.begin(), r.end());
+    return r.empty() ? 0.0 : r[r.size() / 2];
+  }
+
+ private:
+  std::vector<double> ratios_;
+};
+
 /// Returns the median of 7 floor runs, measured once per process.
 inline double FloorSeconds() {
   static const double median = [] {

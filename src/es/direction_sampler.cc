@@ -12,13 +12,14 @@ void DirectionSampler::LoadState(const nlohmann::json& state) {
   if (!state.is_object()) throw std::invalid_argument(name() + ": sampler state must be an object");
 }
 
-TableSlices::TableSlices(const SampleRequest& request, int n)
+TableSlices::TableSlices(const SampleRequest& request, int n, int run)
     : table_(request.table),
       base_(0),
       span_(static_cast<std::uint64_t>(request.table->size() - n + 1)),
       n_(static_cast<std::uint64_t>(n)) {
-  // The last index of the direction streams is never a direction's: its first number is the base.
-  Rng rng(request.seed, request.domain, request.stream, std::numeric_limits<std::uint64_t>::max());
+  // The last indices of the direction streams are never a direction's: their first numbers are the bases.
+  Rng rng(request.seed, request.domain, request.stream,
+          std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(run));
   base_ = rng.Below(span_);
 }
 

@@ -96,23 +96,21 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   const GradientArchive& guide = this->guide();
   const int r = guide.rank();
   const int m = request.count;
-  const NoiseTable& table = *request.table;
   const double a = options_.alpha;
   const double sub_scale = std::sqrt(static_cast<double>(n_) * (1.0 - a) / r);
   const double full_scale = std::sqrt(a);
-  // Per direction: e is its slice of the iteration's run; z (r entries) is sliced from the table at an
-  // offset from the direction's own stream (drawing r normals per direction cost as much as the product).
+  // Per direction: e is its slice of the iteration's run, z its r-entry slice of a second, independent run
+  // (drawing r normals per direction cost as much as the product).
   out->buffer.resize(n_, m);
+  const TableSlices z_slices(request, r, /*run=*/1);
   z_.resize(r, m);
   for (int i = 0; i < m; ++i) {
     const std::uint64_t index = request.first_index + static_cast<std::uint64_t>(i);
-    Rng rng(request.seed, request.domain, request.stream, index);
-    const auto z_offset =
-        static_cast<std::int64_t>(rng.Below(static_cast<std::uint64_t>(table.size() - r + 1)));
     out->buffer.col(i) = full_scale * Eigen::Map<const Eigen::VectorXd>(slices(index), n_);
-    z_.col(i) = Eigen::Map<const Eigen::VectorXd>(table.data(z_offset), r);
+    z_.col(i) = Eigen::Map<const Eigen::VectorXd>(z_slices(index), r);
   }
-  // buffer = full_scale * E + sub_scale * G (C Z).
+  // buffer = full_scale * E + sub_scale * G (C Z). (Fusing the copy into the product was twice as slow:
+  // it reads 50 table slices at once in short pieces, which the hardware prefetcher does not follow.)
   w_.noalias() = sub_scale * (guide.coefficients() * z_);
   MultiplyTall(guide.columns().leftCols(guide.size()), w_, out->buffer, /*accumulate=*/true);
   const bool exact = request.normalization == Normalization::kExactNorm;

@@ -64,8 +64,8 @@ class DirectionSampler {
 /// (random slices of a table larger than the cache ran the paper's Vanilla ES at twice the cost).
 class TableSlices {
  public:
-  /// Draws the base of request's run of slices of length n.
-  TableSlices(const SampleRequest& request, int n);
+  /// Draws the base of request's run of slices of length n; run numbers independent runs of one request.
+  TableSlices(const SampleRequest& request, int n, int run = 0);
   /// Returns the offset of direction index's slice.
   std::int64_t offset(std::uint64_t index) const {
     return static_cast<std::int64_t>((base_ + (index % span_) * n_) % span_);
