@@ -41,7 +41,7 @@ TEST(Minimize, HistoryIsIdenticalForOneTwoAndThreeThreads) {
 
 TEST(Minimize, SgesBeatsVanillaEsWithThePaperDefaultsOnSphere) {
   // The paper's black-box setting (n = 1000, P = 50, k = 20, 1e5 evaluations). Measured on seeds
-  // 2016-2020: SGES ends at 0.037-0.052 and Vanilla ES at 125-141 (the authors' Python: 0.043 and 138.8
+  // 2016-2020: SGES ends at 0.036-0.054 and Vanilla ES at 129-141 (the authors' Python: 0.043 and 138.8
   // on seed 2016). Thresholds: SGES below 0.1 (about 2x the worst measured), Vanilla ES in [100, 180].
   const int n = 1000;
   const Sphere f(n);
