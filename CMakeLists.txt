@@ -40,11 +40,12 @@ if(SGES_NATIVE)
   target_compile_options(sges_warnings INTERFACE -march=native -Wno-maybe-uninitialized)
 endif()
 
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE SGES_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SGES_GIT_COMMIT)
-  set(SGES_GIT_COMMIT "unknown")
-endif()
+# The commit recorded in every run's config is taken at build time, not at configure time.
+set(SGES_GIT_COMMIT_HEADER ${PROJECT_BINARY_DIR}/generated/sges_git_commit.h)
+add_custom_target(sges_git_commit ALL
+                  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${SGES_GIT_COMMIT_HEADER}
+                          -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+                  BYPRODUCTS ${SGES_GIT_COMMIT_HEADER})
 
 set(SGES_HAS_MUJOCO 0)
 if(SGES_WITH_MUJOCO)

@@ -7,6 +7,7 @@ list(FILTER SGES_CORE_TESTS EXCLUDE REGEX "/tests/(mujoco|mpi)/")
 add_executable(sges_tests ${SGES_CORE_TESTS})
 target_link_libraries(sges_tests PRIVATE sges::sges GTest::gtest GTest::gtest_main sges_warnings)
 target_compile_definitions(sges_tests PRIVATE SGES_CLI_PATH="$<TARGET_FILE:sges_cli>")
+target_include_directories(sges_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(sges_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 if(TARGET sges_mujoco AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mujoco)

@@ -23,6 +23,7 @@
 #include "progress_meter.h"
 #include "registry.h"
 #include "sges/config.h"
+#include "sges_git_commit.h"
 #include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
 #include "sges/history_csv.h"

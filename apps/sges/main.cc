@@ -13,6 +13,7 @@
 #include "parallel.h"
 #include "run_paths.h"
 #include "sges/config.h"
+#include "sges_git_commit.h"
 #include "sges/driver.h"
 
 int main(int argc, char** argv) {

@@ -14,6 +14,7 @@
 #include "signals.h"
 #include "sges/checkpoint.h"
 #include "sges/config.h"
+#include "sges_git_commit.h"
 #include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
 #include "sges/driver.h"

@@ -1,6 +1,5 @@
 // End-to-end tests of the sges command line: exit statuses and output files.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -9,22 +8,12 @@
 #include <fstream>
 #include <string>
 
+#include "cli/cli_support.h"
+
 namespace {
 
-struct Outcome {
-  int status;
-  std::string output;
-};
-
-Outcome Sges(const std::string& args) {
-  const std::string cmd = std::string(SGES_CLI_PATH) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t got = fread(buf, 1, sizeof(buf), pipe)) out.append(buf, got);
-  const int raw = pclose(pipe);
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out};
-}
+using sges_test::Outcome;
+using sges_test::Sges;
 
 std::filesystem::path TempDir() {
   auto dir = std::filesystem::temp_directory_path() / ("sges_cli_test_" + std::to_string(::getpid()));

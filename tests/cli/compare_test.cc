@@ -13,26 +13,15 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_support.h"
 #include "sges/history_csv.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int status;
-  std::string output;
-};
-
-Outcome Sges(const std::string& args) {
-  const std::string cmd = std::string(SGES_CLI_PATH) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t got = fread(buf, 1, sizeof(buf), pipe)) out.append(buf, got);
-  const int raw = pclose(pipe);
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out};
-}
+using sges_test::Outcome;
+using sges_test::Sges;
 
 fs::path TempDir(const std::string& name) {
   auto dir = fs::temp_directory_path() / ("sges_compare_test_" + std::to_string(::getpid())) / name;

@@ -1,7 +1,6 @@
 // Interrupted runs resume bit-identically; bad resumes are refused with status 2.
-#include <gtest/gtest.h>
-
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -15,7 +14,7 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "cli/cli_support.h"
 
 namespace {
 
@@ -28,28 +27,8 @@ fs::path Dir(const std::string& name) {
   return d;
 }
 
-pid_t Spawn(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  std::string bin = SGES_CLI_PATH;
-  argv.push_back(bin.data());
-  std::vector<std::string> copy = args;
-  for (std::string& a : copy) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  EXPECT_EQ(posix_spawn(&pid, bin.c_str(), &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
-}
-
-int Wait(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+pid_t Spawn(const std::vector<std::string>& args) { return sges_test::SpawnSges(args); }
+using sges_test::Wait;
 
 int Sges(const std::vector<std::string>& args) { return Wait(Spawn(args)); }
 
@@ -71,8 +50,9 @@ void SignalAfterCheckpoint(pid_t pid, const fs::path& dir, int sig) {
 }
 
 // About a second of work: 6000 iterations, a checkpoint every 200.
-const std::vector<std::string> kRun = {"run", "--algo", "sges", "--func", "rastrigin", "--dim", "100",
-                                       "--budget", "600000", "--seed", "9", "--checkpoint-every", "200"};
+const std::vector<std::string> kRun = {
+    "run",      "--algo", "sges",   "--func", "rastrigin",          "--dim", "100",
+    "--budget", "600000", "--seed", "9",      "--checkpoint-every", "200"};
 
 std::vector<std::string> With(std::vector<std::string> a, const std::vector<std::string>& more) {
   a.insert(a.end(), more.begin(), more.end());
@@ -118,7 +98,7 @@ TEST(Resume, RefusesAnotherRunsCheckpointAndACorruptOne) {
   EXPECT_EQ(History(b), before);  // nothing was overwritten
   fs::resize_file(b / "checkpoint.ckpt", 10);
   EXPECT_EQ(Sges({"run", "--resume", b.string()}), 2);
-  EXPECT_EQ(Sges({"run", "--resume", Dir("none").string()}), 2);  // nothing there
+  EXPECT_EQ(Sges({"run", "--resume", Dir("none").string()}), 2);          // nothing there
   EXPECT_EQ(Sges(With(small, {"--seed", "1", "--out", a.string()})), 2);  // already holds a run
 }
 

@@ -1,7 +1,6 @@
 // `sges train` end to end: resume after kill -9 and SIGINT, bad input refused with status 2.
-#include <gtest/gtest.h>
-
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -13,9 +12,8 @@
 #include <sstream>
 #include <thread>
 
+#include "cli/cli_support.h"
 #include "sges/config.h"
-
-extern char** environ;
 
 namespace {
 
@@ -29,33 +27,9 @@ fs::path Dir(const std::string& name) {
 }
 
 pid_t Spawn(std::vector<std::string> args, const std::string& model_dir = SGES_MODEL_DIR_SOURCE) {
-  std::string bin = SGES_CLI_PATH;
-  std::vector<char*> argv{bin.data()};
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_strings;
-  for (char** e = environ; *e; ++e) {
-    if (std::string(*e).rfind("SGES_MODEL_DIR=", 0) != 0) env_strings.push_back(*e);
-  }
-  env_strings.push_back("SGES_MODEL_DIR=" + model_dir);
-  std::vector<char*> envp;
-  for (std::string& e : env_strings) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  EXPECT_EQ(posix_spawn(&pid, bin.c_str(), &actions, nullptr, argv.data(), envp.data()), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
+  return sges_test::SpawnSges(std::move(args), {{"SGES_MODEL_DIR", model_dir}});
 }
-
-int Wait(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+using sges_test::Wait;
 
 std::string Read(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -75,9 +49,27 @@ std::string Progress(const fs::path& dir) {
   return out.str();
 }
 
-const std::vector<std::string> kTrain = {"train", "--env", "HalfCheetah-v2", "--seed", "4", "--timesteps", "64000",
-                                         "--pop", "4", "--elite", "4", "--k", "2", "--warmup", "4",
-                                         "--checkpoint-every", "2", "--eval-every", "4", "--eval-episodes", "2",
+const std::vector<std::string> kTrain = {"train",
+                                         "--env",
+                                         "HalfCheetah-v2",
+                                         "--seed",
+                                         "4",
+                                         "--timesteps",
+                                         "64000",
+                                         "--pop",
+                                         "4",
+                                         "--elite",
+                                         "4",
+                                         "--k",
+                                         "2",
+                                         "--warmup",
+                                         "4",
+                                         "--checkpoint-every",
+                                         "2",
+                                         "--eval-every",
+                                         "4",
+                                         "--eval-episodes",
+                                         "2",
                                          "--quiet"};
 
 std::vector<std::string> With(std::vector<std::string> a, const std::vector<std::string>& more) {
@@ -127,8 +119,9 @@ TEST_F(TrainCli, BadInputExitsTwo) {
   const fs::path models = Dir("models");
   fs::create_directories(models);
   std::ofstream(models / "swimmer.xml") << "<mujoco><worldbody><body></mujoco>";
-  EXPECT_EQ(Wait(Spawn({"train", "--env", "Swimmer-v2", "--quiet", "--out", Dir("m1").string()}, models.string())),
-            2);
+  EXPECT_EQ(
+      Wait(Spawn({"train", "--env", "Swimmer-v2", "--quiet", "--out", Dir("m1").string()}, models.string())),
+      2);
   EXPECT_EQ(Wait(Spawn({"eval", "--policy", (models / "nope.json").string()})), 2);
 }
 
