@@ -13,6 +13,7 @@ set ylabel "evaluation return (20 episodes)"
 set title "$env: median over seeds, band = min..max"
 set key bottom right
 set grid
+set rmargin 6
 plot "$tmp/curve-es.dat" using 1:3:4 with filledcurves fs transparent solid 0.2 lc rgb "#9400d3" notitle, \
      "$tmp/curve-es.dat" using 1:2 with lines lw 2 lc rgb "#9400d3" title "Vanilla ES (ARS V2-t)", \
      "$tmp/curve-sges.dat" using 1:3:4 with filledcurves fs transparent solid 0.2 lc rgb "#009e73" notitle, \
