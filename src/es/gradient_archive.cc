@@ -1,6 +1,6 @@
 #include "sges/es/gradient_archive.h"
 
-#include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>

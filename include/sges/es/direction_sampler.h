@@ -15,7 +15,8 @@
 namespace sges {
 
 /// Which directions to draw: direction i (first_index <= i < first_index + count) comes from the
-/// stream Rng(seed, domain, stream, i), so any worker can rebuild it from its key.
+/// stream Rng(seed, domain, stream, i) and from slice i of the request's TableSlices, so any worker can
+/// rebuild it from its key.
 struct SampleRequest {
   std::uint64_t seed = 0;                                  ///< The run seed.
   RngDomain domain = RngDomain::kDirection;                ///< kDirection for the run, kVariance for probes.
