@@ -3,6 +3,7 @@
 // accumulated, drawing no random numbers.
 #pragma once
 
+#include <benchmark/benchmark.h>
 #include <sys/mman.h>
 
 #include <Eigen/Core>
