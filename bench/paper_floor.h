@@ -26,7 +26,7 @@ inline constexpr std::uint64_t kSeed = 2016;
 /// The 1e5 distinct points (800 MB), drawn once per process before any timing.
 ///
 /// They sit on transparent huge pages like the noise table, so that the floor is not slowed by TLB misses
-/// the runs it is compared with do not have (without them it varied by 30% from process to process).
+/// the runs it is compared with do not have.
 inline const Eigen::MatrixXd& FloorPoints() {
   static const Eigen::MatrixXd points = [] {
     Eigen::MatrixXd p(kN, 2 * kPairs * kIterations);

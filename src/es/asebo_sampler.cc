@@ -101,9 +101,7 @@ void AseboSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   if (options_.fixed_norm) req.normalization = Normalization::kExactNorm;
   const TableSlices slices(req, n_);
   if (mode_ != AseboMode::kSubspace) {
-    for (int i = 0; i < req.count; ++i) {
-      AppendFullSpaceDirection(slices(req.first_index + static_cast<std::uint64_t>(i)), req, n_, out);
-    }
+    AppendFullSpaceDirections(req, slices, n_, out);
     return;
   }
   const int m = req.count;
@@ -119,11 +117,11 @@ void AseboSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   if (independent) z_.resize(r, m);
   for (int i = 0; i < m; ++i) {
     const std::uint64_t index = req.first_index + static_cast<std::uint64_t>(i);
-    Rng rng(req.seed, req.domain, req.stream, index);
     const Eigen::Map<const Eigen::VectorXd> e(slices(index), n_);
     if (independent) {
       // z is a table slice too (r^2 normals per iteration would cost more than the rest of the draw).
       buffer.col(i) = sa * e;
+      Rng rng(req.seed, req.domain, req.stream, index);
       const auto z_offset =
           static_cast<std::int64_t>(rng.Below(static_cast<std::uint64_t>(table.size() - r + 1)));
       z_.col(i) = Eigen::Map<const Eigen::VectorXd>(table.data(z_offset), r);

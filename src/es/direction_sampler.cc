@@ -33,4 +33,11 @@ void AppendFullSpaceDirection(const double* raw, const SampleRequest& request, i
   out->origin.push_back(Origin::kFull);
 }
 
+void AppendFullSpaceDirections(const SampleRequest& request, const TableSlices& slices, int n,
+                               DirectionSet* out) {
+  for (int i = 0; i < request.count; ++i) {
+    AppendFullSpaceDirection(slices(request.first_index + static_cast<std::uint64_t>(i)), request, n, out);
+  }
+}
+
 }  // namespace sges

@@ -88,9 +88,7 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   }
   const TableSlices slices(request, n_);
   if (!subspace_active() || options_.alpha == 1.0) {
-    for (int i = 0; i < request.count; ++i) {
-      AppendFullSpaceDirection(slices(request.first_index + static_cast<std::uint64_t>(i)), request, n_, out);
-    }
+    AppendFullSpaceDirections(request, slices, n_, out);
     return;
   }
   const GradientArchive& guide = this->guide();

@@ -3,10 +3,7 @@
 namespace sges {
 
 void IsotropicSampler::Sample(const SampleRequest& request, DirectionSet* out) {
-  const TableSlices slices(request, n_);
-  for (int i = 0; i < request.count; ++i) {
-    AppendFullSpaceDirection(slices(request.first_index + static_cast<std::uint64_t>(i)), request, n_, out);
-  }
+  AppendFullSpaceDirections(request, TableSlices(request, n_), n_, out);
 }
 
 }  // namespace sges

@@ -83,5 +83,8 @@ class TableSlices {
 
 /// Appends the full-space direction raw (n entries of the noise table), scaled per request.normalization.
 void AppendFullSpaceDirection(const double* raw, const SampleRequest& request, int n, DirectionSet* out);
+/// Appends all request.count directions as full-space ones, direction i from slices(first_index + i).
+void AppendFullSpaceDirections(const SampleRequest& request, const TableSlices& slices, int n,
+                               DirectionSet* out);
 
 }  // namespace sges
