@@ -19,8 +19,10 @@
 #include <vector>
 
 #include "paper_floor.h"
+#include "sges/core/rng.h"
 #include "sges/driver.h"
 #include "sges/es/factories.h"
+#include "sges/es/guided_sampler.h"
 #include "sges/eval/evaluator.h"
 #include "sges/problems/functions.h"
 
@@ -140,6 +142,32 @@ void BM_Run(benchmark::State& state) {
   Report(state, total, ratios.median(), last);
 }
 
+// One iteration's directions of the paper's Guided ES (P = 50, k = 20, a full archive of random estimates),
+// without any evaluation: the part of a Guided ES iteration the floor does not have.
+void BM_GuidedSample(benchmark::State& state) {
+  sges::GuidedSampler sampler(kN, sges::GuidedOptions{});
+  Eigen::VectorXd g(kN);
+  sges::Rng rng(kSeed, sges::RngDomain::kDirection, 0, 0);
+  for (int i = 0; i < 20; ++i) {
+    for (int j = 0; j < kN; ++j) g[j] = rng.Normal();
+    sges::SamplerFeedback feedback;
+    feedback.iteration = i;
+    feedback.estimate = &g;
+    sampler.Observe(feedback);
+  }
+  sges::DirectionSet dirs;
+  sges::SampleRequest request;
+  request.seed = kSeed;
+  request.count = kPairs;
+  request.table = Table().get();
+  for (auto _ : state) {
+    dirs.Clear();
+    sampler.Sample(request, &dirs);
+    benchmark::DoNotOptimize(dirs.buffer.data());
+    ++request.stream;
+  }
+}
+
 // The minimum over repetitions is the least disturbed by other processes on a shared machine.
 double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
@@ -154,6 +182,7 @@ BENCHMARK_TEMPLATE(BM_Run, MakeGuided)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->ComputeStatistics("min", Min);
+BENCHMARK(BM_GuidedSample)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Run, MakeAsebo<sges::AseboRatio::kInOverOut, sges::AseboComplement::kFullSpace>)
     ->Name("BM_Asebo")
     ->UseManualTime()

@@ -154,6 +154,37 @@ void BM_TallProduct(benchmark::State& state) {
   }
 }
 
+// The same product at Guided ES's size: all 50 directions of an iteration.
+void BM_TallProduct50(benchmark::State& state) {
+  const Eigen::MatrixXd g = Eigen::MatrixXd::Random(kN, 20), w = Eigen::MatrixXd::Random(20, kPairs);
+  Eigen::MatrixXd out(kN, kPairs);
+  for (auto _ : state) {
+    sges::MultiplyTall(g, w, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+
+// Guided ES's 50 directions sqrt(a) e + G w, e from consecutive noise-table slices at a new place each
+// time (as in a run): /0 copies e, then accumulates the product; /1 does both in one pass.
+void BM_TallProductAdd(benchmark::State& state) {
+  const auto table = sges::NoiseTable::Shared(kSeed);
+  const Eigen::MatrixXd g = Eigen::MatrixXd::Random(kN, 20), w = Eigen::MatrixXd::Random(20, kPairs);
+  Eigen::MatrixXd out(kN, kPairs);
+  std::vector<const double*> e(kPairs);
+  std::int64_t base = 0;
+  for (auto _ : state) {
+    base = (base + 7919 * kN) % (table->size() - kPairs * kN);
+    for (int i = 0; i < kPairs; ++i) e[i] = table->data(base + i * kN);
+    if (state.range(0) == 0) {
+      for (int i = 0; i < kPairs; ++i) out.col(i) = 0.5 * Eigen::Map<const Eigen::VectorXd>(e[i], kN);
+      sges::MultiplyTall(g, w, out, /*accumulate=*/true);
+    } else {
+      sges::MultiplyTallAdd(g, w, e, 0.5, out);
+    }
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_Floor)->UseManualTime()->Unit(benchmark::kMillisecond);
@@ -175,4 +206,6 @@ BENCHMARK(BM_ThinQr)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GramBasisPush)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EigenProduct)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TallProduct)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TallProduct50)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TallProductAdd)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

@@ -102,15 +102,15 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   out->buffer.resize(n_, m);
   const TableSlices z_slices(request, r, /*run=*/1);
   z_.resize(r, m);
+  e_.resize(static_cast<size_t>(m));
   for (int i = 0; i < m; ++i) {
     const std::uint64_t index = request.first_index + static_cast<std::uint64_t>(i);
-    out->buffer.col(i) = full_scale * Eigen::Map<const Eigen::VectorXd>(slices(index), n_);
+    e_[i] = slices(index);
     z_.col(i) = Eigen::Map<const Eigen::VectorXd>(z_slices(index), r);
   }
-  // buffer = full_scale * E + sub_scale * G (C Z). (Fusing the copy into the product was twice as slow:
-  // it reads 50 table slices at once in short pieces, which the hardware prefetcher does not follow.)
+  // buffer = full_scale * E + sub_scale * G (C Z), the copy of E overlapping the product.
   w_.noalias() = sub_scale * (guide.coefficients() * z_);
-  MultiplyTall(guide.columns().leftCols(guide.size()), w_, out->buffer, /*accumulate=*/true);
+  MultiplyTallAdd(guide.columns().leftCols(guide.size()), w_, e_, full_scale, out->buffer);
   const bool exact = request.normalization == Normalization::kExactNorm;
   for (int i = 0; i < m; ++i) {
     out->raw.push_back(out->buffer.col(i).data());

@@ -1,5 +1,6 @@
 #include "sges/es/tall_product.h"
 
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -31,17 +32,92 @@ void Block(const double* g, Eigen::Index gs, int k, const double* w, Eigen::Inde
   }
 }
 
+void CheckSizes(const char* who, Eigen::Index n, Eigen::Index k, Eigen::Index w_rows, Eigen::Index m,
+                Eigen::Index out_rows, Eigen::Index out_cols) {
+  if (w_rows != k || out_rows != n || out_cols != m) {
+    throw std::invalid_argument(std::string(who) + ": sizes " + std::to_string(n) + "x" + std::to_string(k) +
+                                " * " + std::to_string(w_rows) + "x" + std::to_string(m) + " -> " +
+                                std::to_string(out_rows) + "x" + std::to_string(out_cols));
+  }
+}
+
+// out(r : r + kRows, c) = s * e[c][r : r + kRows] + g(r : r + kRows, :) w(:, c) for c < cols, the
+// scaled e rounded before the sum (as a copy followed by an accumulating product would round it).
+template <int cols>
+void BlockAdd(const double* g, Eigen::Index gs, int k, const double* w, Eigen::Index ws,
+              const double* const* e, double s, Eigen::Index r, double* out, Eigen::Index os) {
+  Column acc[cols];
+  for (int c = 0; c < cols; ++c) acc[c].setZero();
+  for (int l = 0; l < k; ++l) {
+    const Column x = Eigen::Map<const Column>(g + l * gs);
+    for (int c = 0; c < cols; ++c) acc[c] += x * w[l + c * ws];
+  }
+  for (int c = 0; c < cols; ++c) {
+    Column scaled = s * Eigen::Map<const Column>(e[c] + r);
+    // Keeps the compiler from contracting the product and the sum below into one fused multiply-add.
+    asm("" : "+m"(scaled));
+    Eigen::Map<Column>(out + c * os) = scaled + acc[c];
+  }
+}
+
 }  // namespace
+
+void MultiplyTallAdd(const Eigen::Ref<const Eigen::MatrixXd>& g, const Eigen::Ref<const Eigen::MatrixXd>& w,
+                     std::span<const double* const> e, double e_scale, Eigen::Ref<Eigen::MatrixXd> out) {
+  const Eigen::Index n = g.rows(), m = w.cols();
+  const int k = static_cast<int>(g.cols());
+  CheckSizes("MultiplyTallAdd", n, k, w.rows(), m, out.rows(), out.cols());
+  if (static_cast<Eigen::Index>(e.size()) != m) {
+    throw std::invalid_argument("MultiplyTallAdd: " + std::to_string(e.size()) + " vectors e for " +
+                                std::to_string(m) + " columns");
+  }
+  const Eigen::Index gs = g.outerStride(), ws = w.outerStride(), os = out.outerStride();
+  const Eigen::Index full_rows = n / kRows * kRows;
+  const Eigen::Index blocks = m / kCols;
+  // The e vectors come from memory, not the cache: each row step prefetches the e entries kAhead rows
+  // further on in processing order (down the block's columns, then into the next block's), so that their
+  // loads overlap the arithmetic. Of 32 to 2048 rows ahead, 64 to 512 were fastest, within the noise of
+  // one another (bench/core_bench.cc, BM_TallProductAdd).
+  constexpr Eigen::Index kAhead = 128;
+  for (Eigen::Index b = 0; b < blocks; ++b) {
+    const Eigen::Index j = b * kCols;
+    for (Eigen::Index r = 0; r < full_rows; r += kRows) {
+      Eigen::Index pr = r + kAhead, pb = b;
+      if (pr >= full_rows) {
+        pr -= full_rows;
+        ++pb;
+      }
+      if (pb < blocks && pr < full_rows) {
+        for (int c = 0; c < kCols; ++c) {
+          const double* p = e[pb * kCols + c] + pr;
+          __builtin_prefetch(p);
+          __builtin_prefetch(p + kRows / 2);
+        }
+      }
+      BlockAdd<kCols>(g.data() + r, gs, k, w.data() + j * ws, ws, e.data() + j, e_scale, r,
+                      out.data() + j * os + r, os);
+    }
+  }
+  for (Eigen::Index j = blocks * kCols; j < m; ++j) {
+    for (Eigen::Index r = 0; r < full_rows; r += kRows) {
+      BlockAdd<1>(g.data() + r, gs, k, w.data() + j * ws, ws, e.data() + j, e_scale, r,
+                  out.data() + j * os + r, os);
+    }
+  }
+  if (full_rows < n) {
+    const Eigen::Index rest = n - full_rows;
+    for (Eigen::Index j = 0; j < m; ++j) {
+      out.col(j).tail(rest) = e_scale * Eigen::Map<const Eigen::VectorXd>(e[j] + full_rows, rest);
+    }
+    out.bottomRows(rest).noalias() += g.bottomRows(rest) * w;
+  }
+}
 
 void MultiplyTall(const Eigen::Ref<const Eigen::MatrixXd>& g, const Eigen::Ref<const Eigen::MatrixXd>& w,
                   Eigen::Ref<Eigen::MatrixXd> out, bool accumulate) {
   const Eigen::Index n = g.rows(), m = w.cols();
   const int k = static_cast<int>(g.cols());
-  if (w.rows() != k || out.rows() != n || out.cols() != m) {
-    throw std::invalid_argument("MultiplyTall: sizes " + std::to_string(n) + "x" + std::to_string(k) + " * " +
-                                std::to_string(w.rows()) + "x" + std::to_string(m) + " -> " +
-                                std::to_string(out.rows()) + "x" + std::to_string(out.cols()));
-  }
+  CheckSizes("MultiplyTall", n, k, w.rows(), m, out.rows(), out.cols());
   const Eigen::Index gs = g.outerStride(), ws = w.outerStride(), os = out.outerStride();
   Eigen::Index r = 0;
   for (; r + kRows <= n; r += kRows) {

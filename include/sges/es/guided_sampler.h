@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sges/es/direction_sampler.h"
 #include "sges/es/gradient_archive.h"
@@ -78,6 +79,7 @@ class GuidedSampler final : public DirectionSampler {
   // Scratch of Sample, kept to avoid allocations.
   Eigen::MatrixXd z_;
   Eigen::MatrixXd w_;
+  std::vector<const double*> e_;
 };
 
 }  // namespace sges

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <span>
 
 namespace sges {
 
@@ -12,5 +13,13 @@ namespace sges {
 /// BM_TallProduct), which packs g on every call. The sum over k runs in index order.
 void MultiplyTall(const Eigen::Ref<const Eigen::MatrixXd>& g, const Eigen::Ref<const Eigen::MatrixXd>& w,
                   Eigen::Ref<Eigen::MatrixXd> out, bool accumulate = false);
+
+/// Writes out.col(c) = e_scale * e[c] + g * w.col(c) for every column c, e[c] pointing at n doubles.
+///
+/// Bit for bit what copying e_scale * e[c] into out and calling MultiplyTall with accumulate gives, in one
+/// pass over out that prefetches the e vectors (slices of a noise table much larger than the cache) ahead
+/// of their use, so that reading them overlaps the arithmetic.
+void MultiplyTallAdd(const Eigen::Ref<const Eigen::MatrixXd>& g, const Eigen::Ref<const Eigen::MatrixXd>& w,
+                     std::span<const double* const> e, double e_scale, Eigen::Ref<Eigen::MatrixXd> out);
 
 }  // namespace sges
