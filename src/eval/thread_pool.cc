@@ -6,7 +6,8 @@
 namespace sges {
 
 ThreadPool::ThreadPool(int threads) {
-  if (threads < 1) throw std::invalid_argument("ThreadPool: threads (" + std::to_string(threads) + ") must be >= 1");
+  if (threads < 1)
+    throw std::invalid_argument("ThreadPool: threads (" + std::to_string(threads) + ") must be >= 1");
   for (int w = 1; w < threads; ++w) helpers_.emplace_back([this, w] { HelperLoop(w); });
 }
 
@@ -21,12 +22,10 @@ ThreadPool::~ThreadPool() {
 
 void ThreadPool::RunIndices(int worker) {
   for (;;) {
-    int index;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (next_ >= count_) return;
-      index = next_++;
-    }
+    // Indices are claimed without the mutex: with evaluations of a fraction of a microsecond, contending
+    // for it cost more than the evaluations.
+    const int index = next_.fetch_add(1, std::memory_order_relaxed);
+    if (index >= count_) return;
     try {
       (*body_)(worker, index);
     } catch (...) {
@@ -68,7 +67,7 @@ void ThreadPool::ParallelFor(int count, const std::function<void(int, int)>& bod
     std::lock_guard<std::mutex> lock(mutex_);
     body_ = &body;
     count_ = count;
-    next_ = 0;
+    next_.store(0, std::memory_order_relaxed);
     error_index_ = -1;
     error_ = nullptr;
     ++generation_;
@@ -78,7 +77,7 @@ void ThreadPool::ParallelFor(int count, const std::function<void(int, int)>& bod
   std::exception_ptr error;
   {
     std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [&] { return active_ == 0 && next_ >= count_; });
+    done_.wait(lock, [&] { return active_ == 0 && next_.load(std::memory_order_relaxed) >= count_; });
     body_ = nullptr;
     error = error_;
     error_ = nullptr;

@@ -46,18 +46,53 @@ class SerialEvaluator final : public Evaluator {
   Eigen::VectorXd point_;
 };
 
+/// How a ThreadPoolEvaluator spreads a batch over its threads.
+enum class Scheduling {
+  kAdaptive,  ///< On the pool, or on the calling thread alone when the batch is too cheap to pay for it.
+  kParallel,  ///< Always on the pool.
+};
+
 /// Evaluates candidates on a persistent thread pool, one point buffer (and clone if needed) per worker.
+///
+/// Waking the pool costs tens of microseconds (about 40 us per batch on the 2-core VM of
+/// docs/performance.md), more than a whole batch of a cheap function such as the paper's 1000-D Sphere
+/// (about 20 us). With kAdaptive, a batch whose pool run took under 2 ms is timed on the calling thread
+/// alone too, and later batches go the faster way (by the median of each way's last three times), the
+/// other way re-timed every 64 batches. Values never depend on the choice.
 class ThreadPoolEvaluator final : public Evaluator {
  public:
   /// Starts a pool of threads workers (threads >= 1).
-  explicit ThreadPoolEvaluator(int threads);
+  explicit ThreadPoolEvaluator(int threads, Scheduling scheduling = Scheduling::kAdaptive);
   void Evaluate(const Objective& f, const CandidateBatch& batch, std::span<double> values) override;
   int concurrency() const override { return pool_.size(); }
   /// Returns the pool, for callers that run other per-worker loops on the same threads.
   ThreadPool& pool() { return pool_; }
+  /// Returns how many batches ran on the calling thread alone.
+  std::int64_t serial_batches() const { return serial_batches_; }
+  /// Returns how many batches ran on the pool.
+  std::int64_t parallel_batches() const { return parallel_batches_; }
 
  private:
+  // The median of the last three per-candidate times of one way of running (one preempted batch does
+  // not flip the choice).
+  class RecentTimes {
+   public:
+    void Add(double seconds);
+    bool empty() const { return count_ == 0; }
+    double Median() const;
+
+   private:
+    double last_[3] = {};
+    int count_ = 0;
+  };
+  bool RunSerially(int count) const;
+
   ThreadPool pool_;
+  Scheduling scheduling_;
+  RecentTimes serial_seconds_, parallel_seconds_;  // per candidate
+  double parallel_batch_seconds_ = 0.0;            // the last pool run
+  std::int64_t serial_batches_ = 0;
+  std::int64_t parallel_batches_ = 0;
   std::vector<Eigen::VectorXd> points_;
   const Objective* cloned_from_ = nullptr;
   std::vector<std::unique_ptr<Objective>> clones_;

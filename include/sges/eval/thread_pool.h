@@ -1,6 +1,7 @@
 // A persistent pool of worker threads that runs index loops with dynamic scheduling.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -40,7 +41,7 @@ class ThreadPool {
   std::condition_variable done_;
   const std::function<void(int, int)>* body_ = nullptr;
   int count_ = 0;
-  int next_ = 0;
+  std::atomic<int> next_{0};
   int active_ = 0;
   std::uint64_t generation_ = 0;
   bool stop_ = false;

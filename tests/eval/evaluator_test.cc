@@ -1,0 +1,124 @@
+#include "sges/eval/evaluator.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "sges/problems/functions.h"
+
+namespace sges {
+namespace {
+
+// A batch of count candidates center + c_j d_j over fixed random directions.
+struct Batch {
+  Batch(int n, int count)
+      : center(Eigen::VectorXd::LinSpaced(n, -1.0, 1.0)), dirs(Eigen::MatrixXd::Random(n, count)) {
+    for (int j = 0; j < count; ++j) {
+      batch.directions.push_back(dirs.col(j).data());
+      batch.direction_of.push_back(j);
+      batch.coefficient.push_back(0.1 * (j + 1));
+      batch.pair_of.push_back(static_cast<std::uint32_t>(j));
+    }
+    batch.center = &center;
+  }
+  Eigen::VectorXd center;
+  Eigen::MatrixXd dirs;
+  CandidateBatch batch;
+};
+
+std::vector<double> Values(Evaluator& e, const Objective& f, const CandidateBatch& batch) {
+  std::vector<double> v(static_cast<size_t>(batch.size()));
+  e.Evaluate(f, batch, v);
+  return v;
+}
+
+TEST(ThreadPoolEvaluator, ValuesAreBitIdenticalToSerialInEveryScheduling) {
+  const Rastrigin f(50);
+  Batch b(50, 37);
+  SerialEvaluator serial;
+  ThreadPoolEvaluator adaptive(3), parallel(3, Scheduling::kParallel);
+  const std::vector<double> expected = Values(serial, f, b.batch);
+  for (int round = 0; round < 5; ++round) {  // the adaptive one switches to serial after its first batch
+    EXPECT_EQ(Values(adaptive, f, b.batch), expected) << round;
+    EXPECT_EQ(Values(parallel, f, b.batch), expected) << round;
+  }
+  EXPECT_GT(adaptive.serial_batches(), 0);
+  EXPECT_EQ(parallel.serial_batches(), 0);
+  EXPECT_EQ(parallel.parallel_batches(), 5);
+}
+
+// 200 batches of 10 evaluations of a 10-D Sphere take well under a microsecond each on one thread, while
+// waking a pool takes microseconds on any machine: after the first two batches only the re-timing every
+// 64 batches may use the pool (3 of 200), so at least 190 must have run serially.
+TEST(ThreadPoolEvaluator, RunsCheapBatchesOnTheCallingThread) {
+  const Sphere f(10);
+  Batch b(10, 10);
+  ThreadPoolEvaluator e(2);
+  for (int i = 0; i < 200; ++i) Values(e, f, b.batch);
+  EXPECT_GE(e.serial_batches(), 190);
+  EXPECT_EQ(e.serial_batches() + e.parallel_batches(), 200);
+}
+
+// An evaluation that sleeps 1.5 ms: a batch of 4 on 2 threads takes at least 3 ms on the pool, over the
+// 2 ms bound, so it is never timed serially.
+class Sleepy final : public Objective {
+ public:
+  int dimension() const override { return 3; }
+  double Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const EvalKey&) const override {
+    std::this_thread::sleep_for(std::chrono::microseconds(1500));
+    return x.sum();
+  }
+};
+
+TEST(ThreadPoolEvaluator, KeepsThePoolForExpensiveBatches) {
+  const Sleepy f;
+  Batch b(3, 4);
+  ThreadPoolEvaluator e(2);
+  for (int i = 0; i < 4; ++i) Values(e, f, b.batch);
+  EXPECT_EQ(e.serial_batches(), 0);
+  EXPECT_EQ(e.parallel_batches(), 4);
+}
+
+class ThrowsOn final : public Objective {
+ public:
+  explicit ThrowsOn(std::vector<std::uint32_t> bad) : bad_(std::move(bad)) {}
+  int dimension() const override { return 4; }
+  double Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const EvalKey& key) const override {
+    for (std::uint32_t c : bad_) {
+      if (key.candidate == c) throw std::runtime_error("bad candidate");
+    }
+    return x.squaredNorm();
+  }
+
+ private:
+  std::vector<std::uint32_t> bad_;
+};
+
+TEST(ThreadPoolEvaluator, NamesTheLowestFailingCandidateSeriallyAndOnThePool) {
+  const ThrowsOn f({5, 3});
+  Batch b(4, 8);
+  ThreadPoolEvaluator adaptive(2), parallel(2, Scheduling::kParallel);
+  for (Evaluator* e : {static_cast<Evaluator*>(&adaptive), static_cast<Evaluator*>(&parallel)}) {
+    for (int round = 0; round < 3; ++round) {
+      try {
+        Values(*e, f, b.batch);
+        ADD_FAILURE() << "no exception";
+      } catch (const CandidateError& error) {
+        EXPECT_EQ(error.candidate(), 3);
+        EXPECT_NE(std::string(error.what()).find("bad candidate"), std::string::npos);
+      }
+    }
+  }
+}
+
+TEST(MakeEvaluator, ChoosesByThreadCountAndRejectsZero) {
+  EXPECT_NE(dynamic_cast<SerialEvaluator*>(MakeEvaluator(1).get()), nullptr);
+  EXPECT_EQ(MakeEvaluator(3)->concurrency(), 3);
+  EXPECT_THROW(MakeEvaluator(0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sges

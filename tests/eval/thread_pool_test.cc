@@ -1,0 +1,49 @@
+#include "sges/eval/thread_pool.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <stdexcept>
+#include <vector>
+
+namespace sges {
+namespace {
+
+TEST(ThreadPool, RunsEveryIndexOnceOnEveryCall) {
+  ThreadPool pool(3);
+  EXPECT_EQ(pool.size(), 3);
+  for (int count : {1, 2, 7, 1000, 0, 5}) {
+    std::vector<std::atomic<int>> hits(static_cast<size_t>(count));
+    std::atomic<int> bad_worker{0};
+    pool.ParallelFor(count, [&](int worker, int i) {
+      if (worker < 0 || worker >= 3) ++bad_worker;
+      ++hits[static_cast<size_t>(i)];
+    });
+    for (int i = 0; i < count; ++i) EXPECT_EQ(hits[static_cast<size_t>(i)].load(), 1) << count << " " << i;
+    EXPECT_EQ(bad_worker.load(), 0);
+  }
+}
+
+TEST(ThreadPool, RethrowsTheLowestIndexAfterAllFinish) {
+  ThreadPool pool(2);
+  std::atomic<int> ran{0};
+  try {
+    pool.ParallelFor(50, [&](int, int i) {
+      ++ran;
+      if (i == 31 || i == 17) throw std::runtime_error("index " + std::to_string(i));
+    });
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "index 17");
+  }
+  EXPECT_EQ(ran.load(), 50);
+  // The pool stays usable after an exception.
+  std::atomic<int> after{0};
+  pool.ParallelFor(10, [&](int, int) { ++after; });
+  EXPECT_EQ(after.load(), 10);
+}
+
+TEST(ThreadPool, RejectsZeroThreads) { EXPECT_THROW(ThreadPool(0), std::invalid_argument); }
+
+}  // namespace
+}  // namespace sges
