@@ -12,16 +12,22 @@ constexpr int kRows = 2 * kPacket;
 constexpr int kCols = 6;
 using Column = Eigen::Matrix<double, kRows, 1>;
 
-// out(r : r + kRows, 0 : cols) (+)= g(r : r + kRows, :) w(:, 0 : cols); strides are the outer strides.
+// acc[c] = g(r : r + kRows, :) w(:, c) for c < cols, g already offset to row r; the sum runs in l order.
 template <int cols>
-void Block(const double* g, Eigen::Index gs, int k, const double* w, Eigen::Index ws, double* out,
-           Eigen::Index os, bool accumulate) {
-  Column acc[cols];
+inline void Products(const double* g, Eigen::Index gs, int k, const double* w, Eigen::Index ws, Column* acc) {
   for (int c = 0; c < cols; ++c) acc[c].setZero();
   for (int l = 0; l < k; ++l) {
     const Column x = Eigen::Map<const Column>(g + l * gs);
     for (int c = 0; c < cols; ++c) acc[c] += x * w[l + c * ws];
   }
+}
+
+// out(r : r + kRows, 0 : cols) (+)= g(r : r + kRows, :) w(:, 0 : cols); strides are the outer strides.
+template <int cols>
+void Block(const double* g, Eigen::Index gs, int k, const double* w, Eigen::Index ws, double* out,
+           Eigen::Index os, bool accumulate) {
+  Column acc[cols];
+  Products<cols>(g, gs, k, w, ws, acc);
   for (int c = 0; c < cols; ++c) {
     Eigen::Map<Column> o(out + c * os);
     if (accumulate) {
@@ -47,11 +53,7 @@ template <int cols>
 void BlockAdd(const double* g, Eigen::Index gs, int k, const double* w, Eigen::Index ws,
               const double* const* e, double s, Eigen::Index r, double* out, Eigen::Index os) {
   Column acc[cols];
-  for (int c = 0; c < cols; ++c) acc[c].setZero();
-  for (int l = 0; l < k; ++l) {
-    const Column x = Eigen::Map<const Column>(g + l * gs);
-    for (int c = 0; c < cols; ++c) acc[c] += x * w[l + c * ws];
-  }
+  Products<cols>(g, gs, k, w, ws, acc);
   for (int c = 0; c < cols; ++c) {
     Column scaled = s * Eigen::Map<const Column>(e[c] + r);
     // Keeps the compiler from contracting the product and the sum below into one fused multiply-add.
