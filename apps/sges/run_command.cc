@@ -11,15 +11,15 @@
 #include "json_config.h"
 #include "parallel.h"
 #include "run_paths.h"
-#include "signals.h"
 #include "sges/checkpoint.h"
 #include "sges/config.h"
-#include "sges_git_commit.h"
 #include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
 #include "sges/driver.h"
 #include "sges/history_csv.h"
 #include "sges/problems/functions.h"
+#include "sges_git_commit.h"
+#include "signals.h"
 #include "strategy_flags.h"
 
 namespace sges::cli {
@@ -70,7 +70,8 @@ int Run(const RunFlags& flags) {
     throw UsageError("--budget: " + Str(flags.budget) + " must be a whole number >= 1");
   }
   if (flags.threads < 1) throw UsageError("--threads: " + Str(flags.threads) + " must be >= 1");
-  if (flags.checkpoint_every < 0) throw UsageError("--checkpoint-every: " + Str(flags.checkpoint_every) + " must be >= 0");
+  if (flags.checkpoint_every < 0)
+    throw UsageError("--checkpoint-every: " + Str(flags.checkpoint_every) + " must be >= 0");
   NonFinitePolicy policy;
   if (flags.non_finite == "stop") {
     policy = NonFinitePolicy::kStop;
@@ -84,7 +85,8 @@ int Run(const RunFlags& flags) {
   const RunPaths paths = out.empty() ? RunPaths{} : RunPaths::For(out);
   if (!resume && !out.empty() && !flags.force &&
       FromOutputRank(std::filesystem::exists(paths.history) || std::filesystem::exists(paths.config))) {
-    throw UsageError("--out: '" + out + "' already holds a run (pass --force to overwrite it, --resume to continue it)");
+    throw UsageError("--out: '" + out +
+                     "' already holds a run (pass --force to overwrite it, --resume to continue it)");
   }
   nlohmann::json checkpoint;
   if (resume) checkpoint = ReadCheckpoint(paths.checkpoint);
@@ -105,9 +107,11 @@ int Run(const RunFlags& flags) {
 
   std::optional<RunResult> previous;
   if (resume) {
-    if (checkpoint.value("kind", "") != "run") throw CheckpointError(paths.checkpoint + ": not a checkpoint of sges run");
+    if (checkpoint.value("kind", "") != "run")
+      throw CheckpointError(paths.checkpoint + ": not a checkpoint of sges run");
     if (Identity(checkpoint.at("options")) != Identity(options)) {
-      throw CheckpointError(paths.checkpoint + ": the checkpoint belongs to another run (its options differ from " +
+      throw CheckpointError(paths.checkpoint +
+                            ": the checkpoint belongs to another run (its options differ from " +
                             paths.config + ")");
     }
     try {
@@ -136,16 +140,19 @@ int Run(const RunFlags& flags) {
     run.on_iteration = [&](const IterationRecord& r, const Strategy&) {
       if (r.iteration % flags.progress == 0) {
         std::fprintf(stderr, "iter %6lld  evals %9lld  loss %-12.6g alpha %-6.3f  %.2fs\n",
-                     static_cast<long long>(r.iteration), static_cast<long long>(r.evaluations), r.loss, r.alpha,
-                     r.seconds);
+                     static_cast<long long>(r.iteration), static_cast<long long>(r.evaluations), r.loss,
+                     r.alpha, r.seconds);
       }
       return true;
     };
   }
   if (!out.empty() && IsOutputRank()) {
     if (!paths.directory.empty()) std::filesystem::create_directories(paths.directory);
-    const nlohmann::json doc = {{"command", "run"}, {"version", SGES_VERSION}, {"commit", SGES_GIT_COMMIT},
-                                {"seed", seed},     {"options", options}};
+    const nlohmann::json doc = {{"command", "run"},
+                                {"version", SGES_VERSION},
+                                {"commit", SGES_GIT_COMMIT},
+                                {"seed", seed},
+                                {"options", options}};
     if (!resume) WriteFileAtomically(paths.config, doc.dump(2) + "\n");
     run.checkpoint_every = flags.checkpoint_every;
     run.on_checkpoint = [&](const RunResult& so_far, const Strategy& s) {
@@ -161,11 +168,12 @@ int Run(const RunFlags& flags) {
   }
   const RunResult result = Minimize(*strategy, *f, *evaluator, run, previous ? &*previous : nullptr);
 
-  std::printf("sges run: algo=%s func=%s dim=%d seed=%llu iterations=%lld evaluations=%lld final_loss=%.6g "
-              "best=%.6g seconds=%.3f termination=%s\n",
-              config.algo.c_str(), flags.func.c_str(), flags.dim, static_cast<unsigned long long>(seed),
-              static_cast<long long>(result.iterations), static_cast<long long>(result.evaluations),
-              result.final_loss, result.best_value, result.seconds, ToString(result.termination));
+  std::printf(
+      "sges run: algo=%s func=%s dim=%d seed=%llu iterations=%lld evaluations=%lld final_loss=%.6g "
+      "best=%.6g seconds=%.3f termination=%s\n",
+      config.algo.c_str(), flags.func.c_str(), flags.dim, static_cast<unsigned long long>(seed),
+      static_cast<long long>(result.iterations), static_cast<long long>(result.evaluations),
+      result.final_loss, result.best_value, result.seconds, ToString(result.termination));
   if (result.termination == Termination::kUserStopped && StopSignal() != 0) {
     std::fprintf(stderr, "sges: interrupted by signal %d%s\n", StopSignal(),
                  out.empty() ? "" : ("; checkpoint written, continue with --resume " + out).c_str());
@@ -190,7 +198,10 @@ void AddRunCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--dim", flags->dim, "Dimension n")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--budget", flags->budget, "Evaluation budget")->capture_default_str();
   cmd->add_option("--seed", flags->seed, "Run seed (drawn and printed if absent)");
-  cmd->add_option("--threads", flags->threads, "Worker threads")->capture_default_str();
+  cmd->add_option(
+         "--threads", flags->threads,
+         "Worker threads (batches too cheap to pay for them run on one; results do not depend on it)")
+      ->capture_default_str();
   cmd->add_option("--out", flags->out,
                   "FILE.csv (config and checkpoint beside it) or a directory (history.csv, config.json, "
                   "checkpoint.ckpt)");
@@ -200,7 +211,8 @@ void AddRunCommand(CLI::App* app, CommandAction* action) {
       ->capture_default_str();
   cmd->add_option("--resume", flags->resume, "Continue the run in this --out path from its checkpoint")
       ->excludes("--out");
-  cmd->add_option("--max-iterations", flags->max_iterations, "Iteration limit (0: none)")->capture_default_str();
+  cmd->add_option("--max-iterations", flags->max_iterations, "Iteration limit (0: none)")
+      ->capture_default_str();
   cmd->add_option("--target", flags->target, "Stop once the loss is at or below this");
   cmd->add_option("--non-finite", flags->non_finite, "On NaN/inf values: stop or skip (the pair)")
       ->capture_default_str();
