@@ -4,7 +4,10 @@
 
 #include <Eigen/Core>
 #include <chrono>
+#include <stdexcept>
+#include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "sges/problems/functions.h"
