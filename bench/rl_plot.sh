@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Draws the Fig. 3-style training curves of bench/rl_paper_runs.sh: median over seeds with a min-max band.
-# Usage: bench/rl_plot.sh RUNS_DIR ENV OUT_PNG
+# Usage: bench/rl_plot.sh RUNS_DIR ENV OUT_PNG [TITLE]
 set -euo pipefail
-runs=$1; env=$2; png=$3
+runs=$1; env=$2; png=$3; title=${4:-"$env: median over seeds, band = min..max"}
 tmp=$(mktemp -d)
 python3 "$(dirname "$0")/rl_curves.py" "$runs/$env" "$tmp/curve"
 gnuplot <<GP
@@ -10,7 +10,7 @@ set terminal pngcairo size 800,450 font ",11"
 set output "$png"
 set xlabel "timesteps"
 set ylabel "evaluation return (20 episodes)"
-set title "$env: median over seeds, band = min..max"
+set title "$title"
 set key bottom right
 set grid
 set rmargin 6
