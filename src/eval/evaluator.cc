@@ -68,6 +68,7 @@ void ThreadPoolEvaluator::Evaluate(const Objective& f, const CandidateBatch& bat
     cloned_from_ = &f;
   }
   const int count = batch.size();
+  if (count == 0) return;
   const auto start = std::chrono::steady_clock::now();
   if (RunSerially(count)) {
     const Objective& g = needs_clones ? *clones_[0] : f;
@@ -82,7 +83,7 @@ void ThreadPoolEvaluator::Evaluate(const Objective& f, const CandidateBatch& bat
     values[j] = EvaluateOne(g, batch, j, points_[worker]);
   });
   parallel_batch_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (count > 0) parallel_seconds_.Add(parallel_batch_seconds_ / count);
+  parallel_seconds_.Add(parallel_batch_seconds_ / count);
   ++parallel_batches_;
 }
 

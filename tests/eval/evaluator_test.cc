@@ -117,6 +117,17 @@ TEST(ThreadPoolEvaluator, NamesTheLowestFailingCandidateSeriallyAndOnThePool) {
   }
 }
 
+// An empty batch is no batch: it must not count, nor leave a time per candidate of 0/0 behind.
+TEST(ThreadPoolEvaluator, EmptyBatchesChangeNothing) {
+  const Sphere f(10);
+  Batch empty(10, 0), b(10, 10);
+  ThreadPoolEvaluator e(2);
+  for (int i = 0; i < 5; ++i) Values(e, f, empty.batch);
+  EXPECT_EQ(e.serial_batches() + e.parallel_batches(), 0);
+  for (int i = 0; i < 20; ++i) Values(e, f, b.batch);
+  EXPECT_GE(e.serial_batches(), 18);  // the first batch on the pool, then serial (re-timing only at 64)
+}
+
 TEST(MakeEvaluator, ChoosesByThreadCountAndRejectsZero) {
   EXPECT_NE(dynamic_cast<SerialEvaluator*>(MakeEvaluator(1).get()), nullptr);
   EXPECT_EQ(MakeEvaluator(3)->concurrency(), 3);
