@@ -98,7 +98,7 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   const double sub_scale = std::sqrt(static_cast<double>(n_) * (1.0 - a) / r);
   const double full_scale = std::sqrt(a);
   // Per direction: e is its slice of the iteration's run, z its r-entry slice of a second, independent run
-  // (drawing r normals per direction cost as much as the product).
+  // (read from the table like e, instead of r normals drawn from the direction's stream).
   out->buffer.resize(n_, m);
   const TableSlices z_slices(request, r, /*run=*/1);
   z_.resize(r, m);
