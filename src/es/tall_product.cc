@@ -10,18 +10,12 @@ namespace {
 constexpr int kPacket = Eigen::internal::packet_traits<double>::size;
 constexpr int kRows = 2 * kPacket;
 constexpr int kCols = 6;
+using Column = Eigen::Matrix<double, kRows, 1>;
 using Packet = Eigen::internal::packet_traits<double>::type;
-constexpr int kHalves = kRows / kPacket;
-using Eigen::internal::padd;
-using Eigen::internal::ploadu;
-using Eigen::internal::pmadd;
-using Eigen::internal::pmul;
-using Eigen::internal::pset1;
-using Eigen::internal::pstoreu;
 
-// Makes p opaque to the optimiser, so that a product rounded into p is not contracted with a following
-// sum into one fused multiply-add; with SSE p stays in its register (a memory operand made the pass of
-// MultiplyTallAdd about 8% slower).
+// Makes p opaque to the optimiser, so that a product rounded into p is not contracted with a following sum
+// into one fused multiply-add. With SSE p stays in its register: a memory operand, as before, made the pass
+// of MultiplyTallAdd 7-12% slower (34.0 against 31.6 us, interleaved in one process).
 inline void KeepRounded(Packet& p) {
 #if defined(__SSE2__)
   asm("" : "+x"(p));
@@ -32,18 +26,11 @@ inline void KeepRounded(Packet& p) {
 
 // acc[c] = g(r : r + kRows, :) w(:, c) for c < cols, g already offset to row r; the sum runs in l order.
 template <int cols>
-inline void Products(const double* g, Eigen::Index gs, int k, const double* w, Eigen::Index ws,
-                     Packet (*acc)[kHalves]) {
-  for (int c = 0; c < cols; ++c) {
-    for (int h = 0; h < kHalves; ++h) acc[c][h] = pset1<Packet>(0.0);
-  }
+inline void Products(const double* g, Eigen::Index gs, int k, const double* w, Eigen::Index ws, Column* acc) {
+  for (int c = 0; c < cols; ++c) acc[c].setZero();
   for (int l = 0; l < k; ++l) {
-    Packet x[kHalves];
-    for (int h = 0; h < kHalves; ++h) x[h] = ploadu<Packet>(g + l * gs + h * kPacket);
-    for (int c = 0; c < cols; ++c) {
-      const Packet wv = pset1<Packet>(w[l + c * ws]);
-      for (int h = 0; h < kHalves; ++h) acc[c][h] = pmadd(x[h], wv, acc[c][h]);
-    }
+    const Column x = Eigen::Map<const Column>(g + l * gs);
+    for (int c = 0; c < cols; ++c) acc[c] += x * w[l + c * ws];
   }
 }
 
@@ -51,12 +38,14 @@ inline void Products(const double* g, Eigen::Index gs, int k, const double* w, E
 template <int cols>
 void Block(const double* g, Eigen::Index gs, int k, const double* w, Eigen::Index ws, double* out,
            Eigen::Index os, bool accumulate) {
-  Packet acc[cols][kHalves];
+  Column acc[cols];
   Products<cols>(g, gs, k, w, ws, acc);
   for (int c = 0; c < cols; ++c) {
-    for (int h = 0; h < kHalves; ++h) {
-      double* o = out + c * os + h * kPacket;
-      pstoreu(o, accumulate ? padd(ploadu<Packet>(o), acc[c][h]) : acc[c][h]);
+    Eigen::Map<Column> o(out + c * os);
+    if (accumulate) {
+      o += acc[c];
+    } else {
+      o = acc[c];
     }
   }
 }
@@ -75,14 +64,18 @@ void CheckSizes(const char* who, Eigen::Index n, Eigen::Index k, Eigen::Index w_
 template <int cols>
 void BlockAdd(const double* g, Eigen::Index gs, int k, const double* w, Eigen::Index ws,
               const double* const* e, double s, Eigen::Index r, double* out, Eigen::Index os) {
-  Packet acc[cols][kHalves];
+  using Eigen::internal::padd;
+  using Eigen::internal::ploadu;
+  using Eigen::internal::pmul;
+  using Eigen::internal::pstoreu;
+  Column acc[cols];
   Products<cols>(g, gs, k, w, ws, acc);
-  const Packet scale = pset1<Packet>(s);
+  const Packet scale = Eigen::internal::pset1<Packet>(s);
   for (int c = 0; c < cols; ++c) {
-    for (int h = 0; h < kHalves; ++h) {
-      Packet scaled = pmul(scale, ploadu<Packet>(e[c] + r + h * kPacket));
+    for (int h = 0; h < kRows; h += kPacket) {
+      Packet scaled = pmul(scale, ploadu<Packet>(e[c] + r + h));
       KeepRounded(scaled);
-      pstoreu(out + c * os + h * kPacket, padd(scaled, acc[c][h]));
+      pstoreu(out + c * os + h, padd(scaled, ploadu<Packet>(acc[c].data() + h)));
     }
   }
 }
