@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Compares two builds on the paper's black-box benchmarks by running them in turn (A B, B A, A B, ...), ROUNDS
-# times, so that
-# both see the same states of a machine whose speed drifts over minutes (one run of each build, minutes
-# apart, can differ by 10-20% with no code change). Prints each round's ratio to the floor for A and B, the
-# median of each side, the median of the per-round B / A and how many rounds B was the faster.
+# Compares two builds on the paper's black-box benchmarks by running them in turn (A B, B A, A B, ...),
+# ROUNDS times, so that both see the same states of a machine whose speed drifts over minutes (one run of
+# each build, minutes apart, can differ by 10-20% with no code change). Prints each round's ratio to the
+# floor for A and B, the median of each side, the median of the per-round B / A and how many rounds B was
+# the faster.
 #
 #   bench/ab_bench.sh BUILD_A BUILD_B [ROUNDS] [FILTER]
 #
@@ -12,7 +12,7 @@
 # Example: bench/ab_bench.sh /tmp/old/build build 6 'BM_Sges/1'
 set -euo pipefail
 if [[ $# -lt 2 ]]; then
-  sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 fi
 a=$1; b=$2; rounds=${3:-6}; filter=${4:-BM_GuidedEs/}

@@ -15,7 +15,8 @@ using Packet = Eigen::internal::packet_traits<double>::type;
 
 // Makes p opaque to the optimiser, so that a product rounded into p is not contracted with a following sum
 // into one fused multiply-add. With SSE p stays in its register: a memory operand, as before, made the pass
-// of MultiplyTallAdd 7-12% slower (34.0 against 31.6 us, interleaved in one process).
+// of MultiplyTallAdd about 12% slower (39.6-47.3 against 34.8-41.3 us, the two called in turn in one
+// process).
 inline void KeepRounded(Packet& p) {
 #if defined(__SSE2__)
   asm("" : "+x"(p));
