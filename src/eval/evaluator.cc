@@ -33,23 +33,40 @@ void ThreadPoolEvaluator::RecentTimes::Add(double seconds) {
   ++count_;
 }
 
-double ThreadPoolEvaluator::RecentTimes::Median() const {
-  if (count_ < 3) return *std::min_element(last_, last_ + count_);
-  return std::max(std::min(last_[0], last_[1]), std::min(std::max(last_[0], last_[1]), last_[2]));
+double ThreadPoolEvaluator::RecentTimes::Least() const {
+  return *std::min_element(last_, last_ + std::min(count_, 3));
 }
 
-bool ThreadPoolEvaluator::RunSerially(int count) const {
+bool ThreadPoolEvaluator::RunSerially(int count) {
   // A pool run of this length or more keeps the pool: waking it costs a few percent at most.
   constexpr double kClearlyParallel = 2e-3;
-  // Every this many batches, the way not chosen is timed again (the function's cost may change).
-  constexpr std::int64_t kRetime = 64;
   if (scheduling_ == Scheduling::kParallel || pool_.size() == 1) return false;
   if (count < 2) return true;
   if (parallel_seconds_.empty() || parallel_batch_seconds_ >= kClearlyParallel) return false;
-  if (serial_seconds_.empty()) return true;
-  const bool serial_faster = serial_seconds_.Median() <= parallel_seconds_.Median();
-  const bool retime = (serial_batches_ + parallel_batches_) % kRetime == 0;
-  return serial_faster != retime;
+  // Until each way has three times, the ways take turns: a decision on one time each would follow a single
+  // preempted or cold batch until the next re-timing.
+  if (serial_seconds_.size() < 3 || parallel_seconds_.size() < 3)
+    return serial_seconds_.size() < parallel_seconds_.size();
+  // The pool must save at least this fraction of the time to be chosen: a smaller gain is within the noise
+  // of three timings and would cost the second core for nothing (with the other core busy, a pool run of a
+  // cheap batch can take nearly the serial time, the calling thread doing all the work).
+  constexpr double kPoolGain = 0.2;
+  const bool serial_faster = (1.0 - kPoolGain) * serial_seconds_.Least() <= parallel_seconds_.Least();
+  // A move to the pool may come from a burst of interference that slowed three serial batches in a row
+  // (with the 4-batch first gap tried before, 16 of 4000 test processes of 200 cheap batches moved once): the
+  // serial way is then re-timed after 2, 4, 8, 16 and 32 batches and every kRetime batches after that, so a
+  // wrong move costs a few batches, not kRetime. A move back to the calling thread restores the regular
+  // re-timing of the pool.
+  const std::int64_t batch = serial_batches_ + parallel_batches_;
+  if (serial_faster != preferred_serial_) {
+    retime_gap_ = serial_faster ? kRetime : 2;
+    retime_at_ = batch + retime_gap_;
+  }
+  preferred_serial_ = serial_faster;
+  if (batch < retime_at_) return serial_faster;
+  retime_gap_ = std::min(2 * retime_gap_, kRetime);
+  retime_at_ = batch + retime_gap_;
+  return !serial_faster;
 }
 
 void ThreadPoolEvaluator::Evaluate(const Objective& f, const CandidateBatch& batch,

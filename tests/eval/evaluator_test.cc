@@ -54,8 +54,13 @@ TEST(ThreadPoolEvaluator, ValuesAreBitIdenticalToSerialInEveryScheduling) {
 }
 
 // 200 batches of 10 evaluations of a 10-D Sphere take well under a microsecond each on one thread, while
-// waking a pool takes microseconds on any machine: after the first two batches only the re-timing every
-// 64 batches may use the pool (3 of 200), so at least 190 must have run serially.
+// a pool run of them about 2.3 times as long per candidate (12 against 28 ns on the 2-core VM idle, 18
+// against 37 with the other core busy; medians of 2000). After the first six batches (three each way, in
+// turns) only the re-timing every 64 batches may use the pool (3 of 200), so 194 should run serially; 190
+// leaves room for one burst of interference that slows three serial batches in a row (the serial way is then
+// re-timed after 2 batches). When one or two times decided (by the median of three, with no margin, and the
+// next re-timing 64 batches away), an interrupted serial batch (25 us instead of 0.16) sent 50-65 of 200 to
+// the pool in about one process in 200 (CI: 135 serial; here 138-179).
 TEST(ThreadPoolEvaluator, RunsCheapBatchesOnTheCallingThread) {
   const Sphere f(10);
   Batch b(10, 10);
@@ -125,7 +130,7 @@ TEST(ThreadPoolEvaluator, EmptyBatchesChangeNothing) {
   for (int i = 0; i < 5; ++i) Values(e, f, empty.batch);
   EXPECT_EQ(e.serial_batches() + e.parallel_batches(), 0);
   for (int i = 0; i < 20; ++i) Values(e, f, b.batch);
-  EXPECT_GE(e.serial_batches(), 18);  // the first batch on the pool, then serial (re-timing only at 64)
+  EXPECT_GE(e.serial_batches(), 17);  // three turns on the pool among the first six, then serial
 }
 
 TEST(MakeEvaluator, ChoosesByThreadCountAndRejectsZero) {

@@ -57,8 +57,9 @@ enum class Scheduling {
 /// Waking the pool costs tens of microseconds (about 40 us per batch on the 2-core VM of
 /// docs/performance.md), more than a whole batch of a cheap function such as the paper's 1000-D Sphere
 /// (about 20 us). With kAdaptive, a batch whose pool run took under 2 ms is timed on the calling thread
-/// alone too, and later batches go the faster way (by the median of each way's last three times), the
-/// other way re-timed every 64 batches. Values never depend on the choice.
+/// alone too; the two ways take turns until each has been timed three times, then batches go to the pool only
+/// if the least of its last three times is at least 20% under the serial one, the other way re-timed every
+/// 64 batches (sooner after a move to the pool). Values never depend on the choice.
 class ThreadPoolEvaluator final : public Evaluator {
  public:
   /// Starts a pool of threads workers (threads >= 1).
@@ -73,19 +74,23 @@ class ThreadPoolEvaluator final : public Evaluator {
   std::int64_t parallel_batches() const { return parallel_batches_; }
 
  private:
-  // The median of the last three per-candidate times of one way of running (one preempted batch does
-  // not flip the choice).
+  // The least of the last three per-candidate times of one way of running: an interrupted or preempted
+  // batch only ever takes longer, and with batches of a microsecond or less one in ten does (measured).
   class RecentTimes {
    public:
     void Add(double seconds);
     bool empty() const { return count_ == 0; }
-    double Median() const;
+    int size() const { return count_; }
+    double Least() const;
 
    private:
     double last_[3] = {};
     int count_ = 0;
   };
-  bool RunSerially(int count) const;
+  // Returns whether the next batch (of count candidates) runs on the calling thread; schedules re-timings.
+  bool RunSerially(int count);
+  // The way not chosen is timed again at least this often (in batches): the function's cost may change.
+  static constexpr std::int64_t kRetime = 64;
 
   ThreadPool pool_;
   Scheduling scheduling_;
@@ -93,6 +98,9 @@ class ThreadPoolEvaluator final : public Evaluator {
   double parallel_batch_seconds_ = 0.0;            // the last pool run
   std::int64_t serial_batches_ = 0;
   std::int64_t parallel_batches_ = 0;
+  bool preferred_serial_ = false;      // the way the last comparison chose
+  std::int64_t retime_at_ = kRetime;   // the batch at which the other way is timed next
+  std::int64_t retime_gap_ = kRetime;  // the batches between the last two re-timings
   std::vector<Eigen::VectorXd> points_;
   const Objective* cloned_from_ = nullptr;
   std::vector<std::unique_ptr<Objective>> clones_;
