@@ -1,7 +1,6 @@
 #include "sges/checkpoint.h"
 
 #include <gtest/gtest.h>
-
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -9,6 +8,7 @@
 #include <csignal>
 #include <filesystem>
 
+#include "scratch_dir.h"
 #include "sges/core/atomic_file.h"
 
 namespace sges {
@@ -63,8 +63,7 @@ TEST(Checkpoint, MissingFileIsACheckpointError) {
 
 TEST(Checkpoint, AFullDiskKeepsThePreviousCheckpoint) {
   // RLIMIT_FSIZE makes write() fail with EFBIG past 4 KiB, as a full disk would fail it mid-file.
-  const auto dir = std::filesystem::temp_directory_path() / ("sges_ckpt_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = sges_test::ScratchDir("sges_ckpt");
   const std::string path = (dir / "run.ckpt").string();
   const nlohmann::json before = {{"kind", "run"}, {"x", {1.0, -2.5}}};
   WriteCheckpoint(path, before);

@@ -105,10 +105,18 @@ rl::TrainRecord RowFromJson(const nlohmann::json& j) {
 }
 
 // The options that define the run's result: all but the thread count and the checkpoint period.
+// The options that make a run what it is. The budget only says where it stops: a resumed training may be
+// given a larger one, and goes on exactly as a run given that budget from the start would have.
 nlohmann::json Identity(nlohmann::json options) {
   options.erase("threads");
   options.erase("checkpoint-every");
+  options.erase("timesteps");
+  options.erase("iterations");
   return options;
+}
+
+bool SameBudget(const nlohmann::json& a, const nlohmann::json& b) {
+  return a.at("timesteps") == b.at("timesteps") && a.at("iterations") == b.at("iterations");
 }
 
 void WriteProgressRow(std::ofstream& out, const rl::TrainRecord& r) {
@@ -242,13 +250,19 @@ int Train(const TrainFlags& f) {
       throw CheckpointError(checkpoint_path + ": " + e.what());
     }
     if (trainer.Done()) {
-      std::printf("sges train: %s is already complete\n", dir.string().c_str());
+      std::printf(
+          "sges train: %s is already complete (%lld timesteps, %lld iterations); to train on, resume with a "
+          "larger --timesteps or --iterations\n",
+          dir.string().c_str(), static_cast<long long>(trainer.timesteps()),
+          static_cast<long long>(trainer.strategy().iteration()));
       return 0;
     }
   }
+  // A resume with a new budget records it, so that the next --resume without flags keeps it.
+  const bool write_config = !resume || !SameBudget(checkpoint.at("options"), options);
   std::ofstream progress;  // stays closed on ranks other than 0: only rank 0 writes files
   if (IsOutputRank()) {
-    if (!resume) WriteFileAtomically((dir / "config.json").string(), config.dump(2) + "\n");
+    if (write_config) WriteFileAtomically((dir / "config.json").string(), config.dump(2) + "\n");
     // On resume the rows after the checkpoint (if the run was killed) are dropped: the file restarts from it.
     progress.open(dir / "progress.csv", std::ios::trunc);
     if (!progress) throw std::runtime_error("cannot write '" + (dir / "progress.csv").string() + "'");

@@ -9,17 +9,14 @@
 #include <string>
 
 #include "cli/cli_support.h"
+#include "scratch_dir.h"
 
 namespace {
 
 using sges_test::Outcome;
 using sges_test::Sges;
 
-std::filesystem::path TempDir() {
-  auto dir = std::filesystem::temp_directory_path() / ("sges_cli_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path TempDir() { return sges_test::ScratchDir("sges_cli_test"); }
 
 TEST(Cli, UnknownFlagExitsTwoNamingIt) {
   const Outcome o = Sges("run --bogus 3");

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cli/cli_support.h"
+#include "scratch_dir.h"
 #include "sges/history_csv.h"
 
 namespace {
@@ -24,7 +25,7 @@ using sges_test::Outcome;
 using sges_test::Sges;
 
 fs::path TempDir(const std::string& name) {
-  auto dir = fs::temp_directory_path() / ("sges_compare_test_" + std::to_string(::getpid())) / name;
+  auto dir = sges_test::ScratchDir("sges_compare_test") / name;
   fs::remove_all(dir);
   return dir;
 }

@@ -15,15 +15,15 @@
 #include <vector>
 
 #include "cli/cli_support.h"
+#include "scratch_dir.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
 fs::path Dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sges_resume_" + std::to_string(::getpid())) / name;
+  const fs::path d = sges_test::ScratchDir("sges_resume") / name;
   fs::remove_all(d);
-  fs::create_directories(d.parent_path());
   return d;
 }
 

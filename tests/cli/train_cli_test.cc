@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "cli/cli_support.h"
+#include "scratch_dir.h"
 #include "sges/config.h"
 
 namespace {
@@ -20,9 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path Dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sges_train_" + std::to_string(::getpid())) / name;
+  const fs::path d = sges_test::ScratchDir("sges_train") / name;
   fs::remove_all(d);
-  fs::create_directories(d.parent_path());
   return d;
 }
 
@@ -109,6 +109,50 @@ TEST_F(TrainCli, KilledAndInterruptedTrainingsResumeBitIdentically) {
   // The finished run is not started again, and its directory is not overwritten without --force.
   EXPECT_EQ(Wait(Spawn({"train", "--resume", full.string(), "--quiet"})), 0);
   EXPECT_EQ(Wait(Spawn(With(kTrain, {"--out", full.string()}))), 2);
+}
+
+// The first four columns of progress.csv (iteration, timesteps, episodes, train_return_mean), row by row.
+std::vector<std::string> TrainingColumns(const fs::path& dir) {
+  std::istringstream in(Read(dir / "progress.csv"));
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(in, line);) {
+    size_t end = 0;
+    for (int k = 0; k < 4; ++k) end = line.find(',', end) + 1;
+    rows.push_back(line.substr(0, end));
+  }
+  return rows;
+}
+
+std::vector<std::string> WithTimesteps(std::vector<std::string> a, const std::string& timesteps) {
+  for (size_t i = 0; i + 1 < a.size(); ++i) {
+    if (a[i] == "--timesteps") a[i + 1] = timesteps;
+  }
+  return a;
+}
+
+// 40000 timesteps are 5 iterations of 8 episodes of 1000 steps (HalfCheetah never ends early), 64000 are 8.
+TEST_F(TrainCli, ResumedWithALargerBudgetTrainsOnAsIfGivenItFromTheStart) {
+  const fs::path full = Dir("full"), extended = Dir("extended");
+  ASSERT_EQ(Wait(Spawn(With(kTrain, {"--out", full.string()}))), 0);
+  ASSERT_EQ(Wait(Spawn(With(WithTimesteps(kTrain, "40000"), {"--out", extended.string()}))), 0);
+  ASSERT_EQ(TrainingColumns(extended).size(), 6u);  // the header and 5 iterations
+  // A finished run given no larger budget stays as it is.
+  const std::string before = Read(extended / "progress.csv");
+  ASSERT_EQ(Wait(Spawn({"train", "--resume", extended.string(), "--timesteps", "16000", "--quiet"})), 0);
+  EXPECT_EQ(Read(extended / "progress.csv"), before);
+  ASSERT_EQ(Wait(Spawn({"train", "--resume", extended.string(), "--timesteps", "64000", "--quiet"})), 0);
+  EXPECT_EQ(Read(extended / "policy.json"), Read(full / "policy.json"));
+  EXPECT_EQ(TrainingColumns(extended), TrainingColumns(full));
+  // Evaluations: the same at iterations 4 and 8; the extended run also evaluated at its first end (5).
+  std::istringstream a(Progress(extended)), b(Progress(full));
+  for (std::string la, lb; std::getline(a, la) && std::getline(b, lb);) {
+    if (la.rfind("5,", 0) != 0) EXPECT_EQ(la, lb);
+  }
+  // The new budget is the run's: a plain --resume finds it complete.
+  EXPECT_NE(Read(extended / "config.json").find("\"timesteps\": 64000"), std::string::npos);
+  const std::string after = Read(extended / "progress.csv");
+  ASSERT_EQ(Wait(Spawn({"train", "--resume", extended.string(), "--quiet"})), 0);
+  EXPECT_EQ(Read(extended / "progress.csv"), after);
 }
 
 TEST_F(TrainCli, BadInputExitsTwo) {

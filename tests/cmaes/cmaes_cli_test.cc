@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli/cli_support.h"
+#include "scratch_dir.h"
 
 namespace {
 
@@ -28,7 +29,7 @@ class CmaesCli : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(CmaesCli, RunsAndItsConfigReRunsTheSameHistory) {
   const std::string algo = GetParam();
-  const auto dir = std::filesystem::temp_directory_path() / ("sges_cmaes_cli_" + std::to_string(::getpid()));
+  const auto dir = sges_test::ScratchDir("sges_cmaes_cli") / algo;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string csv = (dir / "run.csv").string();
