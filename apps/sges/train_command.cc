@@ -5,21 +5,21 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 
 #include "commands.h"
 #include "parallel.h"
 #include "registry.h"
-#include "signals.h"
 #include "sges/checkpoint.h"
 #include "sges/config.h"
-#include "sges_git_commit.h"
 #include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
 #include "sges/rl/presets.h"
 #include "sges/rl/trainer.h"
+#include "sges_git_commit.h"
+#include "signals.h"
 #if SGES_HAS_MUJOCO
 #include "sges/mujoco/environments.h"
 #include "sges/mujoco/error.h"
@@ -78,15 +78,16 @@ void WriteProgressHeader(std::ofstream& out) {
 std::string Num(double v) { return std::isnan(v) ? "" : Str(v); }
 
 nlohmann::json RowToJson(const rl::TrainRecord& r) {
-  return {r.iteration, r.timesteps,      r.episodes, r.train_return_mean, r.eval.mean,         r.eval.std,
-          r.eval.min,  r.eval.max,       r.alpha,    r.unstable_episodes, r.steps_per_second, r.seconds,
+  return {r.iteration,    r.timesteps, r.episodes, r.train_return_mean, r.eval.mean,        r.eval.std,
+          r.eval.min,     r.eval.max,  r.alpha,    r.unstable_episodes, r.steps_per_second, r.seconds,
           r.eval.episodes};
 }
 
 double Real(const nlohmann::json& j) { return j.is_null() ? std::nan("") : j.get<double>(); }
 
 rl::TrainRecord RowFromJson(const nlohmann::json& j) {
-  if (!j.is_array() || j.size() != 13) throw CheckpointError("checkpoint: a progress row must have 13 fields");
+  if (!j.is_array() || j.size() != 13)
+    throw CheckpointError("checkpoint: a progress row must have 13 fields");
   rl::TrainRecord r;
   r.iteration = j[0].get<std::int64_t>();
   r.timesteps = j[1].get<std::int64_t>();
@@ -136,6 +137,9 @@ int Train(const TrainFlags& f) {
   auto env = MakeEnv(f.env);
   const rl::RlPreset& preset = rl::PresetFor(env->name());
   const bool paper = f.preset == "paper";
+  if (paper && !f.lr && !preset.caveat.empty() && IsOutputRank()) {
+    std::fprintf(stderr, "sges: note: %s\n", preset.caveat.c_str());
+  }
   std::uint64_t seed;
   if (f.seed) {
     seed = *f.seed;
@@ -181,11 +185,13 @@ int Train(const TrainFlags& f) {
   if (!t.IsValid(&why)) throw std::invalid_argument(why);
 
   const bool resume = !f.resume.empty();
-  if (f.checkpoint_every < 0) throw UsageError("--checkpoint-every: " + Str(f.checkpoint_every) + " must be >= 0");
+  if (f.checkpoint_every < 0)
+    throw UsageError("--checkpoint-every: " + Str(f.checkpoint_every) + " must be >= 0");
   const std::filesystem::path dir =
       resume ? std::filesystem::path(f.resume)
-             : f.out.empty() ? std::filesystem::path("runs") / (env->name() + "-" + f.algo + "-" + std::to_string(seed))
-                             : std::filesystem::path(f.out);
+      : f.out.empty()
+          ? std::filesystem::path("runs") / (env->name() + "-" + f.algo + "-" + std::to_string(seed))
+          : std::filesystem::path(f.out);
   const std::string checkpoint_path = (dir / "checkpoint.ckpt").string();
   nlohmann::json checkpoint;
   if (resume) checkpoint = ReadCheckpoint(checkpoint_path);
@@ -238,9 +244,11 @@ int Train(const TrainFlags& f) {
                                    {"noise-table", c.noise_table_size}}}};
   std::vector<rl::TrainRecord> rows;
   if (resume) {
-    if (checkpoint.value("kind", "") != "train") throw CheckpointError(checkpoint_path + ": not a checkpoint of sges train");
+    if (checkpoint.value("kind", "") != "train")
+      throw CheckpointError(checkpoint_path + ": not a checkpoint of sges train");
     if (Identity(checkpoint.at("options")) != Identity(options)) {
-      throw CheckpointError(checkpoint_path + ": the checkpoint belongs to another run (its options differ from " +
+      throw CheckpointError(checkpoint_path +
+                            ": the checkpoint belongs to another run (its options differ from " +
                             (dir / "config.json").string() + ")");
     }
     try {
@@ -271,7 +279,8 @@ int Train(const TrainFlags& f) {
   }
   const nlohmann::json meta = {{"algo", c.algo}, {"seed", seed}};
   auto save_policy = [&] {
-    if (IsOutputRank()) WriteFileAtomically((dir / "policy.json").string(), trainer.PolicyJson(meta).dump() + "\n");
+    if (IsOutputRank())
+      WriteFileAtomically((dir / "policy.json").string(), trainer.PolicyJson(meta).dump() + "\n");
   };
 
   auto save_checkpoint = [&] {
@@ -296,16 +305,19 @@ int Train(const TrainFlags& f) {
     WriteProgressRow(progress, row);
     if (row.eval.episodes > 0) last_eval = row.eval.mean;
     if (row.iteration % f.save_every == 0 || trainer.Done()) save_policy();
-    if ((f.checkpoint_every > 0 && row.iteration % f.checkpoint_every == 0) || trainer.Done()) save_checkpoint();
+    if ((f.checkpoint_every > 0 && row.iteration % f.checkpoint_every == 0) || trainer.Done())
+      save_checkpoint();
     if (!f.quiet) {
       double frac = 0;
       if (t.max_timesteps > 0) frac = std::max(frac, double(row.timesteps) / t.max_timesteps);
       if (t.max_iterations > 0) frac = std::max(frac, double(row.iteration) / t.max_iterations);
       const double eta = frac > 0 ? row.seconds * (1 - frac) / frac : NAN;
-      std::fprintf(stderr, "iter %5lld  steps %10lld/%lld  eval %9.2f  train %9.2f  alpha %5.3f  %7.0f steps/s  ETA %s\n",
-                   static_cast<long long>(row.iteration), static_cast<long long>(row.timesteps),
-                   static_cast<long long>(t.max_timesteps), last_eval, row.train_return_mean, row.alpha,
-                   row.steps_per_second, Duration(eta).c_str());
+      std::fprintf(
+          stderr,
+          "iter %5lld  steps %10lld/%lld  eval %9.2f  train %9.2f  alpha %5.3f  %7.0f steps/s  ETA %s\n",
+          static_cast<long long>(row.iteration), static_cast<long long>(row.timesteps),
+          static_cast<long long>(t.max_timesteps), last_eval, row.train_return_mean, row.alpha,
+          row.steps_per_second, Duration(eta).c_str());
     }
   }
   if (stop->load()) {
@@ -317,8 +329,8 @@ int Train(const TrainFlags& f) {
   }
   std::printf("sges train: env=%s algo=%s seed=%llu iterations=%lld timesteps=%lld eval_return=%.2f out=%s\n",
               env_name.c_str(), c.algo.c_str(), static_cast<unsigned long long>(seed),
-              static_cast<long long>(trainer.strategy().iteration()), static_cast<long long>(trainer.timesteps()),
-              last_eval, dir.string().c_str());
+              static_cast<long long>(trainer.strategy().iteration()),
+              static_cast<long long>(trainer.timesteps()), last_eval, dir.string().c_str());
   return 0;
 }
 
@@ -334,7 +346,8 @@ int Eval(const std::string& path, int episodes, std::uint64_t seed, int threads)
   }
   const rl::Policy policy = rl::Policy::FromJson(doc);
   auto evaluator = MakeRunEvaluator(threads);
-  const rl::ReturnSummary s = rl::EvaluatePolicy(policy, MakeEnv(policy.env), seed, episodes, evaluator.get());
+  const rl::ReturnSummary s =
+      rl::EvaluatePolicy(policy, MakeEnv(policy.env), seed, episodes, evaluator.get());
   std::printf("sges eval: env=%s episodes=%d mean=%.3f std=%.3f min=%.3f max=%.3f\n", policy.env.c_str(),
               s.episodes, s.mean, s.std, s.min, s.max);
   return 0;
@@ -346,7 +359,8 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   auto* cmd = app->add_subcommand("train", "Train a linear policy on a MuJoCo task");
   cmd->fallthrough();
   auto f = std::make_shared<TrainFlags>();
-  cmd->add_option("--env", f->env, "Task: HalfCheetah-v2, Swimmer-v2, Ant-v2, Humanoid-v2, Hopper-v2, Walker2d-v2")
+  cmd->add_option("--env", f->env,
+                  "Task: HalfCheetah-v2, Swimmer-v2, Ant-v2, Humanoid-v2, Hopper-v2, Walker2d-v2")
       ->required();  // with --resume it comes from the run's config.json
   cmd->add_option("--algo", f->algo, "Algorithm: es (ARS V2-t), sges or ges")->capture_default_str();
   cmd->add_option("--preset", f->preset, "paper (the authors' settings) or none")->capture_default_str();
@@ -356,7 +370,8 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--iterations", f->iterations, "Iteration cap (default: the paper's; 0: none)");
   cmd->add_option("--out", f->out, "Output directory (default runs/<env>-<algo>-<seed>)");
   cmd->add_flag("--force", f->force, "Overwrite a run already in --out");
-  cmd->add_option("--save-every", f->save_every, "Write policy.json every N iterations")->capture_default_str();
+  cmd->add_option("--save-every", f->save_every, "Write policy.json every N iterations")
+      ->capture_default_str();
   cmd->add_option("--eval-every", f->eval_every, "Evaluate every N iterations")->capture_default_str();
   cmd->add_option("--eval-episodes", f->eval_episodes, "Evaluation episodes")->capture_default_str();
   cmd->add_option("--episode-steps", f->episode_steps, "Episode step cap (0: the task's, 1000)")

@@ -9,16 +9,17 @@ namespace sges::rl {
 
 /// Hyper-parameters of one task's training run.
 struct RlPreset {
-  std::string env;                ///< Gym id.
-  double learning_rate;           ///< eta of momentum SGD.
-  double sigma;                   ///< Perturbation scale.
-  int num_directions;             ///< P.
-  int num_elite;                  ///< b.
-  int subspace_dim;               ///< k.
-  int warmup;                     ///< Tw.
-  int iterations;                 ///< Iteration cap of the authors' runs.
-  std::int64_t timesteps;         ///< Budget of the paper's Table 2.
-  bool from_paper;                ///< False for tasks the paper did not run (our settings, after ARS).
+  std::string env;         ///< Gym id.
+  double learning_rate;    ///< eta of momentum SGD.
+  double sigma;            ///< Perturbation scale.
+  int num_directions;      ///< P.
+  int num_elite;           ///< b.
+  int subspace_dim;        ///< k.
+  int warmup;              ///< Tw.
+  int iterations;          ///< Iteration cap of the authors' runs.
+  std::int64_t timesteps;  ///< Budget of the paper's Table 2.
+  bool from_paper;         ///< False for tasks the paper did not run (our settings, after ARS).
+  std::string caveat;      ///< What we measured against the preset, printed when it is used; or empty.
 };
 
 /// Returns the presets of the six tasks.
