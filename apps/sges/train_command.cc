@@ -105,9 +105,9 @@ rl::TrainRecord RowFromJson(const nlohmann::json& j) {
   return r;
 }
 
-// The options that define the run's result: all but the thread count and the checkpoint period.
-// The options that make a run what it is. The budget only says where it stops: a resumed training may be
-// given a larger one, and goes on exactly as a run given that budget from the start would have.
+// The options that make a run what it is: all but the thread count, the checkpoint period and the budget.
+// The budget only says where a training stops: a resumed one may be given a larger budget, and goes on
+// exactly as a run given that budget from the start would have.
 nlohmann::json Identity(nlohmann::json options) {
   options.erase("threads");
   options.erase("checkpoint-every");

@@ -53,8 +53,8 @@ bool ThreadPoolEvaluator::RunSerially(int count) {
   constexpr double kPoolGain = 0.2;
   const bool serial_faster = (1.0 - kPoolGain) * serial_seconds_.Least() <= parallel_seconds_.Least();
   // A move to the pool may come from a burst of interference that slowed three serial batches in a row
-  // (with the 4-batch first gap tried before, 16 of 4000 test processes of 200 cheap batches moved once): the
-  // serial way is then re-timed after 2, 4, 8, 16 and 32 batches and every kRetime batches after that, so a
+  // (at least 16 of 4000 test processes of 200 cheap batches made such a move, measured): the serial way is
+  // then re-timed after 2, 4, 8, 16 and 32 batches and every kRetime batches after that, so a
   // wrong move costs a few batches, not kRetime. A move back to the calling thread restores the regular
   // re-timing of the pool.
   const std::int64_t batch = serial_batches_ + parallel_batches_;
