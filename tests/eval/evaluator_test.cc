@@ -58,9 +58,9 @@ TEST(ThreadPoolEvaluator, ValuesAreBitIdenticalToSerialInEveryScheduling) {
 // against 37 with the other core busy; medians of 2000). After the first six batches (three each way, in
 // turns) only the re-timing every 64 batches may use the pool (3 of 200), so 194 should run serially; 190
 // leaves room for one burst of interference that slows three serial batches in a row (the serial way is then
-// re-timed after 2 batches). When one or two times decided (by the median of three, with no margin, and the
-// next re-timing 64 batches away), an interrupted serial batch (25 us instead of 0.16) sent 50-65 of 200 to
-// the pool in about one process in 200 (CI: 135 serial; here 138-179).
+// re-timed after 2 batches). When one time of each way decided, CI saw 135 of 200 run serially; with the
+// turns and a margin but the median of three times, 12 of 2000 processes here ran 138-179 serially, an
+// interrupted serial batch (25 us instead of 0.16) sending the next batches to the pool for up to 64.
 TEST(ThreadPoolEvaluator, RunsCheapBatchesOnTheCallingThread) {
   const Sphere f(10);
   Batch b(10, 10);
