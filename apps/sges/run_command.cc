@@ -58,11 +58,30 @@ nlohmann::json ResolvedOptions(const RunFlags& flags, const StrategyConfig& conf
   return options;
 }
 
-// The options that define the run's result: everything but the thread count and the checkpoint period.
+// The options that define the run: everything but the thread count, the checkpoint period and the budget.
+// The budget (evaluations and iterations) only says where a run stops: a resumed one may be given a larger
+// budget, and goes on exactly as a run given that budget from the start would have.
 nlohmann::json Identity(nlohmann::json options) {
   options.erase("checkpoint-every");
   options.erase("threads");
+  options.erase("budget");
+  options.erase("max-iterations");
   return options;
+}
+
+bool SameBudget(const nlohmann::json& a, const nlohmann::json& b) {
+  return a.at("budget") == b.at("budget") && a.at("max-iterations") == b.at("max-iterations");
+}
+
+// Whether a run that ended on its budget would go on under the new one: more evaluations for a run that
+// used up its evaluations, an iteration limit raised or lifted for one that reached it.
+bool BudgetGrew(const std::string& ended, const nlohmann::json& before, const nlohmann::json& now) {
+  if (ended == ToString(Termination::kBudgetExhausted))
+    return now.at("budget").get<double>() > before.at("budget").get<double>();
+  if (ended != ToString(Termination::kMaxIterations)) return false;
+  const std::int64_t old_limit = before.at("max-iterations").get<std::int64_t>();
+  const std::int64_t new_limit = now.at("max-iterations").get<std::int64_t>();
+  return new_limit == 0 || new_limit > old_limit;
 }
 
 int Run(const RunFlags& flags) {
@@ -121,9 +140,13 @@ int Run(const RunFlags& flags) {
       throw CheckpointError(paths.checkpoint + ": " + e.what());
     }
     const std::string ended = checkpoint.at("result").at("termination").get<std::string>();
-    if (ended != ToString(Termination::kNotRun) && ended != ToString(Termination::kUserStopped)) {
-      std::printf("sges run: %s is already complete (%s)\n", out.c_str(),
-                  checkpoint.at("result").at("termination").get<std::string>().c_str());
+    const bool on_budget =
+        ended == ToString(Termination::kBudgetExhausted) || ended == ToString(Termination::kMaxIterations);
+    const bool unfinished =
+        ended == ToString(Termination::kNotRun) || ended == ToString(Termination::kUserStopped);
+    if (!unfinished && !BudgetGrew(ended, checkpoint.at("options"), options)) {
+      std::printf("sges run: %s is already complete (%s)%s\n", out.c_str(), ended.c_str(),
+                  on_budget ? "; to run on, resume with a larger --budget or --max-iterations" : "");
       return 0;
     }
   }
@@ -153,7 +176,9 @@ int Run(const RunFlags& flags) {
                                 {"commit", SGES_GIT_COMMIT},
                                 {"seed", seed},
                                 {"options", options}};
-    if (!resume) WriteFileAtomically(paths.config, doc.dump(2) + "\n");
+    // A resume with a new budget records it, so that the next --resume without flags keeps it.
+    if (!resume || !SameBudget(checkpoint.at("options"), options))
+      WriteFileAtomically(paths.config, doc.dump(2) + "\n");
     run.checkpoint_every = flags.checkpoint_every;
     run.on_checkpoint = [&](const RunResult& so_far, const Strategy& s) {
       nlohmann::json state;
@@ -209,7 +234,9 @@ void AddRunCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--checkpoint-every", flags->checkpoint_every,
                   "Checkpoint every N iterations (0: only at the end and on SIGINT/SIGTERM)")
       ->capture_default_str();
-  cmd->add_option("--resume", flags->resume, "Continue the run in this --out path from its checkpoint")
+  cmd->add_option("--resume", flags->resume,
+                  "Continue the run in this --out path from its checkpoint (a larger --budget or "
+                  "--max-iterations extends it)")
       ->excludes("--out");
   cmd->add_option("--max-iterations", flags->max_iterations, "Iteration limit (0: none)")
       ->capture_default_str();

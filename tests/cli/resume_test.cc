@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -100,6 +101,40 @@ TEST(Resume, RefusesAnotherRunsCheckpointAndACorruptOne) {
   EXPECT_EQ(Sges({"run", "--resume", b.string()}), 2);
   EXPECT_EQ(Sges({"run", "--resume", Dir("none").string()}), 2);          // nothing there
   EXPECT_EQ(Sges(With(small, {"--seed", "1", "--out", a.string()})), 2);  // already holds a run
+}
+
+// The budget only says where a run stops: a run resumed with a larger one goes on exactly as a run given that
+// budget from the start, for every strategy (each had asked for the batch that no longer fitted when it
+// stopped), and the new budget is recorded for the next --resume.
+TEST(Resume, ResumedWithALargerBudgetRunsOnAsIfGivenItFromTheStart) {
+  for (const std::string algo : {"es", "sges", "ges", "asebo", "cmaes"}) {
+    SCOPED_TRACE(algo);
+    const std::vector<std::string> small = {"run", "--algo", algo, "--dim", "30", "--k", "3", "--seed", "4"};
+    const fs::path whole = Dir("whole_" + algo), extended = Dir("extended_" + algo);
+    ASSERT_EQ(Sges(With(small, {"--budget", "6000", "--out", whole.string()})), 0);
+    ASSERT_EQ(Sges(With(small, {"--budget", "2500", "--out", extended.string()})), 0);
+    const std::string first = History(extended);
+    EXPECT_LT(first.size(), History(whole).size());
+    ASSERT_EQ(Sges({"run", "--resume", extended.string(), "--budget", "6000"}), 0);
+    EXPECT_EQ(History(extended), History(whole));
+    std::ifstream config(extended / "config.json");
+    const std::string text((std::istreambuf_iterator<char>(config)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("\"budget\": 6000"), std::string::npos) << text;
+    // Complete under the recorded budget: a plain resume changes nothing; so does a smaller budget.
+    ASSERT_EQ(Sges({"run", "--resume", extended.string()}), 0);
+    ASSERT_EQ(Sges({"run", "--resume", extended.string(), "--budget", "3000"}), 0);
+    EXPECT_EQ(History(extended), History(whole));
+  }
+}
+
+TEST(Resume, ResumedWithAHigherIterationLimitRunsOn) {
+  const std::vector<std::string> small = {"run", "--algo", "sges", "--dim", "30", "--k", "3", "--seed", "5"};
+  const fs::path whole = Dir("whole_iters"), extended = Dir("extended_iters");
+  ASSERT_EQ(Sges(With(small, {"--max-iterations", "40", "--out", whole.string()})), 0);
+  ASSERT_EQ(Sges(With(small, {"--max-iterations", "15", "--out", extended.string()})), 0);
+  EXPECT_LT(History(extended).size(), History(whole).size());
+  ASSERT_EQ(Sges({"run", "--resume", extended.string(), "--max-iterations", "40"}), 0);
+  EXPECT_EQ(History(extended), History(whole));
 }
 
 }  // namespace
