@@ -88,6 +88,7 @@ int Run(const RunFlags& flags) {
   if (!(flags.budget >= 1.0) || flags.budget != std::floor(flags.budget) || flags.budget > 9e18) {
     throw UsageError("--budget: " + Str(flags.budget) + " must be a whole number >= 1");
   }
+  if (flags.dim < 1) throw UsageError("--dim: " + Str(flags.dim) + " must be >= 1");
   if (flags.threads < 1) throw UsageError("--threads: " + Str(flags.threads) + " must be >= 1");
   if (flags.checkpoint_every < 0)
     throw UsageError("--checkpoint-every: " + Str(flags.checkpoint_every) + " must be >= 0");
@@ -115,13 +116,14 @@ int Run(const RunFlags& flags) {
   } else {
     std::random_device rd;
     seed = FromOutputRank((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
-    std::cout << "seed: " << seed << " (drawn; pass --seed to fix it)\n";
   }
   auto f = MakeBenchmarkFunction(flags.func, flags.dim);
   const StrategyConfig config = flags.strategy.Resolve(flags.dim, seed);
   const nlohmann::json options = ResolvedOptions(flags, config);
   auto table = NoiseTable::Shared(seed, config.noise_table_size, flags.threads);
   auto strategy = MakeStrategy(config, InitialPoint(seed, flags.dim), table);
+  // Said once the options are known to be valid, so that a usage error is not preceded by it.
+  if (!flags.seed && IsOutputRank()) std::cout << "seed: " << seed << " (drawn; pass --seed to fix it)\n";
   auto evaluator = MakeRunEvaluator(flags.threads);
 
   std::optional<RunResult> previous;
@@ -220,7 +222,7 @@ void AddRunCommand(CLI::App* app, CommandAction* action) {
   flags->strategy.Add(cmd);
   cmd->add_option("--func", flags->func, "Function: sphere, rosenbrock, rastrigin or lunacek")
       ->capture_default_str();
-  cmd->add_option("--dim", flags->dim, "Dimension n")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--dim", flags->dim, "Dimension n")->capture_default_str();
   cmd->add_option("--budget", flags->budget, "Evaluation budget")->capture_default_str();
   cmd->add_option("--seed", flags->seed, "Run seed (drawn and printed if absent)");
   cmd->add_option(

@@ -146,7 +146,6 @@ int Train(const TrainFlags& f) {
   } else {
     std::random_device rd;
     seed = FromOutputRank((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
-    std::cout << "seed: " << seed << " (drawn; pass --seed to fix it)\n";
   }
   StrategyConfig c;
   c.algo = f.algo;
@@ -198,13 +197,16 @@ int Train(const TrainFlags& f) {
   if (!resume && FromOutputRank(std::filesystem::exists(dir / "config.json")) && !f.force) {
     throw UsageError("--out: '" + dir.string() + "' already holds a run (pass --force to overwrite it)");
   }
-  if (IsOutputRank()) std::filesystem::create_directories(dir);
 
   auto evaluator = MakeRunEvaluator(f.threads);
   auto table = NoiseTable::Shared(seed, c.noise_table_size, f.threads);
   auto strategy = MakeStrategy(c, Eigen::VectorXd::Zero(n), table);
+  // Said once the options are known to be valid, so that a usage error is not preceded by it.
+  if (!f.seed && IsOutputRank()) std::cout << "seed: " << seed << " (drawn; pass --seed to fix it)\n";
   const std::string env_name = env->name();
   rl::Trainer trainer(std::move(env), std::move(strategy), t, evaluator.get());
+  // Only now that every option has been accepted, so that a refused one leaves no empty directory behind.
+  if (IsOutputRank()) std::filesystem::create_directories(dir);
 
   nlohmann::json options = {{"env", env_name},
                             {"algo", c.algo},

@@ -36,6 +36,13 @@ TEST(Cli, BadValuesExitTwoNamingFieldAndValue) {
   EXPECT_NE(o.output.find("subspace_dim (k) = 0"), std::string::npos) << o.output;
   o = Sges("run --dim abc");
   EXPECT_EQ(o.status, 2);
+  o = Sges("run --dim 0");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--dim: 0 must be >= 1"), std::string::npos) << o.output;
+  // Without --seed the drawn seed is announced only for a run that goes ahead, not before a usage error.
+  o = Sges("run --algo nope");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.output.find("seed:"), std::string::npos) << o.output;
   o = Sges("run --budget 1.5");
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.output.find("--budget"), std::string::npos) << o.output;

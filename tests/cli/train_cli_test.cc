@@ -159,6 +159,11 @@ TEST_F(TrainCli, BadInputExitsTwo) {
   EXPECT_EQ(Wait(Spawn({"train", "--env", "Cartpole-v0", "--quiet"})), 2);
   EXPECT_EQ(Wait(Spawn({"train", "--env", "Swimmer-v2", "--threads", "0", "--quiet"})), 2);
   EXPECT_EQ(Wait(Spawn({"train", "--resume", Dir("empty").string(), "--quiet"})), 2);
+  // A refused option leaves no (empty) run directory behind.
+  const fs::path refused = Dir("refused");
+  EXPECT_EQ(Wait(Spawn({"train", "--env", "Swimmer-v2", "--lr", "-1", "--quiet", "--out", refused.string()})),
+            2);
+  EXPECT_FALSE(fs::exists(refused));
   // A missing and a malformed model file.
   const fs::path models = Dir("models");
   fs::create_directories(models);
