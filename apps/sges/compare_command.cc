@@ -23,11 +23,11 @@
 #include "progress_meter.h"
 #include "registry.h"
 #include "sges/config.h"
-#include "sges_git_commit.h"
 #include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
 #include "sges/history_csv.h"
 #include "sges/problems/functions.h"
+#include "sges_git_commit.h"
 
 namespace sges::cli {
 namespace {
@@ -323,7 +323,9 @@ int Compare(const CompareFlags& flags) {
                 r.algo.c_str(), r.median_loss, r.min_loss, r.max_loss, r.median_seconds,
                 r.diverged ? (" (" + std::to_string(r.diverged) + " diverged)").c_str() : "");
   }
-  std::printf("sges compare: %zu runs in %s; report: %s\n", comparison.runs.size(),
+  // The runs executed, as counted when they were announced (the trials at the chosen learning rates also
+  // serve as the first seed's grid runs, so comparison.runs holds more records than that).
+  std::printf("sges compare: %zu runs in %s; report: %s\n", first.size() + second.size(),
               FormatDuration(ctx.wall_seconds).c_str(), (out / "report.md").string().c_str());
   return status;
 }

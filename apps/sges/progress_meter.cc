@@ -33,7 +33,8 @@ ProgressMeter::ProgressMeter(std::vector<Key> keys, int workers, std::FILE* out)
 void ProgressMeter::Started(int id, const std::string& label) {
   std::lock_guard<std::mutex> lock(mutex_);
   running_[id] = {label, Clock::now()};
-  PrintLocked();
+  // A log (not a terminal) gets one line per finished run; a terminal's single line also shows each start.
+  if (terminal_) PrintLocked();
 }
 
 void ProgressMeter::Finished(int id, double seconds) {

@@ -11,7 +11,7 @@
 
 namespace sges::cli {
 
-/// Reports run starts and ends on a stream (stderr): redrawn in place on a terminal, one line each otherwise.
+/// Reports run starts and ends on stderr: redrawn in place on a terminal, else one line per finished run.
 class ProgressMeter {
  public:
   /// What decides a run's duration: the function and the algorithm.

@@ -192,6 +192,29 @@ TEST_F(CompareTest, ResultsDoNotDependOnThreads) {
   EXPECT_EQ(Slurp(*one_ / "lr_selection.csv"), Slurp(*two_ / "lr_selection.csv"));
 }
 
+// Off a terminal (a log, CI) the progress is one line per finished run; the runs announced at the start, the
+// progress lines and the count in the closing line agree.
+TEST_F(CompareTest, ProgressOffATerminalIsOneLinePerRun) {
+  ASSERT_EQ(first_->status, 0) << first_->output;
+  const std::string& out = first_->output;
+  const std::string announce = "sges compare: ";
+  const auto first = out.find(announce);
+  ASSERT_NE(first, std::string::npos) << out;
+  const int announced = std::stoi(out.substr(first + announce.size()));
+  const auto last = out.rfind(announce);
+  ASSERT_NE(last, first) << out;
+  EXPECT_EQ(std::stoi(out.substr(last + announce.size())), announced) << out;
+  int lines = 0;
+  for (std::size_t at = out.find("done] elapsed"); at != std::string::npos;
+       at = out.find("done] elapsed", at + 1))
+    ++lines;
+  EXPECT_GT(announced, 8);  // the 8 learning-rate trials and the second phase
+  EXPECT_EQ(lines, announced) << out;
+  EXPECT_NE(out.find("[" + std::to_string(announced) + "/" + std::to_string(announced) + " done]"),
+            std::string::npos)
+      << out;
+}
+
 TEST_F(CompareTest, RefusesAPreviousComparisonWithoutForce) {
   ASSERT_EQ(second_->status, 0) << second_->output;
   Outcome o = Sges(TinyGrid(*two_, 2));
