@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -28,6 +29,7 @@
 #include "sges/history_csv.h"
 #include "sges/problems/functions.h"
 #include "sges_git_commit.h"
+#include "signals.h"
 
 namespace sges::cli {
 namespace {
@@ -51,6 +53,7 @@ struct CompareFlags {
   int variance_repeats = 10;
   int variance_every = 20;
   std::int64_t noise_table = NoiseTable::kDefaultSize;
+  std::string resume;
 };
 
 // The files and directories a comparison writes into its output directory.
@@ -130,7 +133,7 @@ CompareSettings Validate(const CompareFlags& flags) {
     throw UsageError("--variance-every: " + Str(flags.variance_every) + " must be >= 1");
   s.variance_every = flags.variance_every;
   s.noise_table = flags.noise_table;
-  if (flags.out.empty()) throw UsageError("--out: an output directory is required");
+  if (flags.out.empty() && flags.resume.empty()) throw UsageError("--out: an output directory is required");
   return s;
 }
 
@@ -211,14 +214,44 @@ nlohmann::json ConfigJson(const CompareSettings& s, int threads, const std::stri
           {"options", options}};
 }
 
+// Refuses to resume a comparison under other options than it was started with (the thread count aside).
+void CheckResumable(const fs::path& out, const nlohmann::json& options) {
+  const fs::path file = out / "compare.json";
+  std::ifstream in(file);
+  if (!in) throw UsageError("--resume: '" + out.string() + "' holds no comparison (no compare.json)");
+  nlohmann::json before;
+  try {
+    before = nlohmann::json::parse(in).at("options");
+  } catch (const std::exception& e) {
+    throw UsageError("--resume: " + file.string() + " is not a comparison's record (" + e.what() + ")");
+  }
+  std::string differ;
+  for (const auto& [key, value] : options.items()) {
+    if (key == "threads") continue;
+    if (!before.contains(key) || before.at(key) != value) differ += (differ.empty() ? "" : ", ") + key;
+  }
+  for (const auto& [key, value] : before.items()) {
+    if (key != "threads" && !options.contains(key)) differ += (differ.empty() ? "" : ", ") + key;
+  }
+  if (!differ.empty()) {
+    throw UsageError("--resume: the comparison in '" + out.string() + "' was started with other options (" +
+                     differ + " differ); resume it with the options in " + file.string());
+  }
+}
+
 int Compare(const CompareFlags& flags) {
   const CompareSettings s = Validate(flags);
   const int threads = flags.threads > 0 ? flags.threads : LogicalCores();
-  const fs::path out(flags.out);
+  const bool resume = !flags.resume.empty();
+  const fs::path out(resume ? flags.resume : flags.out);
   const std::string started = UtcTimestamp();
   const std::string invoked = InvokedCommandLine();
   const std::string load_start = LoadAverage();
-  CheckOutput(out, flags.force);
+  if (resume) {
+    CheckResumable(out, ConfigJson(s, threads, "running").at("options"));
+  } else {
+    CheckOutput(out, flags.force);
+  }
   const auto t0 = std::chrono::steady_clock::now();
 
   std::map<std::uint64_t, std::shared_ptr<const NoiseTable>> tables;
@@ -228,24 +261,45 @@ int Compare(const CompareFlags& flags) {
     for (auto seed : s.seeds) tables[seed] = NoiseTable::Shared(seed, s.noise_table, threads);
   }
   Preflight(s, tables);
-  ClearOutput(out);
+  if (!resume) ClearOutput(out);
   WriteFileAtomically((out / "compare.json").string(), ConfigJson(s, threads, "running").dump(2) + "\n");
+  const std::atomic<bool>* stop = InstallStopHandlers();
+  const RunAllOptions run_all{stop, resume};
 
   const std::vector<RunSpec> first = FirstPhaseRuns(s);
   const auto planned_second = SecondPhaseRuns(s, [&](const std::string&, const std::string&) { return 0.0; });
   std::vector<ProgressMeter::Key> keys;
   for (const auto& r : first) keys.push_back({r.func, r.algo});
   for (const auto& r : planned_second) keys.push_back({r.func, r.algo});
+  const auto trials =
+      std::count_if(first.begin(), first.end(), [](const RunSpec& r) { return r.kind == RunKind::kLrTrial; });
   std::fprintf(stderr,
                "sges compare: %zu runs (%zu learning-rate trials on seed %llu) on %d thread(s) into %s\n",
-               keys.size(), first.size(), static_cast<unsigned long long>(s.seeds.front()), threads,
-               out.string().c_str());
+               keys.size(), static_cast<std::size_t>(trials),
+               static_cast<unsigned long long>(s.seeds.front()), threads, out.string().c_str());
   ThreadPool pool(threads);
   ProgressMeter progress(keys, threads, stderr);
+  // SIGINT / SIGTERM: no run starts any more, the running ones end at their next iteration; the finished
+  // ones are saved as they end, and --resume takes them up again.
+  int reused = 0, reused_now = 0;
+  auto interrupted = [&] {
+    if (!stop->load()) return false;
+    progress.Close();
+    nlohmann::json partial = ConfigJson(s, threads, "interrupted");
+    WriteFileAtomically((out / "compare.json").string(), partial.dump(2) + "\n");
+    std::fprintf(stderr,
+                 "sges: interrupted by signal %d; the finished runs are saved, continue with "
+                 "sges compare --resume %s\n",
+                 StopSignal(), ShellQuote(out.string()).c_str());
+    return true;
+  };
 
   Comparison comparison;
   comparison.settings = s;
-  std::vector<RunOutcome> outcomes = RunAll(s, first, tables, out.string(), 0, &pool, &progress);
+  std::vector<RunOutcome> outcomes =
+      RunAll(s, first, tables, out.string(), 0, &pool, &progress, run_all, &reused_now);
+  reused += reused_now;
+  if (interrupted()) return StopExitStatus();
   for (std::size_t i = 0; i < first.size(); ++i)
     comparison.runs.push_back({first[i], std::move(outcomes[i])});
   comparison.lr_choices = ChooseLearningRates(s, comparison.runs);
@@ -269,7 +323,10 @@ int Compare(const CompareFlags& flags) {
       SecondPhaseRuns(s, [&](const std::string& func, const std::string& algo) {
         return comparison.Choice(func, algo)->chosen;
       });
-  outcomes = RunAll(s, second, tables, out.string(), static_cast<int>(first.size()), &pool, &progress);
+  outcomes = RunAll(s, second, tables, out.string(), static_cast<int>(first.size()), &pool, &progress,
+                    run_all, &reused_now);
+  reused += reused_now;
+  if (interrupted()) return StopExitStatus();
   for (std::size_t i = 0; i < second.size(); ++i)
     comparison.runs.push_back({second[i], std::move(outcomes[i])});
   progress.Close();
@@ -279,8 +336,8 @@ int Compare(const CompareFlags& flags) {
   WriteLrSelectionCsv((out / "lr_selection.csv").string(), comparison);
 
   ReportContext ctx;
-  ctx.command = invoked.empty() ? FullCommand(s, threads, flags.out) : invoked;
-  ctx.full_command = FullCommand(s, threads, flags.out);
+  ctx.command = invoked.empty() ? FullCommand(s, threads, out.string()) : invoked;
+  ctx.full_command = FullCommand(s, threads, out.string());
   ctx.commit = SGES_GIT_COMMIT;
   ctx.version = SGES_VERSION;
   ctx.cpu = CpuModel();
@@ -325,8 +382,11 @@ int Compare(const CompareFlags& flags) {
   }
   // The runs executed, as counted when they were announced (the trials at the chosen learning rates also
   // serve as the first seed's grid runs, so comparison.runs holds more records than that).
-  std::printf("sges compare: %zu runs in %s; report: %s\n", first.size() + second.size(),
-              FormatDuration(ctx.wall_seconds).c_str(), (out / "report.md").string().c_str());
+  std::printf(
+      "sges compare: %zu runs in %s%s; report: %s\n", first.size() + second.size(),
+      FormatDuration(ctx.wall_seconds).c_str(),
+      reused > 0 ? (" (" + std::to_string(reused) + " of them saved by an earlier invocation)").c_str() : "",
+      (out / "report.md").string().c_str());
   return status;
 }
 
@@ -348,7 +408,11 @@ void AddCompareCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--out", flags->out,
                   "Output directory (summary.csv, lr_selection.csv, report.md, runs/, "
                   "figures/)");
-  cmd->add_flag("--force", flags->force, "Replace a previous comparison in --out");
+  auto* force = cmd->add_flag("--force", flags->force, "Replace a previous comparison in --out");
+  cmd->add_option("--resume", flags->resume,
+                  "Continue the comparison in this directory: its finished runs are kept, the rest run")
+      ->excludes("--out")
+      ->excludes(force);
   cmd->add_option("--budget", flags->budget, "Evaluations per run")->capture_default_str();
   cmd->add_option("--dim", flags->dim, "Dimension n")->capture_default_str();
   cmd->add_option("--threads", flags->threads, "Runs at once (each single-threaded; 0: every core)")

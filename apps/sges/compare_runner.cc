@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "progress_meter.h"
+#include "sges/core/atomic_file.h"
 #include "sges/eval/evaluator.h"
 #include "sges/history_csv.h"
 #include "sges/problems/functions.h"
@@ -40,7 +43,7 @@ StrategyConfig ConfigFor(const CompareSettings& settings, const RunSpec& spec) {
 }
 
 RunOutcome RunOne(const CompareSettings& settings, const RunSpec& spec,
-                  std::shared_ptr<const NoiseTable> table) {
+                  std::shared_ptr<const NoiseTable> table, const std::atomic<bool>* stop) {
   const StrategyConfig config = ConfigFor(settings, spec);
   auto f = MakeBenchmarkFunction(spec.func, settings.dim);
   auto strategy = MakeStrategy(config, InitialPoint(spec.seed, settings.dim), std::move(table));
@@ -48,6 +51,7 @@ RunOutcome RunOne(const CompareSettings& settings, const RunSpec& spec,
   RunOptions run;
   run.max_evaluations = settings.budget;
   run.non_finite = NonFinitePolicy::kStop;
+  run.stop_requested = stop;
   if (spec.variance_probe) {
     run.variance_repeats = settings.variance_repeats;
     run.variance_every = settings.variance_every;
@@ -69,21 +73,100 @@ RunOutcome RunOne(const CompareSettings& settings, const RunSpec& spec,
   return out;
 }
 
+std::string OutcomePath(const RunSpec& spec) {
+  std::string path = spec.CsvPath();
+  return path.substr(0, path.size() - 4) + ".outcome.json";
+}
+
+namespace {
+
+nlohmann::json SpecJson(const RunSpec& spec) {
+  return {{"label", spec.Label()},
+          {"kind", ToString(spec.kind)},
+          {"lr_ref", spec.lr_ref},
+          {"k", spec.k},
+          {"variance_probe", spec.variance_probe}};
+}
+
+}  // namespace
+
+void SaveOutcome(const std::string& out_dir, const RunSpec& spec, const RunOutcome& outcome) {
+  const std::filesystem::path dir(out_dir);
+  WriteHistoryCsvFile((dir / spec.CsvPath()).string(), outcome.history);
+  // Written second, so that its presence means the history is complete. A loss of +inf (diverged) is null.
+  nlohmann::json record = {
+      {"spec", SpecJson(spec)},
+      {"termination", ToString(outcome.termination)},
+      {"message", outcome.message},
+      {"final_loss",
+       std::isfinite(outcome.final_loss) ? nlohmann::json(outcome.final_loss) : nlohmann::json(nullptr)},
+      {"seconds", outcome.seconds},
+      {"cpu_seconds", outcome.cpu_seconds},
+      {"iterations", outcome.iterations},
+      {"evaluations", outcome.evaluations}};
+  WriteFileAtomically((dir / OutcomePath(spec)).string(), record.dump(2) + "\n");
+}
+
+std::optional<RunOutcome> LoadOutcome(const std::string& out_dir, const RunSpec& spec) {
+  const std::filesystem::path dir(out_dir);
+  std::ifstream in(dir / OutcomePath(spec));
+  if (!in) return std::nullopt;
+  try {
+    const nlohmann::json record = nlohmann::json::parse(in);
+    if (record.at("spec") != SpecJson(spec)) return std::nullopt;
+    RunOutcome out;
+    const std::string ended = record.at("termination").get<std::string>();
+    std::optional<Termination> termination;
+    for (Termination t :
+         {Termination::kBudgetExhausted, Termination::kMaxIterations, Termination::kTargetReached,
+          Termination::kTimeLimit, Termination::kNonFiniteValue}) {
+      if (ended == ToString(t)) termination = t;
+    }
+    if (!termination) return std::nullopt;
+    out.termination = *termination;
+    out.message = record.at("message").get<std::string>();
+    const auto& loss = record.at("final_loss");
+    out.final_loss = loss.is_null() ? std::numeric_limits<double>::infinity() : loss.get<double>();
+    out.seconds = record.at("seconds").get<double>();
+    out.cpu_seconds = record.at("cpu_seconds").get<double>();
+    out.iterations = record.at("iterations").get<std::int64_t>();
+    out.evaluations = record.at("evaluations").get<std::int64_t>();
+    out.history = ReadHistoryCsvFile((dir / spec.CsvPath()).string());
+    if (out.history.empty()) return std::nullopt;
+    return out;
+  } catch (const std::exception&) {
+    return std::nullopt;  // unreadable: the run is simply done again
+  }
+}
+
 std::vector<RunOutcome> RunAll(const CompareSettings& settings, const std::vector<RunSpec>& specs,
                                const std::map<std::uint64_t, std::shared_ptr<const NoiseTable>>& tables,
                                const std::string& out_dir, int first_id, ThreadPool* pool,
-                               ProgressMeter* progress) {
+                               ProgressMeter* progress, const RunAllOptions& options, int* reused) {
   std::vector<RunOutcome> outcomes(specs.size());
-  for (const auto& spec : specs) {
-    std::filesystem::create_directories((std::filesystem::path(out_dir) / spec.CsvPath()).parent_path());
+  std::vector<bool> pending(specs.size(), true);
+  int taken = 0;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    std::filesystem::create_directories((std::filesystem::path(out_dir) / specs[i].CsvPath()).parent_path());
+    if (!options.reuse_saved) continue;
+    if (auto saved = LoadOutcome(out_dir, specs[i])) {
+      outcomes[i] = std::move(*saved);
+      pending[i] = false;
+      ++taken;
+      if (progress) progress->Finished(first_id + static_cast<int>(i), outcomes[i].seconds);
+    }
   }
+  if (reused) *reused = taken;
+  auto stopped = [&] { return options.stop != nullptr && options.stop->load(); };
   pool->ParallelFor(static_cast<int>(specs.size()), [&](int, int i) {
+    if (!pending[i] || stopped()) return;
     const RunSpec& spec = specs[i];
     if (progress) progress->Started(first_id + i, spec.Label());
     std::shared_ptr<const NoiseTable> table;
     if (HasLearningRate(spec.algo)) table = tables.at(spec.seed);
-    outcomes[i] = RunOne(settings, spec, std::move(table));
-    WriteHistoryCsvFile((std::filesystem::path(out_dir) / spec.CsvPath()).string(), outcomes[i].history);
+    outcomes[i] = RunOne(settings, spec, std::move(table), options.stop);
+    if (outcomes[i].termination == Termination::kUserStopped) return;  // unfinished: done again on resume
+    SaveOutcome(out_dir, spec, outcomes[i]);
     if (progress) progress->Finished(first_id + i, outcomes[i].seconds);
   });
   return outcomes;

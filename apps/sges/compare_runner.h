@@ -1,11 +1,13 @@
 // `sges compare`: running one planned run, and running a list of them on worker threads.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,15 +39,35 @@ struct RunOutcome {
 /// Returns the resolved strategy configuration of spec under settings.
 StrategyConfig ConfigFor(const CompareSettings& settings, const RunSpec& spec);
 
-/// Runs spec single-threaded; table is the noise table of spec.seed (or null for CMA-ES).
+/// Runs spec single-threaded; table is the noise table of spec.seed (or null for CMA-ES); the run ends early
+/// (Termination::kUserStopped) once *stop is set, if stop is not null.
 RunOutcome RunOne(const CompareSettings& settings, const RunSpec& spec,
-                  std::shared_ptr<const NoiseTable> table);
+                  std::shared_ptr<const NoiseTable> table, const std::atomic<bool>* stop = nullptr);
 
-/// Runs every spec over the workers of pool, writing each history to out_dir/spec.CsvPath() as it finishes;
-/// first_id is the progress id of specs[0]. Outcomes are in the order of specs whatever the worker count.
+/// Returns the path, relative to the output directory, of the record that marks spec's run as finished.
+std::string OutcomePath(const RunSpec& spec);
+
+/// Writes a finished run: its history to out_dir/spec.CsvPath(), then its record to
+/// out_dir/OutcomePath(spec).
+void SaveOutcome(const std::string& out_dir, const RunSpec& spec, const RunOutcome& outcome);
+
+/// Reads a run saved by SaveOutcome; returns nothing if it is missing, unreadable or of another spec.
+std::optional<RunOutcome> LoadOutcome(const std::string& out_dir, const RunSpec& spec);
+
+/// What RunAll did besides running.
+struct RunAllOptions {
+  const std::atomic<bool>* stop = nullptr;  ///< Once set, no run starts and running ones end early.
+  bool reuse_saved = false;  ///< Take the outcome of a run already saved instead of running it.
+};
+
+/// Runs every spec over the workers of pool, saving each finished one (SaveOutcome) as it ends; first_id is
+/// the progress id of specs[0]. Outcomes are in the order of specs whatever the worker count. A run stopped
+/// early is not saved and its outcome has Termination::kUserStopped (or kNotRun if it never started);
+/// *reused, if not null, counts the saved outcomes taken.
 std::vector<RunOutcome> RunAll(const CompareSettings& settings, const std::vector<RunSpec>& specs,
                                const std::map<std::uint64_t, std::shared_ptr<const NoiseTable>>& tables,
                                const std::string& out_dir, int first_id, ThreadPool* pool,
-                               ProgressMeter* progress);
+                               ProgressMeter* progress, const RunAllOptions& options = {},
+                               int* reused = nullptr);
 
 }  // namespace sges::cli

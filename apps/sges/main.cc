@@ -1,20 +1,20 @@
 // The sges command line: a thin layer that parses flags and hands them to the library.
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
 #include <string>
 #include <vector>
-#include <exception>
-#include <iostream>
 
 #include "commands.h"
 #include "json_config.h"
 #include "parallel.h"
 #include "run_paths.h"
 #include "sges/config.h"
-#include "sges_git_commit.h"
 #include "sges/driver.h"
+#include "sges_git_commit.h"
 
 int main(int argc, char** argv) {
   sges::cli::ParallelScope parallel(&argc, &argv);  // MPI, when started by mpirun or srun
@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   sges::cli::AddListCommand(&app, &action);
   sges::cli::AddTrainCommand(&app, &action);
   sges::cli::AddCompareCommand(&app, &action);
-  // --resume PATH re-reads the run's own config.json, exactly as --config would.
+  // --resume PATH re-reads the run's own config.json (a comparison's compare.json), exactly as --config
+  // would.
   std::vector<std::string> args(argv + 1, argv + argc);
   std::reverse(args.begin(), args.end());  // CLI11 takes the arguments in reverse order
   {
@@ -42,8 +43,15 @@ int main(int argc, char** argv) {
       if (args[i].rfind("--resume=", 0) == 0) resume = args[i].substr(9);
     }
     if (!resume.empty() && !has_config && !args.empty()) {
-      const bool train = args.back() == "train";
-      args.insert(args.begin(), train ? resume + "/config.json" : sges::cli::RunPaths::For(resume).config);
+      const std::string& command = args.back();
+      const std::string config = command == "train"     ? resume + "/config.json"
+                                 : command == "compare" ? resume + "/compare.json"
+                                                        : sges::cli::RunPaths::For(resume).config;
+      if (!std::filesystem::exists(config)) {
+        std::cerr << "sges: --resume: '" << resume << "' holds nothing to resume (no " << config << ")\n";
+        return 2;
+      }
+      args.insert(args.begin(), config);
       args.insert(args.begin() + 1, "--config");
     }
   }
@@ -61,12 +69,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!config->last_command().empty() && !app.got_subcommand(config->last_command())) {
-    std::cerr << "sges: --config: the file is for 'sges " << config->last_command() << "', not this command\n";
+    std::cerr << "sges: --config: the file is for 'sges " << config->last_command()
+              << "', not this command\n";
     return 2;
   }
   for (const CLI::App* sub : app.get_subcommands()) {
     if (sub->get_name() == "compare" && sges::cli::NumRanks() > 1) {
-      std::cerr << "sges: compare runs its grid on threads (--threads), not on MPI ranks; start it without mpirun\n";
+      std::cerr << "sges: compare runs its grid on threads (--threads), not on MPI ranks; start it without "
+                   "mpirun\n";
       return 2;
     }
   }

@@ -1,8 +1,11 @@
 // End-to-end tests of `sges compare` on a tiny grid: outputs, determinism across --threads, refusals.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +14,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli/cli_support.h"
@@ -254,6 +258,100 @@ TEST(Compare, UsageErrorsExitTwoNamingTheProblem) {
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.output.find("--out"), std::string::npos) << o.output;
   fs::remove_all(out.parent_path());
+}
+
+// The histories of every run under dir/runs, without their seconds column, by path.
+std::map<std::string, std::string> RunHistories(const fs::path& dir) {
+  std::map<std::string, std::string> runs;
+  for (const auto& entry : fs::recursive_directory_iterator(dir / "runs")) {
+    if (entry.path().extension() != ".csv") continue;
+    std::ifstream in(entry.path());
+    std::string text;
+    for (std::string line; std::getline(in, line);) text += line.substr(0, line.rfind(',')) + "\n";
+    runs[fs::relative(entry.path(), dir).string()] = text;
+  }
+  return runs;
+}
+
+std::vector<fs::path> OutcomeFiles(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir / "runs")) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > 13 && name.substr(name.size() - 13) == ".outcome.json") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// --resume keeps the runs whose outcome was saved and runs the others (missing, or with an unreadable record)
+// again; the comparison it completes equals one run in a single invocation.
+TEST_F(CompareTest, ResumeKeepsTheSavedRunsAndRunsTheRest) {
+  ASSERT_EQ(first_->status, 0) << first_->output;
+  const fs::path dir = TempDir("resumed");
+  ASSERT_EQ(Sges(TinyGrid(dir, 2)).status, 0);
+  std::vector<fs::path> saved = OutcomeFiles(dir);
+  ASSERT_GT(saved.size(), 8u);
+  int kept = 0;
+  for (std::size_t i = 0; i < saved.size(); ++i) {
+    if (i % 2 == 0) {
+      fs::remove(saved[i]);
+      fs::remove(fs::path(saved[i]).replace_extension("").replace_extension(".csv"));
+    } else if (i == 1) {
+      fs::resize_file(saved[i], 7);  // a torn record: that run is done again
+    } else {
+      ++kept;
+    }
+  }
+  fs::remove(dir / "summary.csv");
+  const Outcome o = Sges("compare --resume " + dir.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("(" + std::to_string(kept) + " of them saved by an earlier invocation)"),
+            std::string::npos)
+      << o.output;
+  EXPECT_EQ(SummaryLosses(dir), SummaryLosses(*one_));
+  EXPECT_EQ(Slurp(dir / "lr_selection.csv"), Slurp(*one_ / "lr_selection.csv"));
+  EXPECT_EQ(RunHistories(dir), RunHistories(*one_));
+  EXPECT_EQ(OutcomeFiles(dir).size(), saved.size());
+}
+
+TEST(Compare, ResumeRefusesOtherOptionsAndMissingComparisons) {
+  const fs::path dir = TempDir("resume_refusals");
+  Outcome o = Sges("compare --resume " + dir.string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("holds nothing to resume"), std::string::npos) << o.output;
+  ASSERT_EQ(Sges(TinyGrid(dir, 1, "sphere")).status, 0);
+  o = Sges("compare --resume " + dir.string() + " --budget 4000");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("budget"), std::string::npos) << o.output;
+  o = Sges("compare --resume " + dir.string() + " --out " + dir.string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(Sges("compare --resume " + dir.string() + " --threads 2").status, 0);  // threads may change
+}
+
+// SIGTERM (or SIGINT) ends a comparison at its runs' next iteration: the finished runs stay saved, the exit
+// status is 128 + the signal, and --resume completes it taking those runs up again.
+TEST(Compare, InterruptedComparisonResumes) {
+  const fs::path dir = TempDir("interrupted");
+  // Three CMA-ES runs of a few tenths of a second each, one at a time.
+  const pid_t pid = sges_test::SpawnSges(
+      {"compare", "--funcs", "sphere", "--algos", "cmaes", "--seeds", "1..3", "--dim", "200", "--budget",
+       "40000", "--ks", "none", "--variance-repeats", "0", "--threads", "1", "--out", dir.string()});
+  for (int i = 0; i < 6000 && (!fs::exists(dir / "runs") || OutcomeFiles(dir).empty()); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_FALSE(OutcomeFiles(dir).empty());
+  kill(pid, SIGTERM);
+  EXPECT_EQ(sges_test::Wait(pid), 128 + SIGTERM);
+  const std::size_t saved = OutcomeFiles(dir).size();
+  EXPECT_LT(saved, 3u);  // it stopped before the end
+  EXPECT_NE(Slurp(dir / "compare.json").find("\"interrupted\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "summary.csv"));
+  const Outcome o = Sges("compare --resume " + dir.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("(" + std::to_string(saved) + " of them saved"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("3 runs (0 learning-rate trials"), std::string::npos) << o.output;  // CMA-ES has none
+  EXPECT_EQ(OutcomeFiles(dir).size(), 3u);
+  EXPECT_EQ(ReadCsv(dir / "summary.csv").size(), 2u);
 }
 
 }  // namespace
