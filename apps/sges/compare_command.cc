@@ -369,6 +369,8 @@ int Compare(const CompareFlags& flags) {
     }
   }
   ctx.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ctx.runs = first.size() + second.size();
+  ctx.reused_runs = reused;
   WriteReport((out / "report.md").string(), comparison, rows, ctx);
   nlohmann::json done = ConfigJson(s, threads, status == 0 ? "complete" : "figures failed");
   done["runs"] = comparison.runs.size();

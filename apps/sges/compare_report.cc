@@ -102,8 +102,17 @@ void WriteReport(const std::string& path, const Comparison& c, const std::vector
         "start: "
      << ctx.load_start << ", at the end: " << ctx.load_end
      << " (a load above the core count means other processes shared the cores and slowed the runs).\n";
-  md << "- Total wall time: " << FormatDuration(ctx.wall_seconds) << " for " << c.runs.size()
-     << " runs (learning-rate trials, grid, variance-probe and k runs).\n";
+  md << "- Total wall time: " << FormatDuration(ctx.wall_seconds) << " for " << ctx.runs
+     << " runs (learning-rate trials, grid, variance-probe and k runs; the trials at the chosen learning "
+        "rates "
+        "are also the first seed's grid runs)";
+  if (ctx.reused_runs > 0) {
+    md << ". This invocation resumed an interrupted comparison: " << ctx.reused_runs
+       << " of the runs had been saved by an earlier one; the total is this invocation's, each run's own "
+          "time "
+          "is in the tables";
+  }
+  md << ".\n";
   md << "- Setting: n = " << s.dim << ", budget " << s.budget << " evaluations per run, P = " << s.pop
      << " antithetic pairs (" << 2 * s.pop << " evaluations per iteration; CMA-ES lambda = " << 2 * s.pop
      << "), k = " << s.k << ", Tw = k, sigma = "

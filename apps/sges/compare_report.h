@@ -1,6 +1,7 @@
 // `sges compare`: the tables it writes (summary.csv, lr_selection.csv) and the report (report.md).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,9 @@ struct ReportContext {
   std::string started;               ///< When it started (UTC).
   std::string load_start;            ///< Load averages when it started.
   std::string load_end;              ///< Load averages when it ended.
-  double wall_seconds = 0.0;         ///< Total wall-clock time.
+  double wall_seconds = 0.0;         ///< Total wall-clock time (of this invocation).
+  std::size_t runs = 0;              ///< Runs executed or taken up again.
+  int reused_runs = 0;               ///< Runs saved by an earlier, interrupted invocation (--resume).
   std::vector<FigureEntry> figures;  ///< The figures written.
   bool figures_drawn = false;        ///< Whether gnuplot drew the PNG and SVG files.
   std::string figures_note;          ///< Why not, if not.

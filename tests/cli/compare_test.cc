@@ -312,6 +312,9 @@ TEST_F(CompareTest, ResumeKeepsTheSavedRunsAndRunsTheRest) {
   EXPECT_EQ(Slurp(dir / "lr_selection.csv"), Slurp(*one_ / "lr_selection.csv"));
   EXPECT_EQ(RunHistories(dir), RunHistories(*one_));
   EXPECT_EQ(OutcomeFiles(dir).size(), saved.size());
+  EXPECT_NE(
+      Slurp(dir / "report.md").find("resumed an interrupted comparison: " + std::to_string(kept) + " of"),
+      std::string::npos);
 }
 
 TEST(Compare, ResumeRefusesOtherOptionsAndMissingComparisons) {
@@ -349,7 +352,8 @@ TEST(Compare, InterruptedComparisonResumes) {
   const Outcome o = Sges("compare --resume " + dir.string());
   ASSERT_EQ(o.status, 0) << o.output;
   EXPECT_NE(o.output.find("(" + std::to_string(saved) + " of them saved"), std::string::npos) << o.output;
-  EXPECT_NE(o.output.find("3 runs (0 learning-rate trials"), std::string::npos) << o.output;  // CMA-ES has none
+  EXPECT_NE(o.output.find("3 runs (0 learning-rate trials"), std::string::npos)
+      << o.output;  // CMA-ES has none
   EXPECT_EQ(OutcomeFiles(dir).size(), 3u);
   EXPECT_EQ(ReadCsv(dir / "summary.csv").size(), 2u);
 }
