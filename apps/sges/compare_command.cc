@@ -214,14 +214,17 @@ nlohmann::json ConfigJson(const CompareSettings& s, int threads, const std::stri
           {"options", options}};
 }
 
-// Refuses to resume a comparison under other options than it was started with (the thread count aside).
-void CheckResumable(const fs::path& out, const nlohmann::json& options) {
+// Refuses to resume a comparison under other options than it was started with (the thread count aside);
+// returns its compare.json.
+nlohmann::json CheckResumable(const fs::path& out, const nlohmann::json& options) {
   const fs::path file = out / "compare.json";
   std::ifstream in(file);
   if (!in) throw UsageError("--resume: '" + out.string() + "' holds no comparison (no compare.json)");
-  nlohmann::json before;
+  nlohmann::json record, before;
   try {
-    before = nlohmann::json::parse(in).at("options");
+    record = nlohmann::json::parse(in);
+    before = record.at("options");
+    record.at("status").get<std::string>();
   } catch (const std::exception& e) {
     throw UsageError("--resume: " + file.string() + " is not a comparison's record (" + e.what() + ")");
   }
@@ -237,6 +240,7 @@ void CheckResumable(const fs::path& out, const nlohmann::json& options) {
     throw UsageError("--resume: the comparison in '" + out.string() + "' was started with other options (" +
                      differ + " differ); resume it with the options in " + file.string());
   }
+  return record;
 }
 
 int Compare(const CompareFlags& flags) {
@@ -248,7 +252,19 @@ int Compare(const CompareFlags& flags) {
   const std::string invoked = InvokedCommandLine();
   const std::string load_start = LoadAverage();
   if (resume) {
-    CheckResumable(out, ConfigJson(s, threads, "running").at("options"));
+    const nlohmann::json before = CheckResumable(out, ConfigJson(s, threads, "running").at("options"));
+    if (before.at("status") == "complete") {
+      std::printf("sges compare: %s is already complete (report: %s)\n", out.string().c_str(),
+                  (out / "report.md").string().c_str());
+      return 0;
+    }
+    const std::string commit = before.value("commit", "");
+    if (commit != SGES_GIT_COMMIT) {
+      std::fprintf(stderr,
+                   "sges: note: the comparison in %s was started by the build of commit %s, this is %s: its "
+                   "saved runs are kept as they are\n",
+                   out.string().c_str(), commit.c_str(), SGES_GIT_COMMIT);
+    }
   } else {
     CheckOutput(out, flags.force);
   }
@@ -368,12 +384,15 @@ int Compare(const CompareFlags& flags) {
       }
     }
   }
+  // A signal while the figures were drawn (gnuplot, in the same process group, got it too): every run is
+  // saved, and --resume draws them again.
+  if (interrupted()) return StopExitStatus();
   ctx.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ctx.runs = first.size() + second.size();
   ctx.reused_runs = reused;
   WriteReport((out / "report.md").string(), comparison, rows, ctx);
   nlohmann::json done = ConfigJson(s, threads, status == 0 ? "complete" : "figures failed");
-  done["runs"] = comparison.runs.size();
+  done["runs"] = ctx.runs;
   done["seconds"] = ctx.wall_seconds;
   WriteFileAtomically((out / "compare.json").string(), done.dump(2) + "\n");
 

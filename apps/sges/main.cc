@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
       const std::string config = command == "train"     ? resume + "/config.json"
                                  : command == "compare" ? resume + "/compare.json"
                                                         : sges::cli::RunPaths::For(resume).config;
-      if (!std::filesystem::exists(config)) {
+      std::error_code error;
+      if (!std::filesystem::exists(config, error)) {
         std::cerr << "sges: --resume: '" << resume << "' holds nothing to resume (no " << config << ")\n";
         return 2;
       }

@@ -60,6 +60,8 @@ void ProgressMeter::Finished(int id, double seconds) {
 
 void ProgressMeter::Close() {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (closed_) return;
+  closed_ = true;
   if (out_ != nullptr && terminal_) std::fputc('\n', out_);
   if (out_ != nullptr) std::fflush(out_);
 }

@@ -27,7 +27,7 @@ class ProgressMeter {
   void Started(int id, const std::string& label);
   /// Records that run id has finished after seconds.
   void Finished(int id, double seconds);
-  /// Ends the display (a final newline on a terminal).
+  /// Ends the display (a final newline on a terminal); later calls do nothing.
   void Close();
   /// Returns the estimated seconds left (negative if nothing has finished yet).
   double SecondsLeft() const;
@@ -42,6 +42,7 @@ class ProgressMeter {
   int workers_;
   std::FILE* out_;
   bool terminal_;
+  bool closed_ = false;
   mutable std::mutex mutex_;
   Clock::time_point start_;
   std::map<int, std::pair<std::string, Clock::time_point>> running_;

@@ -142,13 +142,27 @@ int Run(const RunFlags& flags) {
       throw CheckpointError(paths.checkpoint + ": " + e.what());
     }
     const std::string ended = checkpoint.at("result").at("termination").get<std::string>();
-    const bool on_budget =
-        ended == ToString(Termination::kBudgetExhausted) || ended == ToString(Termination::kMaxIterations);
     const bool unfinished =
         ended == ToString(Termination::kNotRun) || ended == ToString(Termination::kUserStopped);
-    if (!unfinished && !BudgetGrew(ended, checkpoint.at("options"), options)) {
-      std::printf("sges run: %s is already complete (%s)%s\n", out.c_str(), ended.c_str(),
-                  on_budget ? "; to run on, resume with a larger --budget or --max-iterations" : "");
+    // A budget under what the run has already spent cannot be met: an unfinished run is refused, a finished
+    // one is left as it is.
+    const std::int64_t spent = previous->evaluations, done = previous->iterations;
+    const bool passed = static_cast<double>(spent) > flags.budget ||
+                        (flags.max_iterations > 0 && done > flags.max_iterations);
+    if (passed && unfinished) {
+      throw UsageError(static_cast<double>(spent) > flags.budget
+                           ? "--budget: " + Str(flags.budget) + " is below the " + Str(spent) +
+                                 " evaluations the run in " + out + " has already spent"
+                           : "--max-iterations: " + Str(flags.max_iterations) + " is below the " + Str(done) +
+                                 " iterations the run in " + out + " has already done");
+    }
+    if (!unfinished && (passed || !BudgetGrew(ended, checkpoint.at("options"), options))) {
+      const char* hint = ended == ToString(Termination::kBudgetExhausted)
+                             ? "; to run on, resume with a larger --budget"
+                         : ended == ToString(Termination::kMaxIterations)
+                             ? "; to run on, resume with a larger --max-iterations (0: none)"
+                             : "";
+      std::printf("sges run: %s is already complete (%s)%s\n", out.c_str(), ended.c_str(), hint);
       return 0;
     }
   }

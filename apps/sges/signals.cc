@@ -18,6 +18,7 @@ extern "C" void OnStopSignal(int sig) {
 const std::atomic<bool>* InstallStopHandlers() {
   struct sigaction action {};
   action.sa_handler = OnStopSignal;
+  action.sa_flags = SA_RESTART;  // reads and writes in progress go on instead of failing with EINTR
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);

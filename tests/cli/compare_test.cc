@@ -303,6 +303,12 @@ TEST_F(CompareTest, ResumeKeepsTheSavedRunsAndRunsTheRest) {
     }
   }
   fs::remove(dir / "summary.csv");
+  // What a comparison killed with SIGKILL leaves: its record still says it is running.
+  std::string record = Slurp(dir / "compare.json");
+  const auto at = record.find("\"complete\"");
+  ASSERT_NE(at, std::string::npos) << record;
+  record.replace(at, 10, "\"running\"");
+  std::ofstream(dir / "compare.json") << record;
   const Outcome o = Sges("compare --resume " + dir.string());
   ASSERT_EQ(o.status, 0) << o.output;
   EXPECT_NE(o.output.find("(" + std::to_string(kept) + " of them saved by an earlier invocation)"),
@@ -328,16 +334,20 @@ TEST(Compare, ResumeRefusesOtherOptionsAndMissingComparisons) {
   EXPECT_NE(o.output.find("budget"), std::string::npos) << o.output;
   o = Sges("compare --resume " + dir.string() + " --out " + dir.string());
   EXPECT_EQ(o.status, 2);
-  EXPECT_EQ(Sges("compare --resume " + dir.string() + " --threads 2").status, 0);  // threads may change
+  const std::string report = Slurp(dir / "report.md");
+  o = Sges("compare --resume " + dir.string() + " --threads 2");  // threads may change
+  EXPECT_EQ(o.status, 0);
+  EXPECT_NE(o.output.find("already complete"), std::string::npos) << o.output;
+  EXPECT_EQ(Slurp(dir / "report.md"), report);  // a complete comparison is left as it is
 }
 
 // SIGTERM (or SIGINT) ends a comparison at its runs' next iteration: the finished runs stay saved, the exit
 // status is 128 + the signal, and --resume completes it taking those runs up again.
 TEST(Compare, InterruptedComparisonResumes) {
   const fs::path dir = TempDir("interrupted");
-  // Three CMA-ES runs of a few tenths of a second each, one at a time.
+  // Twelve CMA-ES runs of about 0.2 s each, one at a time: the signal comes after the first.
   const pid_t pid = sges_test::SpawnSges(
-      {"compare", "--funcs", "sphere", "--algos", "cmaes", "--seeds", "1..3", "--dim", "200", "--budget",
+      {"compare", "--funcs", "sphere", "--algos", "cmaes", "--seeds", "1..12", "--dim", "200", "--budget",
        "40000", "--ks", "none", "--variance-repeats", "0", "--threads", "1", "--out", dir.string()});
   for (int i = 0; i < 6000 && (!fs::exists(dir / "runs") || OutcomeFiles(dir).empty()); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -346,15 +356,15 @@ TEST(Compare, InterruptedComparisonResumes) {
   kill(pid, SIGTERM);
   EXPECT_EQ(sges_test::Wait(pid), 128 + SIGTERM);
   const std::size_t saved = OutcomeFiles(dir).size();
-  EXPECT_LT(saved, 3u);  // it stopped before the end
+  EXPECT_LT(saved, 12u);  // it stopped before the end
   EXPECT_NE(Slurp(dir / "compare.json").find("\"interrupted\""), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "summary.csv"));
   const Outcome o = Sges("compare --resume " + dir.string());
   ASSERT_EQ(o.status, 0) << o.output;
   EXPECT_NE(o.output.find("(" + std::to_string(saved) + " of them saved"), std::string::npos) << o.output;
-  EXPECT_NE(o.output.find("3 runs (0 learning-rate trials"), std::string::npos)
-      << o.output;  // CMA-ES has none
-  EXPECT_EQ(OutcomeFiles(dir).size(), 3u);
+  EXPECT_NE(o.output.find("12 runs (0 learning-rate trials"), std::string::npos)
+      << o.output;  // no CMA-ES trials
+  EXPECT_EQ(OutcomeFiles(dir).size(), 12u);
   EXPECT_EQ(ReadCsv(dir / "summary.csv").size(), 2u);
 }
 

@@ -78,6 +78,7 @@ TEST(Resume, SigintCheckpointsExitsCleanlyAndResumes) {
   EXPECT_EQ(Wait(pid), 128 + SIGINT);
   const std::string partial = History(stopped);
   EXPECT_LT(partial.size(), History(full).size());  // it stopped early, and wrote what it had
+  EXPECT_EQ(Sges({"run", "--resume", stopped.string(), "--budget", "100"}), 2);  // below what it has spent
   ASSERT_EQ(Sges({"run", "--resume", stopped.string()}), 0);
   EXPECT_EQ(History(stopped), History(full));
 }
@@ -134,6 +135,14 @@ TEST(Resume, ResumedWithAHigherIterationLimitRunsOn) {
   ASSERT_EQ(Sges(With(small, {"--max-iterations", "15", "--out", extended.string()})), 0);
   EXPECT_LT(History(extended).size(), History(whole).size());
   ASSERT_EQ(Sges({"run", "--resume", extended.string(), "--max-iterations", "40"}), 0);
+  EXPECT_EQ(History(extended), History(whole));
+  // The limit lifted but an evaluation budget under what was spent: nothing to do, and nothing rewritten.
+  std::ifstream before_file(extended / "config.json");
+  const std::string before((std::istreambuf_iterator<char>(before_file)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(Sges({"run", "--resume", extended.string(), "--max-iterations", "0", "--budget", "200"}), 0);
+  std::ifstream after_file(extended / "config.json");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(after_file)), std::istreambuf_iterator<char>()),
+            before);
   EXPECT_EQ(History(extended), History(whole));
 }
 
