@@ -26,6 +26,23 @@ for algo in es ges sges asebo cmaes; do
   fi
 done
 
-"$sges" compare --funcs sphere,rosenbrock,rastrigin,lunacek --algos "$algos" --seeds "$seeds" \
-  --budget "$budget" --dim "$dim" --threads "$(nproc)" --out "$out" --force
+args=(--funcs sphere,rosenbrock,rastrigin,lunacek --algos "$algos" --seeds "$seeds" --budget "$budget"
+  --dim "$dim" --threads "$(nproc)")
+# An interrupted demo (Ctrl-C, or killed) goes on from its saved runs if its settings are the same.
+fresh=1
+if [ -f "$out/compare.json" ] && grep -Eq '"status": "(running|interrupted)"' "$out/compare.json"; then
+  echo "demo: continuing the interrupted comparison in $out" >&2
+  status=0
+  "$sges" compare "${args[@]}" --resume "$out" || status=$?
+  if [ "$status" -eq 2 ]; then
+    echo "demo: it was started with other settings: starting over" >&2
+  elif [ "$status" -ne 0 ]; then
+    exit "$status"
+  else
+    fresh=0
+  fi
+fi
+if [ "$fresh" -eq 1 ]; then
+  "$sges" compare "${args[@]}" --out "$out" --force
+fi
 echo "demo: report in $out/report.md (figures in $out/figures/, tables $out/summary.csv and $out/lr_selection.csv)"
