@@ -1,4 +1,5 @@
-// `sges compare`: running one planned run, and running a list of them on worker threads.
+// `sges compare`: running one planned run, and a list of them on worker threads, each saved as it ends so that
+// an interrupted comparison resumes.
 #pragma once
 
 #include <atomic>
