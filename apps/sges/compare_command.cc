@@ -20,6 +20,7 @@
 #include "compare_results.h"
 #include "compare_runner.h"
 #include "machine_info.h"
+#include "output_lock.h"
 #include "plots.h"
 #include "progress_meter.h"
 #include "registry.h"
@@ -251,7 +252,9 @@ int Compare(const CompareFlags& flags) {
   const std::string started = UtcTimestamp();
   const std::string invoked = InvokedCommandLine();
   const std::string load_start = LoadAverage();
+  std::optional<OutputLock> lock;
   if (resume) {
+    if (fs::is_directory(out)) lock.emplace(out, "--resume");
     const nlohmann::json before = CheckResumable(out, ConfigJson(s, threads, "running").at("options"));
     if (before.at("status") == "complete") {
       std::printf("sges compare: %s is already complete (report: %s)\n", out.string().c_str(),
@@ -267,6 +270,8 @@ int Compare(const CompareFlags& flags) {
     }
   } else {
     CheckOutput(out, flags.force);
+    fs::create_directories(out);
+    lock.emplace(out, "--out");
   }
   const auto t0 = std::chrono::steady_clock::now();
 

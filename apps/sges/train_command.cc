@@ -10,6 +10,7 @@
 #include <random>
 
 #include "commands.h"
+#include "output_lock.h"
 #include "parallel.h"
 #include "registry.h"
 #include "sges/checkpoint.h"
@@ -192,6 +193,8 @@ int Train(const TrainFlags& f) {
           ? std::filesystem::path("runs") / (env->name() + "-" + f.algo + "-" + std::to_string(seed))
           : std::filesystem::path(f.out);
   const std::string checkpoint_path = (dir / "checkpoint.ckpt").string();
+  std::optional<OutputLock> lock;  // on the output rank, which alone writes the directory
+  if (resume && IsOutputRank() && std::filesystem::is_directory(dir)) lock.emplace(dir, "--resume");
   nlohmann::json checkpoint;
   if (resume) checkpoint = ReadCheckpoint(checkpoint_path);
   if (!resume && FromOutputRank(std::filesystem::exists(dir / "config.json")) && !f.force) {
@@ -206,7 +209,10 @@ int Train(const TrainFlags& f) {
   const std::string env_name = env->name();
   rl::Trainer trainer(std::move(env), std::move(strategy), t, evaluator.get());
   // Only now that every option has been accepted, so that a refused one leaves no empty directory behind.
-  if (IsOutputRank()) std::filesystem::create_directories(dir);
+  if (IsOutputRank()) {
+    std::filesystem::create_directories(dir);
+    if (!lock) lock.emplace(dir, "--out");
+  }
 
   nlohmann::json options = {{"env", env_name},
                             {"algo", c.algo},

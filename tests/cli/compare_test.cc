@@ -353,6 +353,9 @@ TEST(Compare, InterruptedComparisonResumes) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   ASSERT_FALSE(OutcomeFiles(dir).empty());
+  const Outcome busy = Sges("compare --resume " + dir.string());  // while the first one still runs
+  EXPECT_EQ(busy.status, 2);
+  EXPECT_NE(busy.output.find("in use by another sges process"), std::string::npos) << busy.output;
   kill(pid, SIGTERM);
   EXPECT_EQ(sges_test::Wait(pid), 128 + SIGTERM);
   const std::size_t saved = OutcomeFiles(dir).size();

@@ -102,6 +102,11 @@ TEST_F(TrainCli, KilledAndInterruptedTrainingsResumeBitIdentically) {
   EXPECT_EQ(Progress(killed), Progress(full));
   EXPECT_EQ(Read(killed / "policy.json"), Read(full / "policy.json"));
   pid = Spawn(With(kTrain, {"--out", stopped.string()}));
+  for (int i = 0; i < 6000 && !fs::exists(stopped / "checkpoint.ckpt"); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  // While it trains, a second process may not write its directory.
+  EXPECT_EQ(Wait(Spawn({"train", "--resume", stopped.string(), "--quiet"})), 2);
   SignalAfterCheckpoint(pid, stopped, SIGINT);
   EXPECT_EQ(Wait(pid), 128 + SIGINT);
   ASSERT_EQ(Wait(Spawn({"train", "--resume", stopped.string(), "--quiet"})), 0);
