@@ -254,7 +254,7 @@ int Compare(const CompareFlags& flags) {
   const std::string load_start = LoadAverage();
   std::optional<OutputLock> lock;
   if (resume) {
-    if (fs::is_directory(out)) lock.emplace(out, "--resume");
+    if (fs::is_directory(out) && lock.emplace(out).busy()) throw UsageError(DirectoryInUse("--resume", out));
     const nlohmann::json before = CheckResumable(out, ConfigJson(s, threads, "running").at("options"));
     if (before.at("status") == "complete") {
       std::printf("sges compare: %s is already complete (report: %s)\n", out.string().c_str(),
@@ -271,7 +271,7 @@ int Compare(const CompareFlags& flags) {
   } else {
     CheckOutput(out, flags.force);
     fs::create_directories(out);
-    lock.emplace(out, "--out");
+    if (lock.emplace(out).busy()) throw UsageError(DirectoryInUse("--out", out));
   }
   const auto t0 = std::chrono::steady_clock::now();
 

@@ -193,8 +193,11 @@ int Train(const TrainFlags& f) {
           ? std::filesystem::path("runs") / (env->name() + "-" + f.algo + "-" + std::to_string(seed))
           : std::filesystem::path(f.out);
   const std::string checkpoint_path = (dir / "checkpoint.ckpt").string();
-  std::optional<OutputLock> lock;  // on the output rank, which alone writes the directory
-  if (resume && IsOutputRank() && std::filesystem::is_directory(dir)) lock.emplace(dir, "--resume");
+  // The output rank alone writes the directory, and takes the lock; every rank learns whether it got it.
+  std::optional<OutputLock> lock;
+  bool busy = false;
+  if (resume && IsOutputRank() && std::filesystem::is_directory(dir)) busy = lock.emplace(dir).busy();
+  if (FromOutputRank(busy)) throw UsageError(DirectoryInUse("--resume", dir));
   nlohmann::json checkpoint;
   if (resume) checkpoint = ReadCheckpoint(checkpoint_path);
   if (!resume && FromOutputRank(std::filesystem::exists(dir / "config.json")) && !f.force) {
@@ -211,8 +214,9 @@ int Train(const TrainFlags& f) {
   // Only now that every option has been accepted, so that a refused one leaves no empty directory behind.
   if (IsOutputRank()) {
     std::filesystem::create_directories(dir);
-    if (!lock) lock.emplace(dir, "--out");
+    if (!lock) busy = lock.emplace(dir).busy();
   }
+  if (FromOutputRank(busy)) throw UsageError(DirectoryInUse("--out", dir));
 
   nlohmann::json options = {{"env", env_name},
                             {"algo", c.algo},
