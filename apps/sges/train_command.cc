@@ -360,8 +360,8 @@ int Eval(const std::string& path, int episodes, std::uint64_t seed, int threads)
   auto evaluator = MakeRunEvaluator(threads);
   const rl::ReturnSummary s =
       rl::EvaluatePolicy(policy, MakeEnv(policy.env), seed, episodes, evaluator.get());
-  std::printf("sges eval: env=%s episodes=%d mean=%.3f std=%.3f min=%.3f max=%.3f\n", policy.env.c_str(),
-              s.episodes, s.mean, s.std, s.min, s.max);
+  std::printf("sges eval: env=%s episodes=%d mean=%.3f std=%.3f min=%.3f max=%.3f mean_steps=%.1f\n",
+              policy.env.c_str(), s.episodes, s.mean, s.std, s.min, s.max, s.mean_steps);
   return 0;
 }
 

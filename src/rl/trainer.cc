@@ -33,8 +33,9 @@ ReturnSummary Summarize(const std::vector<double>& returns) {
 }
 
 // Evaluates episodes rollouts of theta (no perturbation) in evaluation mode.
-ReturnSummary RunEvaluation(RolloutObjective* objective, const Eigen::VectorXd& theta, const FilterSnapshot& filter,
-                            std::uint64_t iteration, int episodes, Evaluator* evaluator) {
+ReturnSummary RunEvaluation(RolloutObjective* objective, const Eigen::VectorXd& theta,
+                            const FilterSnapshot& filter, std::uint64_t iteration, int episodes,
+                            Evaluator* evaluator) {
   objective->BeginBatch(episodes, filter, RolloutMode::kEvaluate);
   CandidateBatch batch;
   batch.center = &theta;
@@ -49,7 +50,13 @@ ReturnSummary RunEvaluation(RolloutObjective* objective, const Eigen::VectorXd& 
   evaluator->Evaluate(*objective, batch, values);
   std::vector<double> returns;
   for (double v : values) returns.push_back(-v);
-  return Summarize(returns);
+  ReturnSummary s = Summarize(returns);
+  if (episodes > 0) {
+    double steps = 0.0;
+    for (const RolloutRecord& r : objective->batch().records) steps += static_cast<double>(r.episode.steps);
+    s.mean_steps = steps / episodes;
+  }
+  return s;
 }
 
 }  // namespace
@@ -193,12 +200,14 @@ void Trainer::LoadState(const nlohmann::json& state) {
                                 objective_.name());
   }
   if (state.at("seed").get<std::uint64_t>() != options_.seed) {
-    throw std::invalid_argument("Trainer: state has seed " + std::to_string(state.at("seed").get<std::uint64_t>()) +
-                                ", this run has " + std::to_string(options_.seed));
+    throw std::invalid_argument("Trainer: state has seed " +
+                                std::to_string(state.at("seed").get<std::uint64_t>()) + ", this run has " +
+                                std::to_string(options_.seed));
   }
   strategy_->LoadState(state.at("strategy"));
   filter_.mutable_stat().LoadState(state.at("filter_stat"));
-  filter_.set_snapshot(FilterFromJson(state.at("filter_snapshot"), objective_.environment().observation_size()));
+  filter_.set_snapshot(
+      FilterFromJson(state.at("filter_snapshot"), objective_.environment().observation_size()));
   timesteps_ = state.at("timesteps").get<std::int64_t>();
   episodes_ = state.at("episodes").get<std::int64_t>();
   unstable_ = state.at("unstable").get<std::int64_t>();
@@ -207,7 +216,8 @@ void Trainer::LoadState(const nlohmann::json& state) {
 
 Policy Policy::FromJson(const nlohmann::json& doc) {
   try {
-    if (doc.at("format").get<std::string>() != "sges-policy") throw std::invalid_argument("not an sges policy");
+    if (doc.at("format").get<std::string>() != "sges-policy")
+      throw std::invalid_argument("not an sges policy");
     if (doc.at("version").get<int>() != 1) {
       throw std::invalid_argument("policy format version " + Str(doc.at("version").get<int>()) +
                                   " is not supported (expected 1)");
@@ -232,8 +242,8 @@ Policy Policy::FromJson(const nlohmann::json& doc) {
 ReturnSummary EvaluatePolicy(const Policy& policy, std::unique_ptr<Environment> env, std::uint64_t seed,
                              int episodes, Evaluator* evaluator) {
   if (env->observation_size() != policy.observation_size || env->action_size() != policy.action_size) {
-    throw std::invalid_argument("policy sizes " + Str(policy.observation_size) + "/" + Str(policy.action_size) +
-                                " do not match " + env->name());
+    throw std::invalid_argument("policy sizes " + Str(policy.observation_size) + "/" +
+                                Str(policy.action_size) + " do not match " + env->name());
   }
   RolloutObjective objective(std::move(env), seed);
   return RunEvaluation(&objective, policy.weights, policy.filter, 0, episodes, evaluator);

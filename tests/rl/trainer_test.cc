@@ -114,6 +114,12 @@ TEST(Trainer, PolicyJsonRoundTripsAndReplays) {
   EXPECT_EQ(s.episodes, 4);
   EXPECT_LE(s.min, s.mean);
   EXPECT_LE(s.mean, s.max);
+  EXPECT_GE(s.mean_steps, 1.0);
+  EXPECT_LE(s.mean_steps, 50.0);  // PointEnv's episode limit
+  // A policy that does not move never leaves PointEnv's region: every episode runs to the limit.
+  Policy still = p;
+  still.weights.setZero();
+  EXPECT_EQ(EvaluatePolicy(still, std::make_unique<PointEnv>(), 5, 4, ev.get()).mean_steps, 50.0);
   nlohmann::json bad = doc;
   bad["weights"] = std::vector<double>(3, 0.0);
   EXPECT_THROW(Policy::FromJson(bad), std::invalid_argument);
@@ -128,9 +134,11 @@ TEST(Trainer, RejectsMismatchedStrategyAndOptions) {
   o.es.noise_table_size = NoiseTable::kBlockSize;
   o.sampler.subspace_dim = 2;
   o.sampler.warmup = 2;
-  EXPECT_THROW(Trainer(std::make_unique<PointEnv>(), MakeSges(Eigen::VectorXd::Zero(9), o), Options(3), ev.get()),
+  EXPECT_THROW(
+      Trainer(std::make_unique<PointEnv>(), MakeSges(Eigen::VectorXd::Zero(9), o), Options(3), ev.get()),
+      std::invalid_argument);
+  EXPECT_THROW(Trainer(std::make_unique<PointEnv>(), RlSges(1), TrainerOptions{}, ev.get()),
                std::invalid_argument);
-  EXPECT_THROW(Trainer(std::make_unique<PointEnv>(), RlSges(1), TrainerOptions{}, ev.get()), std::invalid_argument);
 }
 
 }  // namespace

@@ -17,12 +17,12 @@ namespace sges::rl {
 
 /// Options of the training loop (the strategy has its own).
 struct TrainerOptions {
-  std::uint64_t seed = 0;          ///< Run seed (reset noise; the strategy's directions use its own copy).
-  std::int64_t max_timesteps = 0;  ///< Stop once this many training steps are done (0: no limit).
+  std::uint64_t seed = 0;           ///< Run seed (reset noise; the strategy's directions use its own copy).
+  std::int64_t max_timesteps = 0;   ///< Stop once this many training steps are done (0: no limit).
   std::int64_t max_iterations = 0;  ///< Stop after this many iterations (0: no limit).
-  int eval_every = 10;             ///< Evaluate every this many iterations (and after the last).
-  int eval_episodes = 20;          ///< Evaluation episodes, filter frozen, not counted in timesteps.
-  int episode_steps = 0;           ///< Step cap of an episode (0: the task's limit, 1000).
+  int eval_every = 10;              ///< Evaluate every this many iterations (and after the last).
+  int eval_episodes = 20;           ///< Evaluation episodes, filter frozen, not counted in timesteps.
+  int episode_steps = 0;            ///< Step cap of an episode (0: the task's limit, 1000).
 
   /// Returns true if usable; otherwise writes the offending field and value to why.
   bool IsValid(std::string* why) const;
@@ -30,20 +30,21 @@ struct TrainerOptions {
 
 /// Mean, spread and extremes of evaluation returns.
 struct ReturnSummary {
-  double mean = std::numeric_limits<double>::quiet_NaN();  ///< Mean return.
-  double std = std::numeric_limits<double>::quiet_NaN();   ///< Population standard deviation.
-  double min = std::numeric_limits<double>::quiet_NaN();   ///< Smallest return.
-  double max = std::numeric_limits<double>::quiet_NaN();   ///< Largest return.
-  int episodes = 0;                                        ///< Episodes run.
+  double mean = std::numeric_limits<double>::quiet_NaN();        ///< Mean return.
+  double std = std::numeric_limits<double>::quiet_NaN();         ///< Population standard deviation.
+  double min = std::numeric_limits<double>::quiet_NaN();         ///< Smallest return.
+  double max = std::numeric_limits<double>::quiet_NaN();         ///< Largest return.
+  int episodes = 0;                                              ///< Episodes run.
+  double mean_steps = std::numeric_limits<double>::quiet_NaN();  ///< Mean episode length in steps.
 };
 
 /// One row of progress.csv.
 struct TrainRecord {
-  std::int64_t iteration = 0;          ///< Completed iterations.
-  std::int64_t timesteps = 0;          ///< Training environment steps so far.
-  std::int64_t episodes = 0;           ///< Training episodes so far.
+  std::int64_t iteration = 0;  ///< Completed iterations.
+  std::int64_t timesteps = 0;  ///< Training environment steps so far.
+  std::int64_t episodes = 0;   ///< Training episodes so far.
   double train_return_mean = std::numeric_limits<double>::quiet_NaN();  ///< Mean return of this batch.
-  ReturnSummary eval;                  ///< Evaluation after this iteration (episodes = 0 if none).
+  ReturnSummary eval;  ///< Evaluation after this iteration (episodes = 0 if none).
   double alpha = std::numeric_limits<double>::quiet_NaN();  ///< The strategy's alpha.
   std::int64_t unstable_episodes = 0;  ///< Episodes so far that ended in a diverged simulation.
   double seconds = 0.0;                ///< Wall-clock seconds so far.
@@ -96,11 +97,11 @@ class Trainer {
 
 /// Reads a policy written by Trainer::PolicyJson: weights (row-major) and the frozen filter.
 struct Policy {
-  std::string env;          ///< Gym id.
+  std::string env;           ///< Gym id.
   int observation_size = 0;  ///< Observation length.
-  int action_size = 0;      ///< Action length.
-  Eigen::VectorXd weights;  ///< Row-major W.
-  FilterSnapshot filter;    ///< Normalisation.
+  int action_size = 0;       ///< Action length.
+  Eigen::VectorXd weights;   ///< Row-major W.
+  FilterSnapshot filter;     ///< Normalisation.
   /// Parses a policy file's JSON; throws std::invalid_argument naming what is missing or inconsistent.
   static Policy FromJson(const nlohmann::json& doc);
 };
