@@ -9,7 +9,9 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,14 @@ struct Outcome {
   int status;          ///< Exit status, or -1 if the process did not exit normally.
   std::string output;  ///< What it wrote to stdout and stderr.
 };
+
+/// Returns the whole content of the file at path (empty if it cannot be read).
+inline std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream content;
+  content << in.rdbuf();
+  return content.str();
+}
 
 /// Runs `sges args` through the shell and captures its output.
 inline Outcome Sges(const std::string& args) {

@@ -55,12 +55,7 @@ std::vector<std::vector<std::string>> ReadCsv(const fs::path& path) {
   return rows;
 }
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string Slurp(const fs::path& path) { return sges_test::ReadFile(path); }
 
 // func/algo -> "median,min,max" of summary.csv.
 std::map<std::string, std::string> SummaryLosses(const fs::path& dir) {

@@ -9,7 +9,6 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -118,8 +117,7 @@ TEST(Resume, ResumedWithALargerBudgetRunsOnAsIfGivenItFromTheStart) {
     EXPECT_LT(first.size(), History(whole).size());
     ASSERT_EQ(Sges({"run", "--resume", extended.string(), "--budget", "6000"}), 0);
     EXPECT_EQ(History(extended), History(whole));
-    std::ifstream config(extended / "config.json");
-    const std::string text((std::istreambuf_iterator<char>(config)), std::istreambuf_iterator<char>());
+    const std::string text = sges_test::ReadFile(extended / "config.json");
     EXPECT_NE(text.find("\"budget\": 6000"), std::string::npos) << text;
     // Complete under the recorded budget: a plain resume changes nothing; so does a smaller budget.
     ASSERT_EQ(Sges({"run", "--resume", extended.string()}), 0);
@@ -137,12 +135,9 @@ TEST(Resume, ResumedWithAHigherIterationLimitRunsOn) {
   ASSERT_EQ(Sges({"run", "--resume", extended.string(), "--max-iterations", "40"}), 0);
   EXPECT_EQ(History(extended), History(whole));
   // The limit lifted but an evaluation budget under what was spent: nothing to do, and nothing rewritten.
-  std::ifstream before_file(extended / "config.json");
-  const std::string before((std::istreambuf_iterator<char>(before_file)), std::istreambuf_iterator<char>());
+  const std::string before = sges_test::ReadFile(extended / "config.json");
   ASSERT_EQ(Sges({"run", "--resume", extended.string(), "--max-iterations", "0", "--budget", "200"}), 0);
-  std::ifstream after_file(extended / "config.json");
-  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(after_file)), std::istreambuf_iterator<char>()),
-            before);
+  EXPECT_EQ(sges_test::ReadFile(extended / "config.json"), before);
   EXPECT_EQ(History(extended), History(whole));
 }
 

@@ -31,12 +31,7 @@ pid_t Spawn(std::vector<std::string> args, const std::string& model_dir = SGES_M
 }
 using sges_test::Wait;
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string Read(const fs::path& p) { return sges_test::ReadFile(p); }
 
 // progress.csv without its timing columns (steps_per_second, seconds).
 std::string Progress(const fs::path& dir) {
