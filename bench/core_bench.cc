@@ -164,19 +164,20 @@ void BM_TallProduct50(benchmark::State& state) {
   }
 }
 
-// Guided ES's 50 directions sqrt(a) e + G w, e from consecutive noise-table slices at a new place each
+// Guided ES's 50 directions sqrt(a) e + G w, e a panel-major block of the noise table at a new place each
 // time (as in a run): /0 copies e, then accumulates the product; /1 does both in one pass.
 void BM_TallProductAdd(benchmark::State& state) {
   const auto table = sges::NoiseTable::Shared(kSeed);
   const Eigen::MatrixXd g = Eigen::MatrixXd::Random(kN, 20), w = Eigen::MatrixXd::Random(20, kPairs);
   Eigen::MatrixXd out(kN, kPairs);
-  std::vector<const double*> e(kPairs);
   std::int64_t base = 0;
   for (auto _ : state) {
     base = (base + 7919 * kN) % (table->size() - kPairs * kN);
-    for (int i = 0; i < kPairs; ++i) e[i] = table->data(base + i * kN);
+    const double* e = table->data(base);
     if (state.range(0) == 0) {
-      for (int i = 0; i < kPairs; ++i) out.col(i) = 0.5 * Eigen::Map<const Eigen::VectorXd>(e[i], kN);
+      for (int j = 0; j < kPairs; ++j) {
+        for (int i = 0; i < kN; ++i) out(i, j) = 0.5 * e[sges::PanelOffset(i, j, kN, kPairs)];
+      }
       sges::MultiplyTall(g, w, out, /*accumulate=*/true);
     } else {
       sges::MultiplyTallAdd(g, w, e, 0.5, out);

@@ -97,20 +97,30 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   const double a = options_.alpha;
   const double sub_scale = std::sqrt(static_cast<double>(n_) * (1.0 - a) / r);
   const double full_scale = std::sqrt(a);
-  // Per direction: e is its slice of the iteration's run, z its r-entry slice of a second, independent run
-  // (read from the table like e, instead of r normals drawn from the direction's stream).
+  // The e of all m directions are one block of m n consecutive table entries, from where direction
+  // first_index's slice would start, laid out panel-major (see PanelOffset): the product reads it in
+  // memory order. A block that would run past the table's end continues at its start, through a copy.
+  // z is each direction's r-entry slice of a second, independent run of the table.
   out->buffer.resize(n_, m);
+  const std::int64_t size = request.table->size();
+  const std::int64_t entries = static_cast<std::int64_t>(m) * n_;
+  const std::int64_t start = slices.offset(request.first_index);
+  const double* e = request.table->data(start);
+  if (start + entries > size) {
+    wrapped_.resize(static_cast<size_t>(entries));
+    const double* table = request.table->data();
+    for (std::int64_t q = 0; q < entries; ++q) wrapped_[q] = table[(start + q) % size];
+    e = wrapped_.data();
+  }
   const TableSlices z_slices(request, r, /*run=*/1);
   z_.resize(r, m);
-  e_.resize(static_cast<size_t>(m));
   for (int i = 0; i < m; ++i) {
     const std::uint64_t index = request.first_index + static_cast<std::uint64_t>(i);
-    e_[i] = slices(index);
     z_.col(i) = Eigen::Map<const Eigen::VectorXd>(z_slices(index), r);
   }
-  // buffer = full_scale * E + sub_scale * G (C Z), the copy of E overlapping the product.
+  // buffer = full_scale * E + sub_scale * G (C Z), in one pass.
   w_.noalias() = sub_scale * (guide.coefficients() * z_);
-  MultiplyTallAdd(guide.columns().leftCols(guide.size()), w_, e_, full_scale, out->buffer);
+  MultiplyTallAdd(guide.columns().leftCols(guide.size()), w_, e, full_scale, out->buffer);
   const bool exact = request.normalization == Normalization::kExactNorm;
   for (int i = 0; i < m; ++i) {
     out->raw.push_back(out->buffer.col(i).data());

@@ -1,6 +1,6 @@
 #include "sges/es/tall_product.h"
 
-#include <span>
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -60,11 +60,12 @@ void CheckSizes(const char* who, Eigen::Index n, Eigen::Index k, Eigen::Index w_
   }
 }
 
-// out(r : r + kRows, c) = s * e[c][r : r + kRows] + g(r : r + kRows, :) w(:, c) for c < cols, the
-// scaled e rounded before the sum (as a copy followed by an accumulating product would round it).
+// out(r : r + kRows, c) = s * e[c * es : c * es + kRows] + g(r : r + kRows, :) w(:, c) for c < cols, g
+// already offset to row r and e to this block's rows of column 0; the scaled e is rounded before the sum
+// (as a copy followed by an accumulating product would round it).
 template <int cols>
-void BlockAdd(const double* g, Eigen::Index gs, int k, const double* w, Eigen::Index ws,
-              const double* const* e, double s, Eigen::Index r, double* out, Eigen::Index os) {
+void BlockAdd(const double* g, Eigen::Index gs, int k, const double* w, Eigen::Index ws, const double* e,
+              Eigen::Index es, double s, double* out, Eigen::Index os) {
   using Eigen::internal::padd;
   using Eigen::internal::ploadu;
   using Eigen::internal::pmul;
@@ -74,7 +75,7 @@ void BlockAdd(const double* g, Eigen::Index gs, int k, const double* w, Eigen::I
   const Packet scale = Eigen::internal::pset1<Packet>(s);
   for (int c = 0; c < cols; ++c) {
     for (int h = 0; h < kRows; h += kPacket) {
-      Packet scaled = pmul(scale, ploadu<Packet>(e[c] + r + h));
+      Packet scaled = pmul(scale, ploadu<Packet>(e + c * es + h));
       KeepRounded(scaled);
       pstoreu(out + c * os + h, padd(scaled, ploadu<Packet>(acc[c].data() + h)));
     }
@@ -83,52 +84,53 @@ void BlockAdd(const double* g, Eigen::Index gs, int k, const double* w, Eigen::I
 
 }  // namespace
 
+Eigen::Index PanelOffset(Eigen::Index row, Eigen::Index col, Eigen::Index n, Eigen::Index m) {
+  const Eigen::Index first = row / kNoisePanelRows * kNoisePanelRows;
+  const Eigen::Index height = std::min<Eigen::Index>(kNoisePanelRows, n - first);
+  return first * m + col * height + (row - first);
+}
+
 void MultiplyTallAdd(const Eigen::Ref<const Eigen::MatrixXd>& g, const Eigen::Ref<const Eigen::MatrixXd>& w,
-                     std::span<const double* const> e, double e_scale, Eigen::Ref<Eigen::MatrixXd> out) {
+                     const double* e, double e_scale, Eigen::Ref<Eigen::MatrixXd> out) {
+  static_assert(kNoisePanelRows % kRows == 0, "a block of rows must lie in one panel");
   const Eigen::Index n = g.rows(), m = w.cols();
   const int k = static_cast<int>(g.cols());
   CheckSizes("MultiplyTallAdd", n, k, w.rows(), m, out.rows(), out.cols());
-  if (static_cast<Eigen::Index>(e.size()) != m) {
-    throw std::invalid_argument("MultiplyTallAdd: " + std::to_string(e.size()) + " vectors e for " +
-                                std::to_string(m) + " columns");
-  }
   const Eigen::Index gs = g.outerStride(), ws = w.outerStride(), os = out.outerStride();
   const Eigen::Index full_rows = n / kRows * kRows;
-  const Eigen::Index blocks = m / kCols;
-  // The e vectors come from memory, not the cache: each row step prefetches the e entries kAhead rows
-  // further on in processing order (down the block's columns, then into the next block's), so that their
-  // loads overlap the arithmetic. Of 32 to 2048 rows ahead, 64 to 512 were fastest, within the noise of
-  // one another (bench/core_bench.cc, BM_TallProductAdd).
-  constexpr Eigen::Index kAhead = 128;
-  for (Eigen::Index b = 0; b < blocks; ++b) {
-    const Eigen::Index j = b * kCols;
-    for (Eigen::Index r = 0; r < full_rows; r += kRows) {
-      Eigen::Index pr = r + kAhead, pb = b;
-      if (pr >= full_rows) {
-        pr -= full_rows;
-        ++pb;
+  const Eigen::Index panel = kNoisePanelRows * m;  // entries of a full panel
+  for (Eigen::Index r = 0; r < full_rows; r += kRows) {
+    const Eigen::Index first = r / kNoisePanelRows * kNoisePanelRows;
+    const Eigen::Index height = std::min<Eigen::Index>(kNoisePanelRows, n - first);
+    const double* ep = e + first * m + (r - first);  // column 0 of this block's rows
+    // The panels follow one another in memory, so the next one is fetched while this one is used: each
+    // column block prefetches its own part of it, one panel ahead (bench/core_bench.cc, BM_TallProductAdd:
+    // 1 to 4 panels ahead, or the whole next panel at once, were slower).
+    const bool ahead = r == first && first + 2 * kNoisePanelRows <= n;
+    Eigen::Index j = 0;
+    for (; j + kCols <= m; j += kCols) {
+      if (ahead) {
+        const double* next = e + first * m + panel + j * kNoisePanelRows;
+        for (int q = 0; q < kCols * kNoisePanelRows; q += 8) __builtin_prefetch(next + q);
       }
-      if (pb < blocks && pr < full_rows) {
-        for (int c = 0; c < kCols; ++c) {
-          const double* p = e[pb * kCols + c] + pr;
-          __builtin_prefetch(p);
-          __builtin_prefetch(p + kRows / 2);
-        }
-      }
-      BlockAdd<kCols>(g.data() + r, gs, k, w.data() + j * ws, ws, e.data() + j, e_scale, r,
+      BlockAdd<kCols>(g.data() + r, gs, k, w.data() + j * ws, ws, ep + j * height, height, e_scale,
                       out.data() + j * os + r, os);
     }
-  }
-  for (Eigen::Index j = blocks * kCols; j < m; ++j) {
-    for (Eigen::Index r = 0; r < full_rows; r += kRows) {
-      BlockAdd<1>(g.data() + r, gs, k, w.data() + j * ws, ws, e.data() + j, e_scale, r,
+    for (; j + 2 <= m; j += 2) {
+      BlockAdd<2>(g.data() + r, gs, k, w.data() + j * ws, ws, ep + j * height, height, e_scale,
+                  out.data() + j * os + r, os);
+    }
+    for (; j < m; ++j) {
+      BlockAdd<1>(g.data() + r, gs, k, w.data() + j * ws, ws, ep + j * height, height, e_scale,
                   out.data() + j * os + r, os);
     }
   }
   if (full_rows < n) {
     const Eigen::Index rest = n - full_rows;
     for (Eigen::Index j = 0; j < m; ++j) {
-      out.col(j).tail(rest) = e_scale * Eigen::Map<const Eigen::VectorXd>(e[j] + full_rows, rest);
+      for (Eigen::Index i = 0; i < rest; ++i) {
+        out(full_rows + i, j) = e_scale * e[PanelOffset(full_rows + i, j, n, m)];
+      }
     }
     out.bottomRows(rest).noalias() += g.bottomRows(rest) * w;
   }

@@ -9,6 +9,7 @@
 #include "sges/driver.h"
 #include "sges/es/factories.h"
 #include "sges/es/isotropic_sampler.h"
+#include "sges/es/tall_product.h"
 #include "sges/eval/evaluator.h"
 #include "sges/problems/functions.h"
 
@@ -91,6 +92,43 @@ TEST(GuidedSampler, SecondMomentMatchesTheGuidedCovariance) {
     const double se = std::sqrt((sq - sq.mean()).square().sum() / (m - 1) / m);
     EXPECT_NEAR(sq.mean(), kN, 5 * se) << "a = " << a;
   }
+}
+
+// Direction i's e is column i of the iteration's block of m n table entries, laid out panel-major, from
+// where its first slice would start; a block that runs past the table's end continues at entry 0. Checked
+// for a stream whose block fits and one whose block wraps (the smallest table: one block of 2^16).
+TEST(GuidedSampler, IsotropicPartIsItsColumnOfTheIterationsPanelMajorBlock) {
+  const double a = 0.5;
+  const int m = 50;
+  const NoiseTable table(17, 1);
+  GuidedSampler s = ReadySampler(a);
+  const Eigen::MatrixXd u = s.Basis();
+  SampleRequest req;
+  req.seed = 3;
+  req.count = m;
+  req.table = &table;
+  int fits = 0, wraps = 0;
+  for (std::uint64_t stream = 0; stream < 2000 && (fits < 1 || wraps < 1); ++stream) {
+    req.stream = stream;
+    const std::int64_t start = TableSlices(req, kN).offset(0);
+    const bool wrapped = start + m * kN > table.size();
+    if (wrapped ? wraps > 0 : fits > 0) continue;
+    ++(wrapped ? wraps : fits);
+    DirectionSet set;
+    s.Sample(req, &set);
+    const TableSlices z_slices(req, kK, /*run=*/1);
+    for (int i = 0; i < m; ++i) {
+      Eigen::VectorXd e(kN);
+      for (int j = 0; j < kN; ++j) e(j) = *table.data((start + PanelOffset(j, i, kN, m)) % table.size());
+      const Eigen::VectorXd z =
+          Eigen::Map<const Eigen::VectorXd>(z_slices(static_cast<std::uint64_t>(i)), kK);
+      const Eigen::VectorXd expected = std::sqrt(a) * e + std::sqrt(kN * (1.0 - a) / kK) * (u * z);
+      EXPECT_LT((set.Raw(i, kN) - expected).cwiseAbs().maxCoeff(), 1e-12)
+          << "stream " << stream << " i " << i;
+    }
+  }
+  EXPECT_EQ(fits, 1);
+  EXPECT_EQ(wraps, 1);
 }
 
 TEST(GuidedSampler, ExactNormDirectionsHaveNormSqrtN) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace sges {
@@ -34,18 +35,42 @@ TEST(MultiplyTall, WorksOnBlocksOfLargerMatrices) {
   EXPECT_EQ(big_out.col(11).cwiseAbs().maxCoeff(), 0.0);
 }
 
+// Every entry of an n x m matrix has its own place in the panel-major layout, and the places fill
+// [0, n m): panels one after another, each column-major.
+TEST(PanelOffset, IsABijectionOntoTheBlock) {
+  for (int n : {1, 15, 16, 17, 40, 1000}) {
+    for (int m : {1, 3, 50}) {
+      std::vector<int> hits(static_cast<size_t>(n) * m, 0);
+      for (int j = 0; j < m; ++j) {
+        for (int i = 0; i < n; ++i) {
+          const Eigen::Index q = PanelOffset(i, j, n, m);
+          ASSERT_GE(q, 0);
+          ASSERT_LT(q, static_cast<Eigen::Index>(n) * m);
+          ++hits[static_cast<size_t>(q)];
+        }
+      }
+      EXPECT_TRUE(std::all_of(hits.begin(), hits.end(), [](int h) { return h == 1; })) << n << " " << m;
+    }
+  }
+  // n = 40, m = 3: panels of 16, 16 and 8 rows.
+  EXPECT_EQ(PanelOffset(0, 1, 40, 3), 16);
+  EXPECT_EQ(PanelOffset(17, 0, 40, 3), 49);
+  EXPECT_EQ(PanelOffset(33, 2, 40, 3), 96 + 16 + 1);
+}
+
 // The fused form must give exactly the bits of the two steps it replaces (Guided ES's directions, and so
 // its trajectories, do not depend on which one runs).
 TEST(MultiplyTallAdd, EqualsCopyThenAccumulateBitForBit) {
-  for (int n : {1, 7, 16, 17, 300, 1000}) {
+  for (int n : {1, 7, 16, 17, 40, 300, 1000}) {
     for (int k : {1, 3, 20}) {
-      for (int m : {1, 5, 6, 7, 13, 50}) {
+      for (int m : {1, 2, 5, 6, 7, 13, 50}) {
         const Eigen::MatrixXd g = Eigen::MatrixXd::Random(n, k), w = Eigen::MatrixXd::Random(k, m);
-        const Eigen::MatrixXd source = Eigen::MatrixXd::Random(n + 3, m);
-        std::vector<const double*> e;
-        for (int j = 0; j < m; ++j) e.push_back(source.col(j).data() + j % 3);  // unaligned starts too
+        const Eigen::VectorXd source = Eigen::VectorXd::Random(static_cast<Eigen::Index>(n) * m + 1);
+        const double* e = source.data() + 1;  // an unaligned start too
         Eigen::MatrixXd expected(n, m);
-        for (int j = 0; j < m; ++j) expected.col(j) = 0.7 * Eigen::Map<const Eigen::VectorXd>(e[j], n);
+        for (int j = 0; j < m; ++j) {
+          for (int i = 0; i < n; ++i) expected(i, j) = 0.7 * e[PanelOffset(i, j, n, m)];
+        }
         MultiplyTall(g, w, expected, /*accumulate=*/true);
         Eigen::MatrixXd out = Eigen::MatrixXd::Constant(n, m, 99.0);
         MultiplyTallAdd(g, w, e, 0.7, out);
@@ -57,11 +82,10 @@ TEST(MultiplyTallAdd, EqualsCopyThenAccumulateBitForBit) {
 
 TEST(MultiplyTallAdd, RejectsMismatchedSizes) {
   Eigen::MatrixXd out(5, 3);
-  const double x[5] = {};
-  const std::vector<const double*> two = {x, x}, three = {x, x, x};
-  EXPECT_THROW(MultiplyTallAdd(Eigen::MatrixXd::Zero(5, 2), Eigen::MatrixXd::Zero(2, 3), two, 1.0, out),
+  const double x[15] = {};
+  EXPECT_THROW(MultiplyTallAdd(Eigen::MatrixXd::Zero(5, 2), Eigen::MatrixXd::Zero(3, 3), x, 1.0, out),
                std::invalid_argument);
-  EXPECT_THROW(MultiplyTallAdd(Eigen::MatrixXd::Zero(5, 2), Eigen::MatrixXd::Zero(3, 3), three, 1.0, out),
+  EXPECT_THROW(MultiplyTallAdd(Eigen::MatrixXd::Zero(4, 2), Eigen::MatrixXd::Zero(2, 3), x, 1.0, out),
                std::invalid_argument);
 }
 

@@ -79,7 +79,7 @@ class GuidedSampler final : public DirectionSampler {
   // Scratch of Sample, kept to avoid allocations.
   Eigen::MatrixXd z_;
   Eigen::MatrixXd w_;
-  std::vector<const double*> e_;
+  std::vector<double> wrapped_;  // e of a block that wraps around the table's end
 };
 
 }  // namespace sges

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <span>
 
 namespace sges {
 
@@ -14,12 +13,24 @@ namespace sges {
 void MultiplyTall(const Eigen::Ref<const Eigen::MatrixXd>& g, const Eigen::Ref<const Eigen::MatrixXd>& w,
                   Eigen::Ref<Eigen::MatrixXd> out, bool accumulate = false);
 
-/// Writes out.col(c) = e_scale * e[c] + g * w.col(c) for every column c, e[c] pointing at n doubles.
+/// Rows per panel of the panel-major layout of MultiplyTallAdd's e.
 ///
-/// Bit for bit what copying e_scale * e[c] into out and calling MultiplyTall with accumulate gives, in one
-/// pass over out that prefetches the e vectors (slices of a noise table much larger than the cache) ahead
-/// of their use, so that reading them overlaps the arithmetic.
+/// Fixed, not the SIMD width, so that which noise-table entries a Guided ES direction gets is the same on
+/// every machine.
+inline constexpr int kNoisePanelRows = 16;
+
+/// Returns where entry (row, col) of an n x m matrix stored panel-major lies.
+///
+/// Panel-major: the rows are cut into panels of kNoisePanelRows (the last one holds the n % kNoisePanelRows
+/// rows left, if any), the panels lie one after another, each column-major.
+Eigen::Index PanelOffset(Eigen::Index row, Eigen::Index col, Eigen::Index n, Eigen::Index m);
+
+/// Writes out = e_scale * E + g * w, E the n x m matrix stored panel-major at e (see PanelOffset).
+///
+/// Bit for bit what copying e_scale * E into out and calling MultiplyTall with accumulate gives, in one
+/// pass over out and over E in memory order, prefetching E (a block of a noise table much larger than
+/// the cache) a panel ahead of its use, so that reading it overlaps the arithmetic.
 void MultiplyTallAdd(const Eigen::Ref<const Eigen::MatrixXd>& g, const Eigen::Ref<const Eigen::MatrixXd>& w,
-                     std::span<const double* const> e, double e_scale, Eigen::Ref<Eigen::MatrixXd> out);
+                     const double* e, double e_scale, Eigen::Ref<Eigen::MatrixXd> out);
 
 }  // namespace sges
