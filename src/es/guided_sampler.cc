@@ -1,5 +1,7 @@
 #include "sges/es/guided_sampler.h"
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -97,16 +99,17 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   const double a = options_.alpha;
   const double sub_scale = std::sqrt(static_cast<double>(n_) * (1.0 - a) / r);
   const double full_scale = std::sqrt(a);
-  // The e of all m directions are one block of m n consecutive table entries, from where direction
-  // first_index's slice would start, laid out panel-major (see PanelOffset): the product reads it in
-  // memory order. A block that would run past the table's end continues at its start, through a copy.
-  // z is each direction's r-entry slice of a second, independent run of the table.
+  // The e of all m directions are one block of m n consecutive table entries, laid out panel-major (see
+  // PanelOffset) so that the product reads it in memory order: the slice of length m n that TableSlices
+  // gives direction first_index, which never runs past the table's end. Only a block longer than the
+  // table (or than 2^31 - 1 entries) wraps: its entry q is table entry (start + q) mod size, through a copy.
   out->buffer.resize(n_, m);
   const std::int64_t size = request.table->size();
   const std::int64_t entries = static_cast<std::int64_t>(m) * n_;
-  const std::int64_t start = slices.offset(request.first_index);
+  const int block = static_cast<int>(std::min({entries, size, std::int64_t{INT_MAX}}));
+  const std::int64_t start = TableSlices(request, block).offset(request.first_index);
   const double* e = request.table->data(start);
-  if (start + entries > size) {
+  if (entries > block) {
     wrapped_.resize(static_cast<size_t>(entries));
     const double* table = request.table->data();
     for (std::int64_t q = 0; q < entries; ++q) wrapped_[q] = table[(start + q) % size];

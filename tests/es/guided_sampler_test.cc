@@ -94,41 +94,40 @@ TEST(GuidedSampler, SecondMomentMatchesTheGuidedCovariance) {
   }
 }
 
-// Direction i's e is column i of the iteration's block of m n table entries, laid out panel-major, from
-// where its first slice would start; a block that runs past the table's end continues at entry 0. Checked
-// for a stream whose block fits and one whose block wraps (the smallest table: one block of 2^16).
+// Direction i's e is column i of the iteration's block of m n table entries, laid out panel-major: the
+// slice of length m n that TableSlices gives the first direction, which never runs past the table's end;
+// a block longer than the table (here 7000 directions of 10 on the smallest table, one block of 2^16)
+// wraps around it.
 TEST(GuidedSampler, IsotropicPartIsItsColumnOfTheIterationsPanelMajorBlock) {
   const double a = 0.5;
-  const int m = 50;
   const NoiseTable table(17, 1);
   GuidedSampler s = ReadySampler(a);
   const Eigen::MatrixXd u = s.Basis();
-  SampleRequest req;
-  req.seed = 3;
-  req.count = m;
-  req.table = &table;
-  int fits = 0, wraps = 0;
-  for (std::uint64_t stream = 0; stream < 2000 && (fits < 1 || wraps < 1); ++stream) {
-    req.stream = stream;
-    const std::int64_t start = TableSlices(req, kN).offset(0);
-    const bool wrapped = start + m * kN > table.size();
-    if (wrapped ? wraps > 0 : fits > 0) continue;
-    ++(wrapped ? wraps : fits);
-    DirectionSet set;
-    s.Sample(req, &set);
-    const TableSlices z_slices(req, kK, /*run=*/1);
-    for (int i = 0; i < m; ++i) {
-      Eigen::VectorXd e(kN);
-      for (int j = 0; j < kN; ++j) e(j) = *table.data((start + PanelOffset(j, i, kN, m)) % table.size());
-      const Eigen::VectorXd z =
-          Eigen::Map<const Eigen::VectorXd>(z_slices(static_cast<std::uint64_t>(i)), kK);
-      const Eigen::VectorXd expected = std::sqrt(a) * e + std::sqrt(kN * (1.0 - a) / kK) * (u * z);
-      EXPECT_LT((set.Raw(i, kN) - expected).cwiseAbs().maxCoeff(), 1e-12)
-          << "stream " << stream << " i " << i;
+  for (int m : {50, 7000}) {
+    for (std::uint64_t stream : {0, 1, 2}) {
+      SampleRequest req;
+      req.seed = 3;
+      req.count = m;
+      req.table = &table;
+      req.stream = stream;
+      const std::int64_t block = std::min<std::int64_t>(std::int64_t{m} * kN, table.size());
+      const std::int64_t start = TableSlices(req, static_cast<int>(block)).offset(0);
+      EXPECT_LE(start + block, table.size());
+      DirectionSet set;
+      s.Sample(req, &set);
+      ASSERT_EQ(set.size(), m);
+      const TableSlices z_slices(req, kK, /*run=*/1);
+      for (int i = 0; i < m; ++i) {
+        Eigen::VectorXd e(kN);
+        for (int j = 0; j < kN; ++j) e(j) = *table.data((start + PanelOffset(j, i, kN, m)) % table.size());
+        const Eigen::VectorXd z =
+            Eigen::Map<const Eigen::VectorXd>(z_slices(static_cast<std::uint64_t>(i)), kK);
+        const Eigen::VectorXd expected = std::sqrt(a) * e + std::sqrt(kN * (1.0 - a) / kK) * (u * z);
+        ASSERT_LT((set.Raw(i, kN) - expected).cwiseAbs().maxCoeff(), 1e-12)
+            << "m " << m << " stream " << stream << " i " << i;
+      }
     }
   }
-  EXPECT_EQ(fits, 1);
-  EXPECT_EQ(wraps, 1);
 }
 
 TEST(GuidedSampler, ExactNormDirectionsHaveNormSqrtN) {
