@@ -175,8 +175,12 @@ void BM_TallProductAdd(benchmark::State& state) {
     base = (base + 7919 * kN) % (table->size() - kPairs * kN);
     const double* e = table->data(base);
     if (state.range(0) == 0) {
-      for (int j = 0; j < kPairs; ++j) {
-        for (int i = 0; i < kN; ++i) out(i, j) = 0.5 * e[sges::PanelOffset(i, j, kN, kPairs)];
+      for (int first = 0; first < kN; first += sges::kNoisePanelRows) {
+        const int height = std::min(sges::kNoisePanelRows, kN - first);
+        for (int j = 0; j < kPairs; ++j) {
+          out.col(j).segment(first, height) =
+              0.5 * Eigen::Map<const Eigen::VectorXd>(e + sges::PanelOffset(first, j, kN, kPairs), height);
+        }
       }
       sges::MultiplyTall(g, w, out, /*accumulate=*/true);
     } else {
