@@ -104,8 +104,8 @@ void MultiplyTallAdd(const Eigen::Ref<const Eigen::MatrixXd>& g, const Eigen::Re
     const Eigen::Index height = std::min<Eigen::Index>(kNoisePanelRows, n - first);
     const double* ep = e + first * m + (r - first);  // column 0 of this block's rows
     // The panels follow one another in memory, so the next one is fetched while this one is used: each
-    // column block prefetches its own part of it, one panel ahead (bench/core_bench.cc, BM_TallProductAdd:
-    // 1 to 4 panels ahead, or the whole next panel at once, were slower).
+    // column block prefetches its own part of it (one prefetch per 64-byte line), one panel ahead
+    // (docs/performance.md: two or four panels ahead, the whole next panel at once, or none were slower).
     const bool ahead = r == first && first + 2 * kNoisePanelRows <= n;
     Eigen::Index j = 0;
     for (; j + kCols <= m; j += kCols) {
