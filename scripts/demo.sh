@@ -5,8 +5,8 @@
 # evaluations per run, with Vanilla ES, Guided ES, SGES, ASEBO and CMA-ES (those this build registers), on
 # seeds 2016..2018 (the paper uses 2016..2020: docs/blackbox.md has that grid). The learning rate of every
 # ES-family algorithm is chosen per function from eta_ref in {0.5, 0.1, 0.01, 0.001} (eta = eta_ref / n) on
-# seed 2016. 126 runs, about 3 min 10 s of CPU: measured 1 min 39 s on 2 idle cores and 4 min 21 s on 2
-# cores shared with other jobs (load average 5). Most of it is the 12 CMA-ES runs (9-28 s each).
+# seed 2016. 126 runs, about 3 min 30 s of CPU: measured 1 min 18 s on 2 idle cores (2026-12-16) and 4 min
+# 21 s on 2 cores shared with other jobs (load average 5, 2026-12-15). Most of it is the 12 CMA-ES runs (9-28 s each).
 # SGES_DEMO_BUDGET, SGES_DEMO_DIM and SGES_DEMO_SEEDS shrink it for a quicker look.
 set -euo pipefail
 build=${1:-build}
