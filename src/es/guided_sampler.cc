@@ -88,9 +88,8 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
       ClearSurrogates();
     }
   }
-  const TableSlices slices(request, n_);
   if (!subspace_active() || options_.alpha == 1.0) {
-    AppendFullSpaceDirections(request, slices, n_, out);
+    AppendFullSpaceDirections(request, TableSlices(request, n_), n_, out);
     return;
   }
   const GradientArchive& guide = this->guide();
@@ -99,30 +98,26 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   const double a = options_.alpha;
   const double sub_scale = std::sqrt(static_cast<double>(n_) * (1.0 - a) / r);
   const double full_scale = std::sqrt(a);
-  // The e of all m directions are one block of m n consecutive table entries, laid out panel-major (see
-  // PanelOffset) so that the product reads it in memory order: the slice of length m n that TableSlices
-  // gives direction first_index, which never runs past the table's end. Only a block longer than the
-  // table (or than 2^31 - 1 entries) wraps: its entry q is table entry (start + q) mod size, through a copy.
+  // All the noise of the m directions is one slice of the table, m (r + n) entries long (the slice of
+  // that length TableSlices gives direction first_index, which never runs past the table's end): first Z
+  // (r x m, column-major: direction i's z), then E (n x m, panel-major, see PanelOffset), so that the
+  // iteration reads one run of the table in memory order. Only a slice longer than the table (or than
+  // 2^31 - 1 entries) wraps: its entry q is table entry (start + q) mod size, through a copy.
   out->buffer.resize(n_, m);
   const std::int64_t size = request.table->size();
-  const std::int64_t entries = static_cast<std::int64_t>(m) * n_;
-  const int block = static_cast<int>(std::min({entries, size, std::int64_t{INT_MAX}}));
-  const std::int64_t start = TableSlices(request, block).offset(request.first_index);
-  const double* e = request.table->data(start);
-  if (entries > block) {
+  const std::int64_t entries = static_cast<std::int64_t>(m) * (r + n_);
+  const int length = static_cast<int>(std::min({entries, size, std::int64_t{INT_MAX}}));
+  const std::int64_t start = TableSlices(request, length).offset(request.first_index);
+  const double* z = request.table->data(start);
+  if (entries > length) {
     wrapped_.resize(static_cast<size_t>(entries));
     const double* table = request.table->data();
     for (std::int64_t q = 0; q < entries; ++q) wrapped_[q] = table[(start + q) % size];
-    e = wrapped_.data();
+    z = wrapped_.data();
   }
-  const TableSlices z_slices(request, r, /*run=*/1);
-  z_.resize(r, m);
-  for (int i = 0; i < m; ++i) {
-    const std::uint64_t index = request.first_index + static_cast<std::uint64_t>(i);
-    z_.col(i) = Eigen::Map<const Eigen::VectorXd>(z_slices(index), r);
-  }
+  const double* e = z + static_cast<std::int64_t>(m) * r;
   // buffer = full_scale * E + sub_scale * G (C Z), in one pass.
-  w_.noalias() = sub_scale * (guide.coefficients() * z_);
+  w_.noalias() = sub_scale * (guide.coefficients() * Eigen::Map<const Eigen::MatrixXd>(z, r, m));
   MultiplyTallAdd(guide.columns().leftCols(guide.size()), w_, e, full_scale, out->buffer);
   const bool exact = request.normalization == Normalization::kExactNorm;
   for (int i = 0; i < m; ++i) {

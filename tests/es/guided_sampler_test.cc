@@ -94,11 +94,11 @@ TEST(GuidedSampler, SecondMomentMatchesTheGuidedCovariance) {
   }
 }
 
-// Direction i's e is column i of the iteration's block of m n table entries, laid out panel-major: the
-// slice of length m n that TableSlices gives the first direction, which never runs past the table's end;
-// a block longer than the table (here 7000 directions of 10 on the smallest table, one block of 2^16)
-// wraps around it.
-TEST(GuidedSampler, IsotropicPartIsItsColumnOfTheIterationsPanelMajorBlock) {
+// The noise of an iteration's m directions is one table slice of m (r + n) entries, the one TableSlices
+// gives the first direction at that length (never past the table's end): direction i's z is entries
+// [i r, (i + 1) r), its e column i of the n x m panel-major block that follows. A slice longer than the table
+// (here 7000 directions on the smallest table, one block of 2^16) wraps around it.
+TEST(GuidedSampler, NoiseIsOneSliceOfZThenPanelMajorE) {
   const double a = 0.5;
   const NoiseTable table(17, 1);
   GuidedSampler s = ReadySampler(a);
@@ -110,18 +110,17 @@ TEST(GuidedSampler, IsotropicPartIsItsColumnOfTheIterationsPanelMajorBlock) {
       req.count = m;
       req.table = &table;
       req.stream = stream;
-      const std::int64_t block = std::min<std::int64_t>(std::int64_t{m} * kN, table.size());
-      const std::int64_t start = TableSlices(req, static_cast<int>(block)).offset(0);
-      EXPECT_LE(start + block, table.size());
+      const std::int64_t length = std::min<std::int64_t>(std::int64_t{m} * (kK + kN), table.size());
+      const std::int64_t start = TableSlices(req, static_cast<int>(length)).offset(0);
+      EXPECT_LE(start + length, table.size());
+      auto entry = [&](std::int64_t q) { return *table.data((start + q) % table.size()); };
       DirectionSet set;
       s.Sample(req, &set);
       ASSERT_EQ(set.size(), m);
-      const TableSlices z_slices(req, kK, /*run=*/1);
       for (int i = 0; i < m; ++i) {
-        Eigen::VectorXd e(kN);
-        for (int j = 0; j < kN; ++j) e(j) = *table.data((start + PanelOffset(j, i, kN, m)) % table.size());
-        const Eigen::VectorXd z =
-            Eigen::Map<const Eigen::VectorXd>(z_slices(static_cast<std::uint64_t>(i)), kK);
+        Eigen::VectorXd z(kK), e(kN);
+        for (int l = 0; l < kK; ++l) z(l) = entry(std::int64_t{i} * kK + l);
+        for (int j = 0; j < kN; ++j) e(j) = entry(std::int64_t{m} * kK + PanelOffset(j, i, kN, m));
         const Eigen::VectorXd expected = std::sqrt(a) * e + std::sqrt(kN * (1.0 - a) / kK) * (u * z);
         ASSERT_LT((set.Raw(i, kN) - expected).cwiseAbs().maxCoeff(), 1e-12)
             << "m " << m << " stream " << stream << " i " << i;

@@ -77,9 +77,8 @@ class GuidedSampler final : public DirectionSampler {
   std::unique_ptr<GradientArchive> surrogates_;  // basis of the surrogate gradients, if any
   std::int64_t observed_ = 0;                    // iterations observed so far
   // Scratch of Sample, kept to avoid allocations.
-  Eigen::MatrixXd z_;
   Eigen::MatrixXd w_;
-  std::vector<double> wrapped_;  // e of a block that wraps around the table's end
+  std::vector<double> wrapped_;  // the noise of a slice that wraps around the table's end
 };
 
 }  // namespace sges
