@@ -127,10 +127,10 @@ void MultiplyTallAdd(const Eigen::Ref<const Eigen::MatrixXd>& g, const Eigen::Re
   }
   if (full_rows < n) {
     const Eigen::Index rest = n - full_rows;
+    // These rows lie in the last panel (it starts at or before full_rows), where each column is contiguous.
     for (Eigen::Index j = 0; j < m; ++j) {
-      for (Eigen::Index i = 0; i < rest; ++i) {
-        out(full_rows + i, j) = e_scale * e[PanelOffset(full_rows + i, j, n, m)];
-      }
+      out.col(j).tail(rest) =
+          e_scale * Eigen::Map<const Eigen::VectorXd>(e + PanelOffset(full_rows, j, n, m), rest);
     }
     out.bottomRows(rest).noalias() += g.bottomRows(rest) * w;
   }

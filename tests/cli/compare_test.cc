@@ -55,8 +55,6 @@ std::vector<std::vector<std::string>> ReadCsv(const fs::path& path) {
   return rows;
 }
 
-std::string Slurp(const fs::path& path) { return sges_test::ReadFile(path); }
-
 // func/algo -> "median,min,max" of summary.csv.
 std::map<std::string, std::string> SummaryLosses(const fs::path& dir) {
   std::map<std::string, std::string> losses;
@@ -160,7 +158,7 @@ TEST_F(CompareTest, LrSelectionListsEveryCandidateAndMarksTheLowestLoss) {
 
 TEST_F(CompareTest, ReportMentionsEveryFunctionAndTheMachine) {
   ASSERT_EQ(first_->status, 0) << first_->output;
-  const std::string report = Slurp(*one_ / "report.md");
+  const std::string report = sges_test::ReadFile(*one_ / "report.md");
   for (const char* text : {"Sphere", "Rastrigin", "Vanilla ES", "SGES", "Running time", "Final loss",
                            "commit", "logical cores", "--funcs sphere,rastrigin", "figures/fig1_loss.png"}) {
     EXPECT_NE(report.find(text), std::string::npos) << text;
@@ -188,7 +186,7 @@ TEST_F(CompareTest, ResultsDoNotDependOnThreads) {
   const auto a = SummaryLosses(*one_), b = SummaryLosses(*two_);
   EXPECT_EQ(a.size(), 4u);
   EXPECT_EQ(a, b);
-  EXPECT_EQ(Slurp(*one_ / "lr_selection.csv"), Slurp(*two_ / "lr_selection.csv"));
+  EXPECT_EQ(sges_test::ReadFile(*one_ / "lr_selection.csv"), sges_test::ReadFile(*two_ / "lr_selection.csv"));
 }
 
 // Off a terminal (a log, CI) the progress is one line per finished run; the runs announced at the start, the
@@ -299,7 +297,7 @@ TEST_F(CompareTest, ResumeKeepsTheSavedRunsAndRunsTheRest) {
   }
   fs::remove(dir / "summary.csv");
   // What a comparison killed with SIGKILL leaves: its record still says it is running.
-  std::string record = Slurp(dir / "compare.json");
+  std::string record = sges_test::ReadFile(dir / "compare.json");
   const auto at = record.find("\"complete\"");
   ASSERT_NE(at, std::string::npos) << record;
   record.replace(at, 10, "\"running\"");
@@ -310,12 +308,12 @@ TEST_F(CompareTest, ResumeKeepsTheSavedRunsAndRunsTheRest) {
             std::string::npos)
       << o.output;
   EXPECT_EQ(SummaryLosses(dir), SummaryLosses(*one_));
-  EXPECT_EQ(Slurp(dir / "lr_selection.csv"), Slurp(*one_ / "lr_selection.csv"));
+  EXPECT_EQ(sges_test::ReadFile(dir / "lr_selection.csv"), sges_test::ReadFile(*one_ / "lr_selection.csv"));
   EXPECT_EQ(RunHistories(dir), RunHistories(*one_));
   EXPECT_EQ(OutcomeFiles(dir).size(), saved.size());
-  EXPECT_NE(
-      Slurp(dir / "report.md").find("resumed an interrupted comparison: " + std::to_string(kept) + " of"),
-      std::string::npos);
+  EXPECT_NE(sges_test::ReadFile(dir / "report.md")
+                .find("resumed an interrupted comparison: " + std::to_string(kept) + " of"),
+            std::string::npos);
 }
 
 TEST(Compare, ResumeRefusesOtherOptionsAndMissingComparisons) {
@@ -329,11 +327,11 @@ TEST(Compare, ResumeRefusesOtherOptionsAndMissingComparisons) {
   EXPECT_NE(o.output.find("budget"), std::string::npos) << o.output;
   o = Sges("compare --resume " + dir.string() + " --out " + dir.string());
   EXPECT_EQ(o.status, 2);
-  const std::string report = Slurp(dir / "report.md");
+  const std::string report = sges_test::ReadFile(dir / "report.md");
   o = Sges("compare --resume " + dir.string() + " --threads 2");  // threads may change
   EXPECT_EQ(o.status, 0);
   EXPECT_NE(o.output.find("already complete"), std::string::npos) << o.output;
-  EXPECT_EQ(Slurp(dir / "report.md"), report);  // a complete comparison is left as it is
+  EXPECT_EQ(sges_test::ReadFile(dir / "report.md"), report);  // a complete comparison is left as it is
 }
 
 // SIGTERM (or SIGINT) ends a comparison at its runs' next iteration: the finished runs stay saved, the exit
@@ -355,7 +353,7 @@ TEST(Compare, InterruptedComparisonResumes) {
   EXPECT_EQ(sges_test::Wait(pid), 128 + SIGTERM);
   const std::size_t saved = OutcomeFiles(dir).size();
   EXPECT_LT(saved, 12u);  // it stopped before the end
-  EXPECT_NE(Slurp(dir / "compare.json").find("\"interrupted\""), std::string::npos);
+  EXPECT_NE(sges_test::ReadFile(dir / "compare.json").find("\"interrupted\""), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "summary.csv"));
   const Outcome o = Sges("compare --resume " + dir.string());
   ASSERT_EQ(o.status, 0) << o.output;

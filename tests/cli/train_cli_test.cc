@@ -31,11 +31,9 @@ pid_t Spawn(std::vector<std::string> args, const std::string& model_dir = SGES_M
 }
 using sges_test::Wait;
 
-std::string Read(const fs::path& p) { return sges_test::ReadFile(p); }
-
 // progress.csv without its timing columns (steps_per_second, seconds).
 std::string Progress(const fs::path& dir) {
-  std::istringstream in(Read(dir / "progress.csv"));
+  std::istringstream in(sges_test::ReadFile(dir / "progress.csv"));
   std::ostringstream out;
   for (std::string line; std::getline(in, line);) {
     for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
@@ -95,7 +93,7 @@ TEST_F(TrainCli, KilledAndInterruptedTrainingsResumeBitIdentically) {
   EXPECT_EQ(Wait(pid), 128 + SIGKILL);
   ASSERT_EQ(Wait(Spawn({"train", "--resume", killed.string(), "--threads", "2", "--quiet"})), 0);
   EXPECT_EQ(Progress(killed), Progress(full));
-  EXPECT_EQ(Read(killed / "policy.json"), Read(full / "policy.json"));
+  EXPECT_EQ(sges_test::ReadFile(killed / "policy.json"), sges_test::ReadFile(full / "policy.json"));
   pid = Spawn(With(kTrain, {"--out", stopped.string()}));
   for (int i = 0; i < 6000 && !fs::exists(stopped / "checkpoint.ckpt"); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -105,7 +103,7 @@ TEST_F(TrainCli, KilledAndInterruptedTrainingsResumeBitIdentically) {
   SignalAfterCheckpoint(pid, stopped, SIGINT);
   EXPECT_EQ(Wait(pid), 128 + SIGINT);
   ASSERT_EQ(Wait(Spawn({"train", "--resume", stopped.string(), "--quiet"})), 0);
-  EXPECT_EQ(Read(stopped / "policy.json"), Read(full / "policy.json"));
+  EXPECT_EQ(sges_test::ReadFile(stopped / "policy.json"), sges_test::ReadFile(full / "policy.json"));
   // The finished run is not started again, and its directory is not overwritten without --force.
   EXPECT_EQ(Wait(Spawn({"train", "--resume", full.string(), "--quiet"})), 0);
   EXPECT_EQ(Wait(Spawn(With(kTrain, {"--out", full.string()}))), 2);
@@ -113,7 +111,7 @@ TEST_F(TrainCli, KilledAndInterruptedTrainingsResumeBitIdentically) {
 
 // The first four columns of progress.csv (iteration, timesteps, episodes, train_return_mean), row by row.
 std::vector<std::string> TrainingColumns(const fs::path& dir) {
-  std::istringstream in(Read(dir / "progress.csv"));
+  std::istringstream in(sges_test::ReadFile(dir / "progress.csv"));
   std::vector<std::string> rows;
   for (std::string line; std::getline(in, line);) {
     size_t end = 0;
@@ -137,11 +135,11 @@ TEST_F(TrainCli, ResumedWithALargerBudgetTrainsOnAsIfGivenItFromTheStart) {
   ASSERT_EQ(Wait(Spawn(With(WithTimesteps(kTrain, "40000"), {"--out", extended.string()}))), 0);
   ASSERT_EQ(TrainingColumns(extended).size(), 6u);  // the header and 5 iterations
   // A finished run given no larger budget stays as it is.
-  const std::string before = Read(extended / "progress.csv");
+  const std::string before = sges_test::ReadFile(extended / "progress.csv");
   ASSERT_EQ(Wait(Spawn({"train", "--resume", extended.string(), "--timesteps", "16000", "--quiet"})), 0);
-  EXPECT_EQ(Read(extended / "progress.csv"), before);
+  EXPECT_EQ(sges_test::ReadFile(extended / "progress.csv"), before);
   ASSERT_EQ(Wait(Spawn({"train", "--resume", extended.string(), "--timesteps", "64000", "--quiet"})), 0);
-  EXPECT_EQ(Read(extended / "policy.json"), Read(full / "policy.json"));
+  EXPECT_EQ(sges_test::ReadFile(extended / "policy.json"), sges_test::ReadFile(full / "policy.json"));
   EXPECT_EQ(TrainingColumns(extended), TrainingColumns(full));
   // Evaluations: the same at iterations 4 and 8; the extended run also evaluated at its first end (5).
   std::istringstream a(Progress(extended)), b(Progress(full));
@@ -149,10 +147,10 @@ TEST_F(TrainCli, ResumedWithALargerBudgetTrainsOnAsIfGivenItFromTheStart) {
     if (la.rfind("5,", 0) != 0) EXPECT_EQ(la, lb);
   }
   // The new budget is the run's: a plain --resume finds it complete.
-  EXPECT_NE(Read(extended / "config.json").find("\"timesteps\": 64000"), std::string::npos);
-  const std::string after = Read(extended / "progress.csv");
+  EXPECT_NE(sges_test::ReadFile(extended / "config.json").find("\"timesteps\": 64000"), std::string::npos);
+  const std::string after = sges_test::ReadFile(extended / "progress.csv");
   ASSERT_EQ(Wait(Spawn({"train", "--resume", extended.string(), "--quiet"})), 0);
-  EXPECT_EQ(Read(extended / "progress.csv"), after);
+  EXPECT_EQ(sges_test::ReadFile(extended / "progress.csv"), after);
 }
 
 TEST_F(TrainCli, BadInputExitsTwo) {
