@@ -2,7 +2,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <functional>
 #include <ostream>
 #include <stdexcept>
@@ -15,6 +14,17 @@ class UsageError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
 };
+
+/// Checks a seed flag's text: CLI11 would read "-1" into an unsigned seed as 2^64 - 1 without a word.
+inline CLI::Validator SeedValidator() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto first = text.find_first_not_of(" \t");
+        if (first != std::string::npos && text[first] == '-') return text + " must be a whole number >= 0";
+        return "";
+      },
+      "SEED >= 0");
+}
 
 /// What a subcommand does once its flags are parsed; returns the exit status.
 using CommandAction = std::function<int()>;

@@ -21,6 +21,7 @@
 #include "compare_runner.h"
 #include "machine_info.h"
 #include "output_lock.h"
+#include "parallel.h"
 #include "plots.h"
 #include "progress_meter.h"
 #include "registry.h"
@@ -115,8 +116,7 @@ CompareSettings Validate(const CompareFlags& flags) {
   s.budget = static_cast<std::int64_t>(flags.budget);
   if (flags.dim < 1) throw UsageError("--dim: " + Str(flags.dim) + " must be >= 1");
   s.dim = flags.dim;
-  if (flags.threads < 0)
-    throw UsageError("--threads: " + Str(flags.threads) + " must be >= 1 (0: every core)");
+  CheckThreadsFlag(flags.threads, /*zero_is_every_core=*/true);
   if (flags.pop < 1) throw UsageError("--pop: " + Str(flags.pop) + " must be >= 1");
   s.pop = flags.pop;
   if (flags.k < 1) throw UsageError("--k: " + Str(flags.k) + " must be >= 1");

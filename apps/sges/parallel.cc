@@ -180,10 +180,18 @@ int NumRanks() { return ranks; }
 
 bool IsOutputRank() { return rank == 0; }
 
+void CheckThreadsFlag(int threads, bool zero_is_every_core) {
+  if (zero_is_every_core && threads == 0) return;
+  if (threads < 1 || threads > kMaxThreads) {
+    throw UsageError("--threads: " + std::to_string(threads) + " must be between 1 and " +
+                     std::to_string(kMaxThreads) + (zero_is_every_core ? " (0: every core)" : ""));
+  }
+}
+
 std::unique_ptr<Evaluator> MakeRunEvaluator(int threads) {
+  CheckThreadsFlag(threads);
 #if SGES_HAS_MPI
   if (ranks > 1) {
-    if (threads < 1) throw UsageError("--threads: " + std::to_string(threads) + " must be >= 1");
     return std::make_unique<TrackedEvaluator>(
         std::make_unique<mpi::MpiEvaluator>(MPI_COMM_WORLD, EvaluatorOptions(threads)));
   }

@@ -32,6 +32,9 @@ class ParallelScope {
 int NumRanks();
 /// Returns true in the process that prints and writes files: rank 0, or the only process.
 bool IsOutputRank();
+/// Throws UsageError naming --threads and its value unless 1 <= threads <= kMaxThreads (or, with
+/// zero_is_every_core, threads is 0).
+void CheckThreadsFlag(int threads, bool zero_is_every_core = false);
 /// Returns an MpiEvaluator over all ranks with threads threads each if there are several ranks, else
 /// MakeEvaluator(threads). SGES_MPI_FAULT=RANK:ITERATION makes that rank's evaluations throw (tests).
 std::unique_ptr<Evaluator> MakeRunEvaluator(int threads);

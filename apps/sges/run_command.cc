@@ -89,7 +89,7 @@ int Run(const RunFlags& flags) {
     throw UsageError("--budget: " + Str(flags.budget) + " must be a whole number >= 1");
   }
   if (flags.dim < 1) throw UsageError("--dim: " + Str(flags.dim) + " must be >= 1");
-  if (flags.threads < 1) throw UsageError("--threads: " + Str(flags.threads) + " must be >= 1");
+  CheckThreadsFlag(flags.threads);
   if (flags.checkpoint_every < 0)
     throw UsageError("--checkpoint-every: " + Str(flags.checkpoint_every) + " must be >= 0");
   NonFinitePolicy policy;
@@ -238,7 +238,7 @@ void AddRunCommand(CLI::App* app, CommandAction* action) {
       ->capture_default_str();
   cmd->add_option("--dim", flags->dim, "Dimension n")->capture_default_str();
   cmd->add_option("--budget", flags->budget, "Evaluation budget")->capture_default_str();
-  cmd->add_option("--seed", flags->seed, "Run seed (drawn and printed if absent)");
+  cmd->add_option("--seed", flags->seed, "Run seed (drawn and printed if absent)")->check(SeedValidator());
   cmd->add_option(
          "--threads", flags->threads,
          "Worker threads (batches too cheap to pay for them run on one; results do not depend on it)")

@@ -130,7 +130,7 @@ void WriteProgressRow(std::ofstream& out, const rl::TrainRecord& r) {
 }
 
 int Train(const TrainFlags& f) {
-  if (f.threads < 1) throw UsageError("--threads: " + Str(f.threads) + " must be >= 1");
+  CheckThreadsFlag(f.threads);
   if (f.save_every < 1) throw UsageError("--save-every: " + Str(f.save_every) + " must be >= 1");
   if (f.preset != "paper" && f.preset != "none") {
     throw UsageError("--preset: unknown value '" + f.preset + "' (expected paper or none)");
@@ -348,6 +348,7 @@ int Train(const TrainFlags& f) {
 
 int Eval(const std::string& path, int episodes, std::uint64_t seed, int threads) {
   if (episodes < 1) throw UsageError("--episodes: " + Str(episodes) + " must be >= 1");
+  CheckThreadsFlag(threads);
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(ReadFile(path));
@@ -376,7 +377,7 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
       ->required();  // with --resume it comes from the run's config.json
   cmd->add_option("--algo", f->algo, "Algorithm: es (ARS V2-t), sges or ges")->capture_default_str();
   cmd->add_option("--preset", f->preset, "paper (the authors' settings) or none")->capture_default_str();
-  cmd->add_option("--seed", f->seed, "Run seed (drawn and printed if absent)");
+  cmd->add_option("--seed", f->seed, "Run seed (drawn and printed if absent)")->check(SeedValidator());
   cmd->add_option("--threads", f->threads, "Rollout worker threads")->capture_default_str();
   cmd->add_option("--timesteps", f->timesteps, "Training step budget (default: the paper's for the task)");
   cmd->add_option("--iterations", f->iterations, "Iteration cap (default: the paper's; 0: none)");
@@ -415,7 +416,7 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   auto threads = std::make_shared<int>(1);
   ev->add_option("--policy", *path, "policy.json written by sges train")->required();
   ev->add_option("--episodes", *episodes, "Episodes")->capture_default_str();
-  ev->add_option("--seed", *seed, "Seed of the reset noise")->capture_default_str();
+  ev->add_option("--seed", *seed, "Seed of the reset noise")->capture_default_str()->check(SeedValidator());
   ev->add_option("--threads", *threads, "Worker threads")->capture_default_str();
   ev->callback([action, path, episodes, seed, threads] {
     *action = [=] { return Eval(*path, *episodes, *seed, *threads); };

@@ -1,5 +1,7 @@
 #include "sges/core/noise_table.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <map>
 #include <mutex>
@@ -10,13 +12,12 @@
 
 #include "sges/core/rng.h"
 
-#include <sys/mman.h>
-
 namespace sges {
 
 void NoiseTable::Unmap::operator()(double* p) const { ::munmap(p, bytes); }
 
-NoiseTable::NoiseTable(std::uint64_t seed, std::int64_t size, int threads) : seed_(seed), data_(nullptr, {0}) {
+NoiseTable::NoiseTable(std::uint64_t seed, std::int64_t size, int threads)
+    : seed_(seed), data_(nullptr, {0}) {
   if (size < 1) throw std::invalid_argument("NoiseTable: size (" + std::to_string(size) + ") must be >= 1");
   const std::int64_t blocks = (size + kBlockSize - 1) / kBlockSize;
   size_ = blocks * kBlockSize;
@@ -35,7 +36,9 @@ NoiseTable::NoiseTable(std::uint64_t seed, std::int64_t size, int threads) : see
       rng.FillNormal(std::span<double>(out + b * kBlockSize, kBlockSize));
     }
   };
-  const int workers = static_cast<int>(std::clamp<std::int64_t>(threads, 1, blocks));
+  // More workers than cores would only wait on one another (the table is the same on any number).
+  const std::int64_t cores = std::max(1u, std::thread::hardware_concurrency());
+  const int workers = static_cast<int>(std::clamp<std::int64_t>(threads, 1, std::min(blocks, cores)));
   std::vector<std::thread> pool;
   for (int w = 1; w < workers; ++w) pool.emplace_back(fill, w, workers);
   fill(0, workers);

@@ -105,7 +105,10 @@ void ThreadPoolEvaluator::Evaluate(const Objective& f, const CandidateBatch& bat
 }
 
 std::unique_ptr<Evaluator> MakeEvaluator(int threads) {
-  if (threads < 1) throw std::invalid_argument("threads (" + std::to_string(threads) + ") must be >= 1");
+  if (threads < 1 || threads > kMaxThreads) {
+    throw std::invalid_argument("threads (" + std::to_string(threads) + ") must be between 1 and " +
+                                std::to_string(kMaxThreads));
+  }
   if (threads == 1) return std::make_unique<SerialEvaluator>();
   return std::make_unique<ThreadPoolEvaluator>(threads);
 }

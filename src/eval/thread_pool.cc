@@ -6,8 +6,10 @@
 namespace sges {
 
 ThreadPool::ThreadPool(int threads) {
-  if (threads < 1)
-    throw std::invalid_argument("ThreadPool: threads (" + std::to_string(threads) + ") must be >= 1");
+  if (threads < 1 || threads > kMaxThreads) {
+    throw std::invalid_argument("ThreadPool: threads (" + std::to_string(threads) +
+                                ") must be between 1 and " + std::to_string(kMaxThreads));
+  }
   for (int w = 1; w < threads; ++w) helpers_.emplace_back([this, w] { HelperLoop(w); });
 }
 

@@ -17,6 +17,7 @@
 #include <sys/prctl.h>
 #endif
 
+#include "sges/eval/thread_pool.h"
 #include "sges/mpi/error.h"
 
 namespace sges::mpi {
@@ -108,7 +109,10 @@ bool MpiEvaluatorOptions::IsValid(std::string* why) const {
     if (why) *why = msg;
     return false;
   };
-  if (threads < 1) return fail("threads = " + std::to_string(threads) + " must be >= 1");
+  if (threads < 1 || threads > kMaxThreads) {
+    return fail("threads = " + std::to_string(threads) + " must be between 1 and " +
+                std::to_string(kMaxThreads));
+  }
   if (!(stop_grace_seconds >= 0.0)) {
     return fail("stop_grace_seconds = " + std::to_string(stop_grace_seconds) + " must be >= 0");
   }

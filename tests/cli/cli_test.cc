@@ -49,6 +49,14 @@ TEST(Cli, BadValuesExitTwoNamingFieldAndValue) {
   o = Sges("run --func ackley --seed 1");
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.output.find("ackley"), std::string::npos) << o.output;
+  // CLI11 alone reads -1 into the unsigned seed as 2^64 - 1.
+  o = Sges("run --seed -1 --dim 10 --k 3 --budget 100");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--seed: -1 must be a whole number >= 0"), std::string::npos) << o.output;
+  // A pool of 1e5 threads took minutes to start before the bound.
+  o = Sges("run --threads 100000 --seed 1 --dim 10 --k 3 --budget 100");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--threads: 100000 must be between 1 and 1024"), std::string::npos) << o.output;
 }
 
 TEST(Cli, RunWritesTheCsvAndConfigAndRefusesToOverwrite) {

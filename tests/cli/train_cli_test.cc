@@ -156,6 +156,8 @@ TEST_F(TrainCli, ResumedWithALargerBudgetTrainsOnAsIfGivenItFromTheStart) {
 TEST_F(TrainCli, BadInputExitsTwo) {
   EXPECT_EQ(Wait(Spawn({"train", "--env", "Cartpole-v0", "--quiet"})), 2);
   EXPECT_EQ(Wait(Spawn({"train", "--env", "Swimmer-v2", "--threads", "0", "--quiet"})), 2);
+  EXPECT_EQ(Wait(Spawn({"train", "--env", "Swimmer-v2", "--threads", "5000", "--quiet"})), 2);
+  EXPECT_EQ(Wait(Spawn({"train", "--env", "Swimmer-v2", "--seed", "-1", "--quiet"})), 2);
   EXPECT_EQ(Wait(Spawn({"train", "--resume", Dir("empty").string(), "--quiet"})), 2);
   // A refused option leaves no (empty) run directory behind.
   const fs::path refused = Dir("refused");

@@ -137,6 +137,7 @@ TEST(MakeEvaluator, ChoosesByThreadCountAndRejectsZero) {
   EXPECT_NE(dynamic_cast<SerialEvaluator*>(MakeEvaluator(1).get()), nullptr);
   EXPECT_EQ(MakeEvaluator(3)->concurrency(), 3);
   EXPECT_THROW(MakeEvaluator(0), std::invalid_argument);
+  EXPECT_THROW(MakeEvaluator(kMaxThreads + 1), std::invalid_argument);
 }
 
 }  // namespace

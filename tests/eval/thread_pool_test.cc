@@ -46,5 +46,10 @@ TEST(ThreadPool, RethrowsTheLowestIndexAfterAllFinish) {
 
 TEST(ThreadPool, RejectsZeroThreads) { EXPECT_THROW(ThreadPool(0), std::invalid_argument); }
 
+TEST(ThreadPool, RejectsMoreThanTheMaximum) {
+  EXPECT_THROW(ThreadPool(kMaxThreads + 1), std::invalid_argument);
+  EXPECT_THROW(ThreadPool(100000), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace sges

@@ -64,6 +64,8 @@ TEST(MpiEvaluator, ReportsRanksTimesThreadsAsConcurrency) {
 
 TEST(MpiEvaluator, RejectsZeroThreads) {
   EXPECT_THROW(MpiEvaluator(MPI_COMM_WORLD, MpiEvaluatorOptions{.threads = 0}), std::invalid_argument);
+  EXPECT_THROW(MpiEvaluator(MPI_COMM_WORLD, MpiEvaluatorOptions{.threads = kMaxThreads + 1}),
+               std::invalid_argument);
 }
 
 TEST(MpiEvaluator, SameHistoryAndIterateAsSerialForOneAndTwoThreads) {

@@ -12,6 +12,9 @@
 
 namespace sges {
 
+/// The most workers a pool may have: far more than any machine's cores; 1e5 threads took minutes to start.
+inline constexpr int kMaxThreads = 1024;
+
 /// Runs body(worker, index) for index in [0, count) on threads that live as long as the pool.
 ///
 /// The calling thread takes part as worker 0. Indices are handed out one at a time, so uneven work
@@ -19,7 +22,7 @@ namespace sges {
 /// index is rethrown once every index has finished.
 class ThreadPool {
  public:
-  /// Starts threads - 1 helper threads (threads >= 1).
+  /// Starts threads - 1 helper threads (1 <= threads <= kMaxThreads).
   explicit ThreadPool(int threads);
   /// Joins the helper threads.
   ~ThreadPool();
