@@ -16,12 +16,19 @@ namespace {
   throw std::runtime_error(what + " '" + path + "': " + std::strerror(err));
 }
 
+// A failure on the temporary file names the file the caller asked for first.
+[[noreturn]] void FailTemporary(const std::string& what, const std::string& path, const std::string& tmp,
+                                int err) {
+  throw std::runtime_error("cannot write '" + path + "' (" + what + " its temporary '" + tmp +
+                           "'): " + std::strerror(err));
+}
+
 }  // namespace
 
 void WriteFileAtomically(const std::string& path, std::string_view contents) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) Fail("cannot create", tmp, errno);
+  if (fd < 0) FailTemporary("cannot create", path, tmp, errno);
   const char* p = contents.data();
   size_t left = contents.size();
   while (left > 0) {
@@ -31,7 +38,7 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
       const int err = errno;
       ::close(fd);
       ::unlink(tmp.c_str());
-      Fail("cannot write", tmp, err);
+      FailTemporary("cannot write", path, tmp, err);
     }
     p += w;
     left -= static_cast<size_t>(w);
@@ -40,12 +47,12 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
     const int err = errno;
     ::close(fd);
     ::unlink(tmp.c_str());
-    Fail("cannot flush", tmp, err);
+    FailTemporary("cannot flush", path, tmp, err);
   }
   if (::close(fd) != 0) {
     const int err = errno;
     ::unlink(tmp.c_str());
-    Fail("cannot close", tmp, err);
+    FailTemporary("cannot close", path, tmp, err);
   }
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;

@@ -36,9 +36,10 @@ NoiseTable::NoiseTable(std::uint64_t seed, std::int64_t size, int threads)
       rng.FillNormal(std::span<double>(out + b * kBlockSize, kBlockSize));
     }
   };
-  // More workers than cores would only wait on one another (the table is the same on any number).
-  const std::int64_t cores = std::max(1u, std::thread::hardware_concurrency());
-  const int workers = static_cast<int>(std::clamp<std::int64_t>(threads, 1, std::min(blocks, cores)));
+  // At most one worker per block, and never thousands of threads for a caller's huge count (the table is
+  // the same on any number of workers).
+  constexpr std::int64_t kMaxWorkers = 256;
+  const int workers = static_cast<int>(std::clamp<std::int64_t>(threads, 1, std::min(blocks, kMaxWorkers)));
   std::vector<std::thread> pool;
   for (int w = 1; w < workers; ++w) pool.emplace_back(fill, w, workers);
   fill(0, workers);
