@@ -56,7 +56,7 @@ TEST(Cli, BadValuesExitTwoNamingFieldAndValue) {
   // A pool of 1e5 threads took minutes to start before the bound.
   o = Sges("run --threads 100000 --seed 1 --dim 10 --k 3 --budget 100");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--threads: 100000 must be between 1 and 1024"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("--threads: 100000 must be between 1 and 4096"), std::string::npos) << o.output;
 }
 
 TEST(Cli, RunWritesTheCsvAndConfigAndRefusesToOverwrite) {
