@@ -189,7 +189,6 @@ void CheckThreadsFlag(int threads, bool zero_is_every_core) {
 }
 
 std::unique_ptr<Evaluator> MakeRunEvaluator(int threads) {
-  CheckThreadsFlag(threads);
 #if SGES_HAS_MPI
   if (ranks > 1) {
     return std::make_unique<TrackedEvaluator>(

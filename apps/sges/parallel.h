@@ -36,7 +36,8 @@ bool IsOutputRank();
 /// zero_is_every_core, threads is 0).
 void CheckThreadsFlag(int threads, bool zero_is_every_core = false);
 /// Returns an MpiEvaluator over all ranks with threads threads each if there are several ranks, else
-/// MakeEvaluator(threads). SGES_MPI_FAULT=RANK:ITERATION makes that rank's evaluations throw (tests).
+/// MakeEvaluator(threads); callers check the flag first (CheckThreadsFlag). SGES_MPI_FAULT=RANK:ITERATION
+/// makes that rank's evaluations throw (tests).
 std::unique_ptr<Evaluator> MakeRunEvaluator(int threads);
 /// Returns the stop flag a run should poll: local itself in one process; with several ranks, a flag that
 /// every rank sees set after the same batch once any rank's local flag is set.

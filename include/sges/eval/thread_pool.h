@@ -12,8 +12,8 @@
 
 namespace sges {
 
-/// The most workers a pool may have: above the hardware threads of the largest shared-memory machines
-/// (1792), below counts that only thrash (1024 threads take 0.46 s to start on 2 cores, 1e5 took minutes).
+/// The most workers a pool may have: above the 768 hardware threads of today's largest two-socket servers,
+/// below counts that only thrash (1024 threads take 0.46 s to start on 2 cores, 1e5 took minutes).
 inline constexpr int kMaxThreads = 4096;
 
 /// Runs body(worker, index) for index in [0, count) on threads that live as long as the pool.
