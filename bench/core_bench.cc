@@ -19,6 +19,7 @@
 #include "sges/es/gradient_archive.h"
 #include "sges/es/tall_product.h"
 #include "sges/eval/evaluator.h"
+#include "sges/eval/thread_pool.h"
 #include "sges/problems/functions.h"
 
 namespace {
@@ -190,6 +191,42 @@ void BM_TallProductAdd(benchmark::State& state) {
   }
 }
 
+// One call of ThreadPool::ParallelFor on 2 workers whose 2 bodies each spin for range(0) microseconds:
+// the excess over range(0) is what waking the helper and waiting for it cost.
+void BM_ParallelFor(benchmark::State& state) {
+  sges::ThreadPool pool(2);
+  const auto work = std::chrono::microseconds(state.range(0));
+  for (auto _ : state) {
+    pool.ParallelFor(2, [&](int, int) {
+      const auto start = std::chrono::steady_clock::now();
+      while (std::chrono::steady_clock::now() - start < work) {
+      }
+    });
+  }
+}
+
+// SGES on a small, cheap problem (Rastrigin, n = 100, 2e4 evaluations, batches of about 100 us) on
+// range(0) threads: where the cost of waking the pool decides whether threads pay.
+void BM_SmallRastrigin(benchmark::State& state) {
+  constexpr int kSmallN = 100;
+  const sges::Rastrigin f(kSmallN);
+  auto table = sges::NoiseTable::Shared(kSeed);
+  sges::SgesOptions o;
+  o.es.seed = kSeed;
+  o.step.learning_rate = 0.01 / kSmallN;
+  sges::RunOptions run;
+  run.max_evaluations = 20000;
+  double loss = 0;
+  for (auto _ : state) {
+    auto evaluator = sges::MakeEvaluator(static_cast<int>(state.range(0)));
+    auto s = sges::MakeSges(sges::InitialPoint(kSeed, kSmallN), o, table);
+    const auto start = std::chrono::steady_clock::now();
+    loss = sges::Minimize(*s, f, *evaluator, run).final_loss;
+    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  state.counters["final_loss"] = loss;
+}
+
 }  // namespace
 
 BENCHMARK(BM_Floor)->UseManualTime()->Unit(benchmark::kMillisecond);
@@ -213,4 +250,6 @@ BENCHMARK(BM_EigenProduct)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TallProduct)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TallProduct50)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TallProductAdd)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ParallelFor)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SmallRastrigin)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

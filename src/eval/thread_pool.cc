@@ -1,22 +1,51 @@
 #include "sges/eval/thread_pool.h"
 
+#include <chrono>
 #include <stdexcept>
 #include <string>
 
 namespace sges {
+namespace {
+
+inline void CpuRelax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+
+// Spins until done() holds or kSpinMicroseconds have passed; returns whether done() held.
+template <typename Done>
+bool SpinUntil(bool enabled, Done done) {
+  if (done()) return true;
+  if (!enabled) return false;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::microseconds(ThreadPool::kSpinMicroseconds);
+  for (int i = 1;; ++i) {
+    CpuRelax();
+    if (done()) return true;
+    if (i % 64 == 0 && std::chrono::steady_clock::now() >= deadline) return false;
+  }
+}
+
+}  // namespace
 
 ThreadPool::ThreadPool(int threads) {
   if (threads < 1 || threads > kMaxThreads) {
     throw std::invalid_argument("ThreadPool: threads (" + std::to_string(threads) +
                                 ") must be between 1 and " + std::to_string(kMaxThreads));
   }
+  // With more workers than hardware threads a spinning thread takes the core a working one needs.
+  const unsigned hardware = std::thread::hardware_concurrency();
+  spin_ = hardware == 0 || static_cast<unsigned>(threads) <= hardware;
   for (int w = 1; w < threads; ++w) helpers_.emplace_back([this, w] { HelperLoop(w); });
 }
 
 ThreadPool::~ThreadPool() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    stop_ = true;
+    stop_.store(true);
   }
   wake_.notify_all();
   for (std::thread& t : helpers_) t.join();
@@ -42,20 +71,28 @@ void ThreadPool::RunIndices(int worker) {
 
 void ThreadPool::HelperLoop(int worker) {
   std::uint64_t seen = 0;
+  auto called = [&] { return stop_.load() || generation_.load() != seen; };
   for (;;) {
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-      if (stop_) return;
-      seen = generation_;
-      ++active_;
+    const bool woke = SpinUntil(spin_, called);
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!woke) {
+      ++sleepers_;
+      wake_.wait(lock, called);
+      --sleepers_;
     }
+    if (stop_.load()) return;
+    seen = generation_.load();
+    // Joining only while indices are left means that once the caller sees none left and no helper
+    // active, under the mutex, no helper can still join this generation.
+    if (next_.load(std::memory_order_relaxed) >= count_) continue;
+    active_.fetch_add(1);
+    lock.unlock();
     RunIndices(worker);
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      --active_;
+    active_.fetch_sub(1);
+    if (caller_waiting_.load()) {
+      std::lock_guard<std::mutex> relock(mutex_);
+      done_.notify_all();
     }
-    done_.notify_all();
   }
 }
 
@@ -65,6 +102,7 @@ void ThreadPool::ParallelFor(int count, const std::function<void(int, int)>& bod
     for (int i = 0; i < count; ++i) body(0, i);
     return;
   }
+  bool wake = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     body_ = &body;
@@ -72,14 +110,22 @@ void ThreadPool::ParallelFor(int count, const std::function<void(int, int)>& bod
     next_.store(0, std::memory_order_relaxed);
     error_index_ = -1;
     error_ = nullptr;
-    ++generation_;
+    generation_.fetch_add(1);
+    wake = sleepers_ > 0;
   }
-  wake_.notify_all();
+  if (wake) wake_.notify_all();
   RunIndices(0);
+  // Every index is claimed now, so only helpers already active can be running bodies.
+  auto finished = [&] { return active_.load() == 0; };
+  SpinUntil(spin_, finished);
   std::exception_ptr error;
   {
     std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [&] { return active_ == 0 && next_.load(std::memory_order_relaxed) >= count_; });
+    if (!finished()) {
+      caller_waiting_.store(true);
+      done_.wait(lock, finished);
+      caller_waiting_.store(false);
+    }
     body_ = nullptr;
     error = error_;
     error_ = nullptr;

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace sges {
@@ -42,6 +44,35 @@ TEST(ThreadPool, RethrowsTheLowestIndexAfterAllFinish) {
   std::atomic<int> after{0};
   pool.ParallelFor(10, [&](int, int) { ++after; });
   EXPECT_EQ(after.load(), 10);
+}
+
+// Back-to-back calls meet helpers that are still spinning, calls after a pause meet blocked ones; both
+// must run every index exactly once and return only after the last body has finished.
+TEST(ThreadPool, ShortCallsRunEveryIndexWhetherHelpersSpinOrSleep) {
+  for (int threads : {2, 3}) {
+    ThreadPool pool(threads);
+    for (int call = 0; call < 20000; ++call) {
+      const int count = 1 + call % 4;
+      std::atomic<int> hits{0}, sum{0};
+      pool.ParallelFor(count, [&](int, int i) {
+        ++hits;
+        sum += i;
+      });
+      ASSERT_EQ(hits.load(), count) << threads << " threads, call " << call;
+      ASSERT_EQ(sum.load(), count * (count - 1) / 2) << threads << " threads, call " << call;
+      if (call % 2000 == 0) {
+        // Longer than kSpinMicroseconds: the helpers block and must be woken.
+        std::this_thread::sleep_for(std::chrono::microseconds(3 * ThreadPool::kSpinMicroseconds));
+      }
+    }
+    // A body still running on a helper when the caller's share is done is waited for.
+    std::atomic<int> finished{0};
+    pool.ParallelFor(threads, [&](int, int) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      ++finished;
+    });
+    EXPECT_EQ(finished.load(), threads);
+  }
 }
 
 TEST(ThreadPool, RejectsZeroThreads) { EXPECT_THROW(ThreadPool(0), std::invalid_argument); }

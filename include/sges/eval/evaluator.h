@@ -54,12 +54,12 @@ enum class Scheduling {
 
 /// Evaluates candidates on a persistent thread pool, one point buffer (and clone if needed) per worker.
 ///
-/// Waking the pool costs tens of microseconds (about 40 us per batch on the 2-core VM of
-/// docs/performance.md), more than a whole batch of a cheap function such as the paper's 1000-D Sphere
-/// (about 20 us). With kAdaptive, a batch whose pool run took under 2 ms is timed on the calling thread
-/// alone too; the two ways take turns until each has been timed three times, then batches go to the pool only
-/// if the least of its last three times is at least 20% under the serial one, the other way re-timed every
-/// 64 batches (sooner after a move to the pool). Values never depend on the choice.
+/// A batch of a cheap function such as the paper's 1000-D Sphere (about 20 us) is slower on the pool even
+/// though handing it over costs only 1-2 us: its directions and points pass between the cores' caches
+/// (docs/performance.md, "Two threads"). With kAdaptive, a batch whose pool run took under 2 ms is timed on
+/// the calling thread alone too; the two ways take turns until each has been timed three times, then batches
+/// go to the pool only if the least of its last three times is at least 20% under the serial one, the other
+/// way re-timed every 64 batches (sooner after a move to the pool). Values never depend on the choice.
 class ThreadPoolEvaluator final : public Evaluator {
  public:
   /// Starts a pool of threads workers (threads >= 1).
