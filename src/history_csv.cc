@@ -1,6 +1,8 @@
 #include "sges/history_csv.h"
 
+#include <charconv>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -14,16 +16,16 @@ void Field(std::ostream& out, double v) {
   if (!std::isnan(v)) out << Str(v);
 }
 
+// from_chars reads back exactly what Str (to_chars) wrote, subnormals included, which std::stod rejects
+// as out of range (a history whose variance or loss had reached 5e-324 could not be read back).
 double ParseField(const std::string& s, const std::string& path, int line) {
   if (s.empty()) return std::numeric_limits<double>::quiet_NaN();
-  try {
-    size_t used = 0;
-    const double v = std::stod(s, &used);
-    if (used != s.size()) throw std::invalid_argument(s);
-    return v;
-  } catch (const std::exception&) {
+  double v = 0.0;
+  const auto [end, error] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (error != std::errc() || end != s.data() + s.size()) {
     throw std::runtime_error(path + ":" + std::to_string(line) + ": not a number: '" + s + "'");
   }
+  return v;
 }
 
 }  // namespace
