@@ -2,10 +2,14 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdint>
 #include <functional>
 #include <ostream>
 #include <stdexcept>
 #include <string>
+
+#include "sges/core/format.h"
 
 namespace sges::cli {
 
@@ -14,6 +18,15 @@ class UsageError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
 };
+
+/// Returns a --budget flag as a number of evaluations, or throws UsageError unless it is a whole number
+/// from 1 to 9e18 (the largest budget an int64 holds with room to spare).
+inline std::int64_t BudgetFlag(double budget) {
+  if (!(budget >= 1.0) || budget != std::floor(budget) || budget > 9e18) {
+    throw UsageError("--budget: " + Str(budget) + " must be a whole number from 1 to 9e18");
+  }
+  return static_cast<std::int64_t>(budget);
+}
 
 /// Checks a seed flag's text: CLI11 would read "-1" into an unsigned seed as 2^64 - 1 without a word.
 inline CLI::Validator SeedValidator() {

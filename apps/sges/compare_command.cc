@@ -110,10 +110,7 @@ CompareSettings Validate(const CompareFlags& flags) {
   }
   s.seeds = ParseSeedList("--seeds", flags.seeds);
   s.lr_refs = ParsePositiveList("--lrs", flags.lrs);
-  if (!(flags.budget >= 1.0) || flags.budget != std::floor(flags.budget) || flags.budget > 9e18) {
-    throw UsageError("--budget: " + Str(flags.budget) + " must be a whole number >= 1");
-  }
-  s.budget = static_cast<std::int64_t>(flags.budget);
+  s.budget = BudgetFlag(flags.budget);
   if (flags.dim < 1) throw UsageError("--dim: " + Str(flags.dim) + " must be >= 1");
   s.dim = flags.dim;
   CheckThreadsFlag(flags.threads, /*zero_is_every_core=*/true);

@@ -85,9 +85,7 @@ bool BudgetGrew(const std::string& ended, const nlohmann::json& before, const nl
 }
 
 int Run(const RunFlags& flags) {
-  if (!(flags.budget >= 1.0) || flags.budget != std::floor(flags.budget) || flags.budget > 9e18) {
-    throw UsageError("--budget: " + Str(flags.budget) + " must be a whole number >= 1");
-  }
+  BudgetFlag(flags.budget);
   if (flags.dim < 1) throw UsageError("--dim: " + Str(flags.dim) + " must be >= 1");
   CheckThreadsFlag(flags.threads);
   if (flags.checkpoint_every < 0)

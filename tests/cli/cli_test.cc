@@ -45,7 +45,12 @@ TEST(Cli, BadValuesExitTwoNamingFieldAndValue) {
   EXPECT_EQ(o.output.find("seed:"), std::string::npos) << o.output;
   o = Sges("run --budget 1.5");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--budget"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("--budget: 1.5 must be a whole number from 1 to 9e18"), std::string::npos)
+      << o.output;
+  o = Sges("run --budget 1e30");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--budget: 1e+30 must be a whole number from 1 to 9e18"), std::string::npos)
+      << o.output;
   o = Sges("run --func ackley --seed 1");
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.output.find("ackley"), std::string::npos) << o.output;
