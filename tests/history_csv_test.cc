@@ -89,7 +89,8 @@ TEST(HistoryCsv, RejectsMalformedFilesNamingTheLine) {
       EXPECT_NE(what.find(path + c.message), std::string::npos) << c.name << ": " << what;
     }
   }
-  EXPECT_THROW(ReadHistoryCsvFile(Write("present.csv", header) + ".absent"), std::runtime_error);
+  EXPECT_THROW(ReadHistoryCsvFile((sges_test::ScratchDir("history_csv") / "never_written.csv").string()),
+               std::runtime_error);
 }
 
 TEST(HistoryCsv, SkipsBlankLines) {

@@ -182,7 +182,7 @@ bool IsOutputRank() { return rank == 0; }
 
 void CheckThreadsFlag(int threads, bool zero_is_every_core) {
   if (zero_is_every_core && threads == 0) return;
-  if (threads < 1 || threads > kMaxThreads) {
+  if (!IsValidThreadCount(threads)) {
     throw UsageError("--threads: " + std::to_string(threads) + " must be between 1 and " +
                      std::to_string(kMaxThreads) + (zero_is_every_core ? " (0: every core)" : ""));
   }

@@ -105,7 +105,7 @@ void ThreadPoolEvaluator::Evaluate(const Objective& f, const CandidateBatch& bat
 }
 
 std::unique_ptr<Evaluator> MakeEvaluator(int threads) {
-  if (threads < 1 || threads > kMaxThreads) {
+  if (!IsValidThreadCount(threads)) {
     throw std::invalid_argument("threads (" + std::to_string(threads) + ") must be between 1 and " +
                                 std::to_string(kMaxThreads));
   }

@@ -32,7 +32,7 @@ bool SpinUntil(bool enabled, Done done) {
 }  // namespace
 
 ThreadPool::ThreadPool(int threads) {
-  if (threads < 1 || threads > kMaxThreads) {
+  if (!IsValidThreadCount(threads)) {
     throw std::invalid_argument("ThreadPool: threads (" + std::to_string(threads) +
                                 ") must be between 1 and " + std::to_string(kMaxThreads));
   }

@@ -109,7 +109,7 @@ bool MpiEvaluatorOptions::IsValid(std::string* why) const {
     if (why) *why = msg;
     return false;
   };
-  if (threads < 1 || threads > kMaxThreads) {
+  if (!IsValidThreadCount(threads)) {
     return fail("threads = " + std::to_string(threads) + " must be between 1 and " +
                 std::to_string(kMaxThreads));
   }

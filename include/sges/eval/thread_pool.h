@@ -15,6 +15,8 @@ namespace sges {
 /// The most workers a pool may have: above the 768 hardware threads of today's largest two-socket servers,
 /// below counts that only thrash (1024 threads take 0.46 s to start on 2 cores, 1e5 took minutes).
 inline constexpr int kMaxThreads = 4096;
+/// Returns whether a pool, evaluator or process may be given this many threads (1 to kMaxThreads).
+inline constexpr bool IsValidThreadCount(int threads) { return threads >= 1 && threads <= kMaxThreads; }
 
 /// Runs body(worker, index) for index in [0, count) on threads that live as long as the pool.
 ///
