@@ -59,13 +59,15 @@ bool RunOptions::IsValid(std::string* why) const {
 
 std::string RunResult::BriefReport() const {
   std::ostringstream os;
-  os << "termination=" << ToString(termination) << " iterations=" << iterations << " evaluations=" << evaluations
-     << " final_loss=" << Str(final_loss) << " best_value=" << Str(best_value) << " seconds=" << seconds;
+  os << "termination=" << ToString(termination) << " iterations=" << iterations
+     << " evaluations=" << evaluations << " final_loss=" << Str(final_loss)
+     << " best_value=" << Str(best_value) << " seconds=" << seconds;
   if (!message.empty()) os << " (" << message << ")";
   return os.str();
 }
 
-RunError::RunError(const std::string& what, std::int64_t iteration, std::int64_t evaluation, RunResult partial)
+RunError::RunError(const std::string& what, std::int64_t iteration, std::int64_t evaluation,
+                   RunResult partial)
     : std::runtime_error(what),
       iteration_(iteration),
       evaluation_(evaluation),
@@ -82,8 +84,8 @@ double Cosine(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 }
 
 // Evaluates every candidate of batch; turns an objective's exception into a RunError.
-void EvaluateBatch(const Objective& f, Evaluator& ev, const CandidateBatch& batch, std::vector<double>* values,
-                   std::int64_t evaluations, const RunResult& so_far) {
+void EvaluateBatch(const Objective& f, Evaluator& ev, const CandidateBatch& batch,
+                   std::vector<double>* values, std::int64_t evaluations, const RunResult& so_far) {
   values->resize(static_cast<size_t>(batch.size()));
   try {
     ev.Evaluate(f, batch, *values);
@@ -91,7 +93,8 @@ void EvaluateBatch(const Objective& f, Evaluator& ev, const CandidateBatch& batc
     RunResult partial = so_far;
     throw RunError("objective threw at iteration " + Str(static_cast<std::int64_t>(batch.iteration)) +
                        ", evaluation " + Str(evaluations + e.candidate() + 1) + " (" + e.what() + ")",
-                   static_cast<std::int64_t>(batch.iteration), evaluations + e.candidate() + 1, std::move(partial));
+                   static_cast<std::int64_t>(batch.iteration), evaluations + e.candidate() + 1,
+                   std::move(partial));
   }
 }
 
@@ -102,9 +105,10 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("RunOptions: " + why);
   if (f.dimension() != strategy.dimension()) {
-    throw std::invalid_argument("x0 has size " + Str(strategy.dimension()) + " but the objective '" + f.name() +
-                                "' has dimension " + Str(f.dimension()));
+    throw std::invalid_argument("x0 has size " + Str(strategy.dimension()) + " but the objective '" +
+                                f.name() + "' has dimension " + Str(f.dimension()));
   }
+  ev.ResetClones();  // the objective may be a new one at the address of the last run's, or changed since
   const auto start = Clock::now();
   RunResult result;
   double seconds_offset = 0.0;
@@ -122,7 +126,20 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
       throw RunError(std::string("objective threw while evaluating the iterate at iteration ") +
                          Str(strategy.iteration()) + " (" + e.what() + ")",
                      strategy.iteration(), result.evaluations + 1, result);
+    } catch (...) {
+      throw RunError("objective threw while evaluating the iterate at iteration " +
+                         Str(strategy.iteration()) + " (unknown exception)",
+                     strategy.iteration(), result.evaluations + 1, result);
     }
+  };
+  // Under kStop a non-finite loss at the iterate ends the run (a loss of -inf is no target reached).
+  auto stops_at_iterate = [&](double loss) {
+    if (std::isfinite(loss) || !options.record_loss || options.non_finite != NonFinitePolicy::kStop)
+      return false;
+    result.termination = Termination::kNonFiniteValue;
+    result.message =
+        "objective returned " + Str(loss) + " at the iterate after iteration " + Str(strategy.iteration());
+    return true;
   };
   auto consider = [&](double value, const Eigen::VectorXd& x) {
     if (std::isfinite(value) && value < result.best_value) {
@@ -139,6 +156,7 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
     consider(row.loss, strategy.current());
     result.history.push_back(row);
   }
+  bool stopped = result.history.size() == 1 && !previous && stops_at_iterate(result.history.back().loss);
 
   const bool has_gradient = f.has_gradient();
   Eigen::VectorXd true_grad(has_gradient ? f.dimension() : 0);
@@ -154,7 +172,7 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
     r.seconds = elapsed();
     return r;
   };
-  for (;;) {
+  while (!stopped) {
     if (options.stop_requested && options.stop_requested->load()) {
       result.termination = Termination::kUserStopped;
       result.message = "stopped on request after " + Str(strategy.iteration()) + " iterations";
@@ -184,7 +202,14 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
       for (const auto& g : probes) sum += (g - mean).squaredNorm();
       variance = sum / static_cast<double>(probes.size() - 1);
     }
-    if (has_gradient) f.Gradient(strategy.current(), true_grad);
+    if (has_gradient) {
+      try {
+        f.Gradient(strategy.current(), true_grad);
+      } catch (const std::exception& e) {
+        throw RunError("objective's gradient threw at iteration " + Str(t) + " (" + e.what() + ")", t,
+                       result.evaluations, result);
+      }
+    }
 
     const CandidateBatch& batch = strategy.Ask();
     if (result.evaluations + batch.size() > options.max_evaluations) {
@@ -202,8 +227,8 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
     }
     if (bad >= 0 && options.non_finite == NonFinitePolicy::kStop) {
       result.termination = Termination::kNonFiniteValue;
-      result.message = "objective returned " + Str(values[bad]) + " at iteration " + Str(t) + ", evaluation " +
-                       Str(result.evaluations + bad + 1) + " (candidate " + Str(bad) + ")";
+      result.message = "objective returned " + Str(values[bad]) + " at iteration " + Str(t) +
+                       ", evaluation " + Str(result.evaluations + bad + 1) + " (candidate " + Str(bad) + ")";
       result.evaluations += batch.size();
       break;
     }
@@ -212,7 +237,13 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
       consider(values[best_j], point);
     }
     result.evaluations += batch.size();
-    strategy.Tell(values);
+    try {
+      strategy.Tell(values);
+    } catch (const NonFiniteUpdate& e) {
+      result.termination = Termination::kNonFiniteValue;
+      result.message = std::string(e.what()) + " (the iterate is that of iteration " + Str(t) + ")";
+      break;
+    }
 
     IterationRecord row;
     row.iteration = strategy.iteration();
@@ -233,11 +264,13 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
       result.termination = Termination::kUserStopped;
       break;
     }
-    if (row.loss <= options.target_value) {
+    if (stops_at_iterate(row.loss)) break;
+    if (std::isfinite(row.loss) && row.loss <= options.target_value) {
       result.termination = Termination::kTargetReached;
       break;
     }
-    if (options.on_checkpoint && options.checkpoint_every > 0 && row.iteration % options.checkpoint_every == 0) {
+    if (options.on_checkpoint && options.checkpoint_every > 0 &&
+        row.iteration % options.checkpoint_every == 0) {
       options.on_checkpoint(snapshot(), strategy);
     }
   }
@@ -254,7 +287,9 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
 }
 
 namespace {
-std::vector<double> Vec(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+std::vector<double> Vec(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
 // NaN travels as a number in CBOR and as null in JSON text; both read back as NaN.
 double Num(const nlohmann::json& j) {
   return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
@@ -268,7 +303,8 @@ Eigen::VectorXd Eig(const nlohmann::json& j) {
 nlohmann::json ToJson(const RunResult& r) {
   nlohmann::json rows = nlohmann::json::array();
   for (const IterationRecord& h : r.history) {
-    rows.push_back({h.iteration, h.evaluations, h.loss, h.alpha, h.subspace_fraction, h.cosine, h.variance, h.seconds});
+    rows.push_back(
+        {h.iteration, h.evaluations, h.loss, h.alpha, h.subspace_fraction, h.cosine, h.variance, h.seconds});
   }
   return {{"termination", ToString(r.termination)},
           {"message", r.message},
@@ -287,7 +323,9 @@ RunResult RunResultFromJson(const nlohmann::json& doc) {
     RunResult r;
     r.message = doc.at("message").get<std::string>();
     r.best_x = Eig(doc.at("best_x"));
-    r.best_value = Num(doc.at("best_value"));
+    // best_value is +inf until a finite value is seen, which JSON text writes as null (as it writes NaN).
+    r.best_value = doc.at("best_value").is_null() ? std::numeric_limits<double>::infinity()
+                                                  : doc.at("best_value").get<double>();
     r.final_x = Eig(doc.at("final_x"));
     r.final_loss = Num(doc.at("final_loss"));
     r.evaluations = doc.at("evaluations").get<std::int64_t>();

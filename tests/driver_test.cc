@@ -4,6 +4,10 @@
 
 #include <atomic>
 #include <cmath>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "sges/es/factories.h"
 #include "sges/eval/evaluator.h"
@@ -176,6 +180,133 @@ TEST(Minimize, StopsAtTargetIterationsAndUserRequest) {
   run = {};
   run.on_iteration = [](const IterationRecord& row, const Strategy&) { return row.iteration < 2; };
   EXPECT_EQ(Minimize(f, Eigen::VectorXd::Ones(10), o, run).termination, Termination::kUserStopped);
+}
+
+// A loss of -inf at the iterate is a non-finite value, not the default target of -inf reached.
+TEST(Minimize, MinusInfinityAtTheIterateIsNoTargetReached) {
+  FunctionObjective f(4, [](const Eigen::Ref<const Eigen::VectorXd>& x) {
+    return x[0] < 0.9 ? -std::numeric_limits<double>::infinity() : x.squaredNorm();
+  });
+  VanillaEsOptions o;
+  o.es.num_directions = 4;
+  o.es.sigma = 0.01;
+  o.step.learning_rate = 0.05;  // the first step takes x[0] from 1 to about 0.9
+  RunOptions run;
+  run.max_evaluations = 200;
+  const RunResult r = Minimize(f, Eigen::VectorXd::Ones(4), o, run);
+  EXPECT_EQ(r.termination, Termination::kNonFiniteValue);
+  EXPECT_EQ(r.iterations, 1);
+  EXPECT_NE(r.message.find("returned -inf at the iterate after iteration 1"), std::string::npos) << r.message;
+  run.non_finite = NonFinitePolicy::kSkipPair;
+  EXPECT_EQ(Minimize(f, Eigen::VectorXd::Ones(4), o, run).termination, Termination::kBudgetExhausted);
+}
+
+TEST(Minimize, NonFiniteLossAtTheStartStopsBeforeAnyEvaluation) {
+  FunctionObjective f(4, [](const Eigen::Ref<const Eigen::VectorXd>&) { return std::nan(""); });
+  const RunResult r = Minimize(f, Eigen::VectorXd::Ones(4), VanillaEsOptions{});
+  EXPECT_EQ(r.termination, Termination::kNonFiniteValue);
+  EXPECT_EQ(r.evaluations, 0);
+  EXPECT_EQ(r.history.size(), 1u);
+  EXPECT_NE(r.message.find("at the iterate after iteration 0"), std::string::npos) << r.message;
+}
+
+// Finite values whose differences overflow (1e308 - -1e308) give an infinite estimate: every gradient
+// strategy stops with kNonFiniteValue and keeps its iterate, instead of a NaN iterate (SGES, Guided ES)
+// or an internal error (ASEBO's covariance).
+TEST(Minimize, OverflowingEstimateStopsWithTheIterateKept) {
+  const int n = 6;
+  FunctionObjective f(n,
+                      [](const Eigen::Ref<const Eigen::VectorXd>& x) { return x[1] > 1.0 ? 1e308 : -1e308; });
+  RunOptions run;
+  run.max_evaluations = 200;
+  VanillaEsOptions es;
+  SgesOptions sges;
+  GuidedEsOptions ges;
+  AseboOptions asebo;
+  sges.sampler.subspace_dim = ges.sampler.subspace_dim = asebo.sampler.subspace_dim = 2;
+  sges.sampler.warmup = ges.sampler.warmup = asebo.sampler.warmup = 2;
+  for (GradientEsOptions* e : {&es.es, &sges.es, &ges.es, &asebo.es}) {
+    e->num_directions = 4;
+    e->sigma = 0.1;
+  }
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Ones(n);
+  const RunResult results[] = {Minimize(f, x0, es, run), Minimize(f, x0, sges, run),
+                               Minimize(f, x0, ges, run), Minimize(f, x0, asebo, run)};
+  for (const RunResult& r : results) {
+    EXPECT_EQ(r.termination, Termination::kNonFiniteValue) << r.message;
+    EXPECT_EQ(r.iterations, 0);
+    EXPECT_EQ(r.final_x, x0);
+    EXPECT_NE(r.message.find("estimate of iteration 0 is not finite"), std::string::npos) << r.message;
+  }
+}
+
+TEST(Minimize, EveryObjectiveExceptionBecomesARunError) {
+  struct Throwing final : Objective {
+    int dimension() const override { return 3; }
+    double Evaluate(const Eigen::Ref<const Eigen::VectorXd>&, const EvalKey& key) const override {
+      if (key.candidate == UINT32_MAX) throw 42;  // the iterate, not a candidate
+      return 1.0;
+    }
+    bool has_gradient() const override { return true; }
+    void Gradient(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd>) const override {
+      throw std::runtime_error("no gradient today");
+    }
+  } f;
+  RunOptions run;
+  try {
+    Minimize(f, Eigen::VectorXd::Ones(3), VanillaEsOptions{}, run);
+    FAIL() << "expected RunError";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown exception"), std::string::npos) << e.what();
+  }
+  run.record_loss = false;
+  try {
+    Minimize(f, Eigen::VectorXd::Ones(3), VanillaEsOptions{}, run);
+    FAIL() << "expected RunError";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("gradient threw at iteration 0 (no gradient today)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// Each Minimize clones a non-thread-safe objective anew: a new objective at the address of the last
+// run's is not evaluated through the old one's clones.
+TEST(Minimize, ANewObjectiveAtTheSameAddressIsClonedAnew) {
+  struct Shifted final : Objective {
+    double offset = 0.0;
+    int dimension() const override { return 4; }
+    double Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const EvalKey&) const override {
+      return (x.array() - offset).square().sum();
+    }
+    ThreadSafety thread_safety() const override { return ThreadSafety::kNone; }
+    std::unique_ptr<Objective> Clone() const override { return std::make_unique<Shifted>(*this); }
+  };
+  VanillaEsOptions o;
+  o.es.num_directions = 4;
+  o.es.sigma = 0.1;
+  o.step.learning_rate = 0.05;
+  RunOptions run;
+  run.max_evaluations = 400;
+  ThreadPoolEvaluator pool(2, Scheduling::kParallel);
+  SerialEvaluator serial;
+  Shifted f;
+  for (double offset : {1.0, -1.0}) {
+    f.offset = offset;
+    auto a = MakeVanillaEs(Eigen::VectorXd::Zero(4), o), b = MakeVanillaEs(Eigen::VectorXd::Zero(4), o);
+    EXPECT_EQ(Minimize(*a, f, pool, run).final_x, Minimize(*b, f, serial, run).final_x) << offset;
+  }
+}
+
+// JSON text writes best_value's +inf (no finite value seen yet) as null; it must read back as +inf, or a
+// resumed run would never record a best.
+TEST(RunResultJson, BestValueOfInfinitySurvivesJsonText) {
+  RunResult r;
+  r.history.emplace_back();
+  const RunResult back = RunResultFromJson(nlohmann::json::parse(ToJson(r).dump()));
+  EXPECT_EQ(back.best_value, std::numeric_limits<double>::infinity());
+  r.best_value = 2.5;
+  EXPECT_EQ(RunResultFromJson(nlohmann::json::parse(ToJson(r).dump())).best_value, 2.5);
 }
 
 }  // namespace

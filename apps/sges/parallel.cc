@@ -109,6 +109,7 @@ class TrackedEvaluator final : public Evaluator {
     inner_->Evaluate(f, batch, values);
   }
   int concurrency() const override { return inner_->concurrency(); }
+  void ResetClones() override { inner_->ResetClones(); }
 
  private:
   std::unique_ptr<mpi::MpiEvaluator> inner_;

@@ -2,8 +2,9 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "sges/objective.h"
@@ -27,8 +28,12 @@ struct CandidateBatch {
   int size() const { return static_cast<int>(direction_of.size()); }
   /// Returns the dimension n.
   int dimension() const { return static_cast<int>(center->size()); }
-  /// Writes candidate j into out (n).
+  /// Writes candidate j into out (n); throws std::invalid_argument if out has another size.
   void Point(int j, Eigen::Ref<Eigen::VectorXd> out) const {
+    if (out.size() != center->size()) {
+      throw std::invalid_argument("CandidateBatch::Point: out has size " + std::to_string(out.size()) +
+                                  ", the candidates " + std::to_string(center->size()));
+    }
     const Eigen::Map<const Eigen::VectorXd> d(directions[direction_of[j]], center->size());
     out = *center + coefficient[j] * d;
   }

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -27,7 +26,8 @@ enum class Termination {
   kMaxIterations,    ///< max_iterations iterations are done.
   kTargetReached,    ///< The loss reached target_value.
   kTimeLimit,        ///< max_seconds elapsed.
-  kNonFiniteValue,   ///< The objective returned NaN or infinity (policy kStop); the iterate is unchanged.
+  kNonFiniteValue,   ///< NaN or infinity (policy kStop) at a candidate or the iterate, or an overflowing
+                     ///< update.
   kUserStopped,      ///< The iteration callback asked to stop.
 };
 
@@ -46,7 +46,7 @@ enum class NonFinitePolicy {
 struct IterationRecord {
   std::int64_t iteration = 0;    ///< Completed iterations.
   std::int64_t evaluations = 0;  ///< Objective evaluations spent so far (monitoring evaluations excluded).
-  double loss = std::numeric_limits<double>::quiet_NaN();   ///< f at the iterate (not counted in evaluations).
+  double loss = std::numeric_limits<double>::quiet_NaN();  ///< f at the iterate (not counted in evaluations).
   double alpha = std::numeric_limits<double>::quiet_NaN();  ///< The strategy's alpha after the iteration.
   double subspace_fraction = std::numeric_limits<double>::quiet_NaN();  ///< Share of subspace directions.
   double cosine = std::numeric_limits<double>::quiet_NaN();    ///< cos(estimate, true gradient), if known.
@@ -64,11 +64,11 @@ struct RunOptions {
   std::int64_t max_evaluations = 100'000;  ///< Evaluation budget; a batch that would exceed it is not run.
   std::int64_t max_iterations = 0;         ///< Iteration limit; 0 means none.
   double target_value = -std::numeric_limits<double>::infinity();  ///< Stop once loss <= this.
-  double max_seconds = 0.0;                ///< Wall-clock limit; 0 means none.
-  NonFinitePolicy non_finite = NonFinitePolicy::kStop;  ///< What a NaN or infinite value does.
-  bool record_loss = true;                 ///< Evaluate f at the iterate after every iteration.
-  int variance_repeats = 0;                ///< R > 1 measures the estimator variance from R estimates.
-  int variance_every = 1;                  ///< Measure the variance every this many iterations.
+  double max_seconds = 0.0;                                        ///< Wall-clock limit; 0 means none.
+  NonFinitePolicy non_finite = NonFinitePolicy::kStop;             ///< What a NaN or infinite value does.
+  bool record_loss = true;   ///< Evaluate f at the iterate after every iteration.
+  int variance_repeats = 0;  ///< R > 1 measures the estimator variance from R estimates.
+  int variance_every = 1;    ///< Measure the variance every this many iterations.
   /// Called after every iteration with the new row; returning false stops the run (kUserStopped).
   std::function<bool(const IterationRecord&, const Strategy&)> on_iteration;
   /// When set and true at the start of an iteration, the run stops (kUserStopped), e.g. from a signal.
@@ -85,15 +85,15 @@ struct RunOptions {
 /// What a run produced.
 struct RunResult {
   Termination termination = Termination::kNotRun;  ///< Why the run ended.
-  std::string message;                              ///< A sentence about the end, naming the details.
-  Eigen::VectorXd best_x;                           ///< The best point evaluated (candidates and iterates).
-  double best_value = std::numeric_limits<double>::infinity();  ///< f(best_x).
-  Eigen::VectorXd final_x;                          ///< The iterate at the end.
+  std::string message;                             ///< A sentence about the end, naming the details.
+  Eigen::VectorXd best_x;                          ///< The best point evaluated (candidates and iterates).
+  double best_value = std::numeric_limits<double>::infinity();   ///< f(best_x).
+  Eigen::VectorXd final_x;                                       ///< The iterate at the end.
   double final_loss = std::numeric_limits<double>::quiet_NaN();  ///< f(final_x), if recorded.
-  std::int64_t evaluations = 0;                     ///< Evaluations spent.
-  std::int64_t iterations = 0;                      ///< Iterations completed.
-  double seconds = 0.0;                             ///< Wall-clock time.
-  std::vector<IterationRecord> history;             ///< One row per iteration, row 0 the start.
+  std::int64_t evaluations = 0;                                  ///< Evaluations spent.
+  std::int64_t iterations = 0;                                   ///< Iterations completed.
+  double seconds = 0.0;                                          ///< Wall-clock time.
+  std::vector<IterationRecord> history;                          ///< One row per iteration, row 0 the start.
 
   /// Returns a one-line summary.
   std::string BriefReport() const;

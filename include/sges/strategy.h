@@ -2,11 +2,11 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <limits>
 #include <nlohmann/json_fwd.hpp>
 #include <span>
+#include <stdexcept>
 #include <string>
 
 #include "sges/candidates.h"
@@ -22,6 +22,13 @@ struct StrategyInfo {
   const Eigen::VectorXd* estimate = nullptr;  ///< The last gradient estimate, if the strategy makes one.
 };
 
+/// Thrown by Tell when finite values would make a non-finite update (their differences overflow a double);
+/// the strategy is left as it was before that Tell.
+class NonFiniteUpdate : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A strategy: Ask for candidates, evaluate them, Tell their values, repeat.
 class Strategy {
  public:
@@ -33,6 +40,9 @@ class Strategy {
   /// Returns the candidates of the next iteration; valid until the next Ask or Tell.
   virtual const CandidateBatch& Ask() = 0;
   /// Takes the values of the candidates of the last Ask (one per candidate) and updates the state.
+  ///
+  /// Throws std::logic_error without a matching Ask, std::invalid_argument for a wrong number of values and
+  /// NonFiniteUpdate if the update would not be finite.
   virtual void Tell(std::span<const double> values) = 0;
   /// Returns the current iterate (the mean of the search distribution).
   virtual const Eigen::VectorXd& current() const = 0;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "sges/core/format.h"
+#include "sges/core/load_or_keep.h"
 #include "sges/core/rng.h"
 #include "state_json.h"
 
@@ -134,6 +135,12 @@ void CmaesBase::SaveState(nlohmann::json* state) const {
 }
 
 void CmaesBase::LoadState(const nlohmann::json& state) {
+  LoadOrKeep(
+      state, who_, [this](nlohmann::json* backup) { SaveState(backup); },
+      [this](const nlohmann::json& s) { LoadStateUnchecked(s); });
+}
+
+void CmaesBase::LoadStateUnchecked(const nlohmann::json& state) {
   const std::string strategy = state.at("strategy").get<std::string>();
   if (strategy != name()) {
     throw std::invalid_argument(who_ + ": state is of strategy '" + strategy + "', not '" + name() + "'");

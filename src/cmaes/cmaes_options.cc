@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "sges/core/format.h"
+#include "sges/eval/thread_pool.h"
 
 namespace sges {
 
@@ -21,7 +22,9 @@ bool CmaesOptions::IsValid(std::string* why) const {
     return fail("eigen_gap = " + Str(eigen_gap) +
                 " must be a finite number >= 0 (0 for lambda/(c1+cmu)/n/10)");
   }
-  if (threads < 1) return fail("threads = " + Str(threads) + " must be >= 1");
+  if (!IsValidThreadCount(threads)) {
+    return fail("threads = " + Str(threads) + " must be between 1 and " + Str(kMaxThreads));
+  }
   return true;
 }
 

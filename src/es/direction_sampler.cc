@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <stdexcept>
 
 namespace sges {
@@ -21,6 +22,12 @@ TableSlices::TableSlices(const SampleRequest& request, int n, int run)
   Rng rng(request.seed, request.domain, request.stream,
           std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(run));
   base_ = rng.Below(span_);
+}
+
+std::int64_t DistinctSlices(std::int64_t size, int n) {
+  const std::int64_t span = size - n + 1;
+  if (span < 1) return 0;
+  return span / std::gcd(static_cast<std::int64_t>(n) % span, span);
 }
 
 void AppendFullSpaceDirection(const double* raw, const SampleRequest& request, int n, DirectionSet* out) {

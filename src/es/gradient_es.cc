@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "sges/core/format.h"
+#include "sges/core/load_or_keep.h"
 
 namespace sges {
 
@@ -15,11 +16,12 @@ bool GradientEsOptions::IsValid(int n, std::string* why) const {
     if (why) *why = msg;
     return false;
   };
-  if (!(sigma > 0.0) || !std::isfinite(sigma)) return fail("sigma = " + Str(sigma) + " must be a finite number > 0");
+  if (!(sigma > 0.0) || !std::isfinite(sigma))
+    return fail("sigma = " + Str(sigma) + " must be a finite number > 0");
   if (num_directions < 1) return fail("num_directions (P) = " + Str(num_directions) + " must be >= 1");
   if (num_elite < 0 || num_elite > num_directions) {
-    return fail("num_elite (b) = " + Str(num_elite) + " must be in [0, num_directions = " + Str(num_directions) +
-                "]");
+    return fail("num_elite (b) = " + Str(num_elite) +
+                " must be in [0, num_directions = " + Str(num_directions) + "]");
   }
   if (noise_table_size < n) {
     return fail("noise_table_size = " + Str(noise_table_size) + " must be >= the dimension n = " + Str(n));
@@ -43,8 +45,17 @@ GradientEs::GradientEs(Eigen::VectorXd x0, const GradientEsOptions& options,
   if (!options.IsValid(n, &why)) throw std::invalid_argument("GradientEsOptions: " + why);
   if (!table_) table_ = NoiseTable::Shared(options.seed, options.noise_table_size);
   if (table_->size() < n) {
-    throw std::invalid_argument("GradientEs: noise table has " + Str(table_->size()) + " entries, fewer than n = " +
-                                Str(n));
+    throw std::invalid_argument("GradientEs: noise table has " + Str(table_->size()) +
+                                " entries, fewer than n = " + Str(n));
+  }
+  const int per_iteration = sampler_->NumDirections(options.num_directions);
+  if (DistinctSlices(table_->size(), n) < per_iteration) {
+    throw std::invalid_argument(
+        "GradientEsOptions: noise_table_size = " + Str(options.noise_table_size) + " (" +
+        Str(table_->size()) + " entries in whole blocks) gives only " +
+        Str(DistinctSlices(table_->size(), n)) + " distinct directions of n = " + Str(n) +
+        " entries, fewer than the " + Str(per_iteration) +
+        " of an iteration: the directions would repeat (num_directions x n entries always suffice)");
   }
   estimate_ = Eigen::VectorXd::Zero(n);
 }
@@ -109,7 +120,8 @@ void GradientEs::Estimate(const DirectionSet& dirs, std::span<const double> valu
     mean /= 2.0 * kept;
     double var = 0.0;
     for (int i : order_) {
-      var += (values[2 * i] - mean) * (values[2 * i] - mean) + (values[2 * i + 1] - mean) * (values[2 * i + 1] - mean);
+      var += (values[2 * i] - mean) * (values[2 * i] - mean) +
+             (values[2 * i + 1] - mean) * (values[2 * i + 1] - mean);
     }
     const double sd = std::sqrt(var / (2.0 * kept));
     if (sd > 0.0 && std::isfinite(sd)) divisor *= sd;
@@ -132,7 +144,12 @@ void GradientEs::Tell(std::span<const double> values) {
     throw std::invalid_argument("GradientEs::Tell: got " + Str(static_cast<int>(values.size())) +
                                 " values for " + Str(batch_.size()) + " candidates");
   }
-  Estimate(dirs_, values, &estimate_, &best_);
+  Estimate(dirs_, values, &next_estimate_, &best_);
+  if (!next_estimate_.allFinite()) {
+    throw NonFiniteUpdate(name() + ": the gradient estimate of iteration " + Str(iteration_) +
+                          " is not finite: the values are finite but differ by more than a double holds");
+  }
+  estimate_.swap(next_estimate_);
   int sub = 0;
   for (Origin o : dirs_.origin) sub += o == Origin::kSubspace;
   subspace_fraction_ = dirs_.size() > 0 ? static_cast<double>(sub) / dirs_.size() : 0.0;
@@ -195,13 +212,20 @@ void GradientEs::SaveState(nlohmann::json* state) const {
 }
 
 void GradientEs::LoadState(const nlohmann::json& state) {
+  LoadOrKeep(
+      state, "GradientEs", [this](nlohmann::json* backup) { SaveState(backup); },
+      [this](const nlohmann::json& s) { LoadStateUnchecked(s); });
+}
+
+void GradientEs::LoadStateUnchecked(const nlohmann::json& state) {
   if (state.at("strategy").get<std::string>() != name()) {
-    throw std::invalid_argument("GradientEs: state is of strategy '" + state.at("strategy").get<std::string>() +
-                                "', not '" + name() + "'");
+    throw std::invalid_argument("GradientEs: state is of strategy '" +
+                                state.at("strategy").get<std::string>() + "', not '" + name() + "'");
   }
   if (state.at("seed").get<std::uint64_t>() != options_.seed) {
-    throw std::invalid_argument("GradientEs: state has seed " + std::to_string(state.at("seed").get<std::uint64_t>()) +
-                                ", this run has " + std::to_string(options_.seed));
+    throw std::invalid_argument("GradientEs: state has seed " +
+                                std::to_string(state.at("seed").get<std::uint64_t>()) + ", this run has " +
+                                std::to_string(options_.seed));
   }
   const auto x = state.at("x").get<std::vector<double>>();
   const auto g = state.at("estimate").get<std::vector<double>>();

@@ -102,14 +102,17 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   // that length TableSlices gives direction first_index, which never runs past the table's end): first Z
   // (r x m, column-major: direction i's z), then E (n x m, panel-major, see PanelOffset), so that the
   // iteration reads one run of the table in memory order. Only a slice longer than the table (or than
-  // 2^31 - 1 entries) wraps: its entry q is table entry (start + q) mod size, through a copy.
+  // 2^31 - 1 entries) wraps: it starts anywhere in the table (the next first_index one slice length on,
+  // modulo the size), and its entry q is table entry (start + q) mod size, through a copy.
   out->buffer.resize(n_, m);
   const std::int64_t size = request.table->size();
   const std::int64_t entries = static_cast<std::int64_t>(m) * (r + n_);
-  const int length = static_cast<int>(std::min({entries, size, std::int64_t{INT_MAX}}));
-  const std::int64_t start = TableSlices(request, length).offset(request.first_index);
+  const bool wraps = entries > std::min(size, std::int64_t{INT_MAX});
+  const std::int64_t start =
+      wraps ? TableSlices(request, 1).offset(request.first_index * static_cast<std::uint64_t>(entries % size))
+            : TableSlices(request, static_cast<int>(entries)).offset(request.first_index);
   const double* z = request.table->data(start);
-  if (entries > length) {
+  if (wraps) {
     wrapped_.resize(static_cast<size_t>(entries));
     const double* table = request.table->data();
     for (std::int64_t q = 0; q < entries; ++q) wrapped_[q] = table[(start + q) % size];

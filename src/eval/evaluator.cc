@@ -20,7 +20,15 @@ double EvaluateOne(const Objective& f, const CandidateBatch& batch, int j, Eigen
 
 }  // namespace
 
+void CheckValuesSize(const CandidateBatch& batch, std::span<double> values, const char* who) {
+  if (values.size() != static_cast<size_t>(batch.size())) {
+    throw std::invalid_argument(std::string(who) + ": got room for " + std::to_string(values.size()) +
+                                " values for " + std::to_string(batch.size()) + " candidates");
+  }
+}
+
 void SerialEvaluator::Evaluate(const Objective& f, const CandidateBatch& batch, std::span<double> values) {
+  CheckValuesSize(batch, values, "SerialEvaluator::Evaluate");
   point_.resize(batch.dimension());
   for (int j = 0; j < batch.size(); ++j) values[j] = EvaluateOne(f, batch, j, point_);
 }
@@ -71,6 +79,7 @@ bool ThreadPoolEvaluator::RunSerially(int count) {
 
 void ThreadPoolEvaluator::Evaluate(const Objective& f, const CandidateBatch& batch,
                                    std::span<double> values) {
+  CheckValuesSize(batch, values, "ThreadPoolEvaluator::Evaluate");
   const int workers = pool_.size();
   for (Eigen::VectorXd& p : points_) p.resize(batch.dimension());
   const bool needs_clones = f.thread_safety() == ThreadSafety::kNone && workers > 1;
@@ -102,6 +111,11 @@ void ThreadPoolEvaluator::Evaluate(const Objective& f, const CandidateBatch& bat
   parallel_batch_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   parallel_seconds_.Add(parallel_batch_seconds_ / count);
   ++parallel_batches_;
+}
+
+void ThreadPoolEvaluator::ResetClones() {
+  clones_.clear();
+  cloned_from_ = nullptr;
 }
 
 std::unique_ptr<Evaluator> MakeEvaluator(int threads) {

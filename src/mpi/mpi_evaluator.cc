@@ -156,6 +156,11 @@ MpiEvaluator::~MpiEvaluator() {
   if (!finalized && comm_ != MPI_COMM_NULL) MPI_Comm_free(&comm_);
 }
 
+void MpiEvaluator::ResetClones() {
+  clones_.clear();
+  cloned_from_ = nullptr;
+}
+
 void MpiEvaluator::PrepareClones(const Objective& f) {
   if (cloned_from_ == &f) return;
   clones_.clear();
@@ -334,11 +339,8 @@ void MpiEvaluator::Dispatch(Shared& s) {
 }
 
 void MpiEvaluator::Evaluate(const Objective& f, const CandidateBatch& batch, std::span<double> values) {
+  CheckValuesSize(batch, values, "MpiEvaluator::Evaluate");
   const int m = batch.size();
-  if (static_cast<int>(values.size()) != m) {
-    throw std::invalid_argument("MpiEvaluator: " + std::to_string(values.size()) + " values for " +
-                                std::to_string(m) + " candidates");
-  }
   if (m == 0) return;
   Shared s;
   s.f = &f;

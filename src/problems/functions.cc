@@ -31,7 +31,8 @@ double Rosenbrock::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const Ev
   return (100.0 * (head.square() - tail).square() + (head - 1.0).square()).sum();
 }
 
-void Rosenbrock::Gradient(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad) const {
+void Rosenbrock::Gradient(const Eigen::Ref<const Eigen::VectorXd>& x,
+                          Eigen::Ref<Eigen::VectorXd> grad) const {
   grad.setZero();
   for (int i = 0; i + 1 < n_; ++i) {
     const double d = x[i] * x[i] - x[i + 1];
@@ -79,6 +80,7 @@ std::unique_ptr<BenchmarkFunction> MakeBenchmarkFunction(const std::string& name
 }
 
 Eigen::VectorXd InitialPoint(std::uint64_t seed, int n) {
+  if (n < 1) throw std::invalid_argument("InitialPoint: n = " + std::to_string(n) + " must be >= 1");
   Eigen::VectorXd x(n);
   Rng rng(seed, RngDomain::kInitialPoint);
   rng.FillNormal(std::span<double>(x.data(), static_cast<size_t>(n)));

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "sges/core/format.h"
+#include "sges/core/load_or_keep.h"
 
 namespace sges::rl {
 namespace {
@@ -195,6 +196,12 @@ void Trainer::SaveState(nlohmann::json* state) const {
 }
 
 void Trainer::LoadState(const nlohmann::json& state) {
+  LoadOrKeep(
+      state, "Trainer", [this](nlohmann::json* backup) { SaveState(backup); },
+      [this](const nlohmann::json& s) { LoadStateUnchecked(s); });
+}
+
+void Trainer::LoadStateUnchecked(const nlohmann::json& state) {
   if (state.at("env").get<std::string>() != objective_.name()) {
     throw std::invalid_argument("Trainer: state is for " + state.at("env").get<std::string>() + ", not " +
                                 objective_.name());

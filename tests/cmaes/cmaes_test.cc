@@ -361,5 +361,21 @@ TEST(Cmaes, LoadStateRejectsAnotherRun) {
   EXPECT_THROW(Cmaes(Eigen::VectorXd::Zero(5), Options(1, 0.5)).LoadState(state), std::invalid_argument);
 }
 
+// A state that fails half-way (its model is malformed after the mean was read) leaves the strategy as it
+// was, and the json exception comes out as an invalid_argument.
+TEST(Cmaes, FailedLoadStateLeavesTheStrategyAsItWas) {
+  const Sphere f(5);
+  Cmaes a(InitialPoint(3, 5), Options(1, 0.5));
+  for (int t = 0; t < 5; ++t) a.Tell(Values(a.Ask(), f));
+  nlohmann::json state, before, after;
+  a.SaveState(&state);
+  state["model"] = nlohmann::json::object();
+  Cmaes b(Eigen::VectorXd::Zero(5), Options(1, 0.5));
+  b.SaveState(&before);
+  EXPECT_THROW(b.LoadState(state), std::invalid_argument);
+  b.SaveState(&after);
+  EXPECT_EQ(after.dump(), before.dump());
+}
+
 }  // namespace
 }  // namespace sges

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "sges/es/direction_sampler.h"
 #include "sges/es/factories.h"
 #include "sges/es/isotropic_sampler.h"
 #include "sges/eval/evaluator.h"
@@ -86,8 +87,7 @@ TEST(GradientEs, SgesEstimateHasMeanSigmaTimesGradient) {
   WarmUp(*es, f, 4);
   const auto& s = dynamic_cast<const SelfGuidedSampler&>(es->sampler());
   const Eigen::MatrixXd u = s.archive().Basis();
-  const Eigen::MatrixXd sigma =
-      0.3 * kN / 4.0 * u * u.transpose() + 0.7 * Eigen::MatrixXd::Identity(kN, kN);
+  const Eigen::MatrixXd sigma = 0.3 * kN / 4.0 * u * u.transpose() + 0.7 * Eigen::MatrixXd::Identity(kN, kN);
   ExpectMean(Probes(*es, f, 3000), sigma * a);
 }
 
@@ -178,6 +178,71 @@ TEST(GradientEs, SaveLoadContinuesBitIdentically) {
   EXPECT_THROW(c->LoadState(state), std::invalid_argument);  // another run's state
 }
 
+// A state that does not fit (here an SGD run's state given to an Adam run) leaves the strategy as it was,
+// and a malformed one is an invalid_argument too, not a raw json exception.
+TEST(GradientEs, LoadStateIsAllOrNothing) {
+  const Sphere f(kN);
+  SgesOptions o = SmallSges(Exploration::kFullSpace, false, 0.5);
+  auto a = MakeSges(InitialPoint(1, kN), o, Table());
+  WarmUp(*a, f, 7);
+  nlohmann::json saved, before, after;
+  a->SaveState(&saved);
+  o.step.kind = StepKind::kAdam;
+  auto b = MakeSges(InitialPoint(1, kN), o, Table());
+  b->SaveState(&before);
+  EXPECT_THROW(b->LoadState(saved), std::invalid_argument);
+  b->SaveState(&after);
+  EXPECT_EQ(after.dump(), before.dump());
+  try {
+    b->LoadState(nlohmann::json{{"strategy", "sges"}, {"seed", 4}});
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("malformed state"), std::string::npos) << e.what();
+  }
+  b->SaveState(&after);
+  EXPECT_EQ(after.dump(), before.dump());
+}
+
+// Finite values 1e308 and -1e308 give an infinite estimate: Tell throws and leaves everything as it was,
+// still waiting for the values of the same Ask.
+TEST(GradientEs, OverflowingTellChangesNothing) {
+  auto es = MakeVanillaEs(Eigen::VectorXd::Ones(kN), VanillaEsOptions{}, Table());
+  const int m = es->Ask().size();
+  nlohmann::json before, after;
+  es->SaveState(&before);
+  std::vector<double> values(static_cast<size_t>(m), 1.0);
+  values[0] = 1e308;
+  values[1] = -1e308;
+  EXPECT_THROW(es->Tell(values), NonFiniteUpdate);
+  es->SaveState(&after);
+  EXPECT_EQ(after.dump(), before.dump());
+  values[0] = values[1] = 1.0;
+  es->Tell(values);
+  EXPECT_EQ(es->iteration(), 1);
+}
+
+// A table of n entries holds one slice of n: every direction would be the same vector.
+TEST(GradientEs, NoiseTableWithTooFewDistinctSlicesIsRejected) {
+  const int n = static_cast<int>(NoiseTable::kBlockSize);
+  VanillaEsOptions o;
+  o.es.noise_table_size = n;
+  try {
+    MakeVanillaEs(Eigen::VectorXd::Zero(n), o);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("noise_table_size = 65536 (65536 entries in whole blocks) gives only 1 "
+                                   "distinct directions of n = 65536"),
+        std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(DistinctSlices(4, 2), 3);                    // starts 0, 2, 1, then 0 again
+  EXPECT_EQ(DistinctSlices(2 * 300 - 1 + 300, 300), 2);  // span 600: starts 0, 300, 0
+  EXPECT_EQ(DistinctSlices(299, 300), 0);
+  o.es.noise_table_size = 50 * 1000;  // num_directions x n entries always suffice
+  EXPECT_NO_THROW(MakeVanillaEs(Eigen::VectorXd::Zero(1000), o));
+}
+
 TEST(GradientEs, TellChecksItsInput) {
   auto es = MakeVanillaEs(Eigen::VectorXd::Zero(kN), VanillaEsOptions{}, Table());
   EXPECT_THROW(es->Tell(std::vector<double>(100, 0.0)), std::logic_error);  // no Ask yet
@@ -186,7 +251,8 @@ TEST(GradientEs, TellChecksItsInput) {
 }
 
 TEST(GradientEs, InvalidOptionsThrowNamingFieldAndValue) {
-  auto message = [](GradientEsOptions es, StepOptions step = {}, Eigen::VectorXd x0 = Eigen::VectorXd::Zero(kN)) {
+  auto message = [](GradientEsOptions es, StepOptions step = {},
+                    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(kN)) {
     try {
       MakeVanillaEs(x0, VanillaEsOptions{es, step}, Table());
     } catch (const std::invalid_argument& e) {

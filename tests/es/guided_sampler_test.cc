@@ -5,6 +5,8 @@
 #include <Eigen/QR>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <span>
+#include <vector>
 
 #include "sges/driver.h"
 #include "sges/es/factories.h"
@@ -97,7 +99,8 @@ TEST(GuidedSampler, SecondMomentMatchesTheGuidedCovariance) {
 // The noise of an iteration's m directions is one table slice of m (r + n) entries, the one TableSlices
 // gives the first direction at that length (never past the table's end): direction i's z is entries
 // [i r, (i + 1) r), its e column i of the n x m panel-major block that follows. A slice longer than the table
-// (here 7000 directions on the smallest table, one block of 2^16) wraps around it.
+// (here 7000 directions on the smallest table, one block of 2^16) wraps around it from a start anywhere in
+// the table, drawn per iteration (the iterations once all started at entry 0).
 TEST(GuidedSampler, NoiseIsOneSliceOfZThenPanelMajorE) {
   const double a = 0.5;
   const NoiseTable table(17, 1);
@@ -110,9 +113,15 @@ TEST(GuidedSampler, NoiseIsOneSliceOfZThenPanelMajorE) {
       req.count = m;
       req.table = &table;
       req.stream = stream;
-      const std::int64_t length = std::min<std::int64_t>(std::int64_t{m} * (kK + kN), table.size());
-      const std::int64_t start = TableSlices(req, static_cast<int>(length)).offset(0);
-      EXPECT_LE(start + length, table.size());
+      const std::int64_t entries = std::int64_t{m} * (kK + kN);
+      const bool wraps = entries > table.size();
+      const std::int64_t start = TableSlices(req, wraps ? 1 : static_cast<int>(entries)).offset(0);
+      if (wraps) {
+        EXPECT_LT(start, table.size());
+        EXPECT_NE(start, TableSlices(req, static_cast<int>(table.size())).offset(0)) << stream;  // not 0
+      } else {
+        EXPECT_LE(start + entries, table.size());
+      }
       auto entry = [&](std::int64_t q) { return *table.data((start + q) % table.size()); };
       DirectionSet set;
       s.Sample(req, &set);
@@ -285,6 +294,34 @@ TEST(GuidedEs, ConvergesOnSphere) {
   const RunResult r = Minimize(f, InitialPoint(2016, n), o, run);
   EXPECT_GT(r.history.front().loss, 50.0);
   EXPECT_LT(r.final_loss, 2.1e-4) << r.BriefReport();
+}
+
+// An iteration's noise longer than the table (here 50 x (2 + 2000) entries from one block of 65536) wraps
+// around the table from a random start: a fresh one each iteration, not the table's first entry every time.
+TEST(GuidedEs, NoiseLongerThanTheTableStartsAtANewPlaceEachIteration) {
+  constexpr int n = 2000;
+  const Sphere f(n);
+  GuidedEsOptions o;
+  o.es.num_directions = 50;
+  o.es.noise_table_size = NoiseTable::kBlockSize;
+  o.sampler.subspace_dim = 2;
+  o.sampler.warmup = 2;
+  o.sampler.alpha = 1.0;  // the directions are the table's e alone
+  auto es = MakeGuidedEs(InitialPoint(1, n), o);
+  std::vector<Eigen::VectorXd> first;
+  for (int t = 0; t < 5; ++t) {
+    const CandidateBatch& batch = es->Ask();
+    if (t >= 2) {
+      first.push_back(Eigen::Map<const Eigen::VectorXd>(batch.directions[0], n));
+      for (const Eigen::VectorXd& earlier : std::span(first).first(first.size() - 1)) {
+        EXPECT_LT(std::abs(earlier.dot(first.back())) / n, 0.1) << "iteration " << t;
+      }
+    }
+    std::vector<double> values(static_cast<size_t>(batch.size()));
+    SerialEvaluator().Evaluate(f, batch, values);
+    es->Tell(values);
+  }
+  EXPECT_EQ(first.size(), 3u);
 }
 
 // What Guided ES is for: a surrogate gradient from outside. Here the surrogate is Sphere's exact gradient

@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 #include <chrono>
+#include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -131,6 +133,66 @@ TEST(ThreadPoolEvaluator, EmptyBatchesChangeNothing) {
   EXPECT_EQ(e.serial_batches() + e.parallel_batches(), 0);
   for (int i = 0; i < 20; ++i) Values(e, f, b.batch);
   EXPECT_GE(e.serial_batches(), 17);  // three turns on the pool among the first six, then serial
+}
+
+// Not thread-safe, so evaluators clone it per worker: f(x) = sum (x - offset)^2.
+class Shifted final : public Objective {
+ public:
+  explicit Shifted(double offset) : offset_(offset) {}
+  int dimension() const override { return 10; }
+  double Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const EvalKey&) const override {
+    return (x.array() - offset_).square().sum();
+  }
+  ThreadSafety thread_safety() const override { return ThreadSafety::kNone; }
+  std::unique_ptr<Objective> Clone() const override { return std::make_unique<Shifted>(offset_); }
+  void set_offset(double offset) { offset_ = offset; }
+
+ private:
+  double offset_;
+};
+
+// The clones are made on an objective's first batch and kept: a changed objective at the same address is
+// only seen after ResetClones (which Minimize calls at the start of each run).
+TEST(ThreadPoolEvaluator, ResetClonesClonesTheObjectiveAnew) {
+  Batch b(10, 8);
+  SerialEvaluator serial;
+  ThreadPoolEvaluator pool(2, Scheduling::kParallel);
+  Shifted f(1.0);
+  EXPECT_EQ(Values(pool, f, b.batch), Values(serial, f, b.batch));
+  f.set_offset(-1.0);
+  const std::vector<double> changed = Values(serial, f, b.batch);
+  EXPECT_NE(Values(pool, f, b.batch), changed);  // the documented caching: the clones still have +1
+  pool.ResetClones();
+  EXPECT_EQ(Values(pool, f, b.batch), changed);
+}
+
+TEST(Evaluators, RejectValueSpansOfTheWrongSize) {
+  const Sphere f(10);
+  Batch b(10, 6);
+  SerialEvaluator serial;
+  ThreadPoolEvaluator pool(2);
+  std::vector<double> storage(20, -1.0);
+  for (Evaluator* e : {static_cast<Evaluator*>(&serial), static_cast<Evaluator*>(&pool)}) {
+    for (size_t size : {size_t{5}, size_t{7}}) {
+      try {
+        e->Evaluate(f, b.batch, std::span<double>(storage.data(), size));
+        ADD_FAILURE() << "no exception for " << size;
+      } catch (const std::invalid_argument& error) {
+        EXPECT_NE(std::string(error.what()).find("room for " + std::to_string(size) + " values for 6"),
+                  std::string::npos)
+            << error.what();
+      }
+    }
+  }
+  EXPECT_EQ(storage, std::vector<double>(20, -1.0));  // nothing written
+}
+
+TEST(CandidateBatch, PointRejectsAnOutputOfAnotherSize) {
+  Batch b(10, 2);
+  Eigen::VectorXd wrong(9), right(10);
+  EXPECT_THROW(b.batch.Point(0, wrong), std::invalid_argument);
+  b.batch.Point(1, right);
+  EXPECT_EQ(right, b.center + 0.2 * b.dirs.col(1));
 }
 
 TEST(MakeEvaluator, ChoosesByThreadCountAndRejectsZero) {

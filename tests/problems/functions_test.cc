@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "sges/core/rng.h"
 
@@ -70,6 +72,17 @@ TEST(Functions, UnknownNameThrowsNamingIt) {
 TEST(Functions, InitialPointIsAFunctionOfTheSeed) {
   EXPECT_EQ(InitialPoint(2016, 50), InitialPoint(2016, 50));
   EXPECT_NE(InitialPoint(2016, 50), InitialPoint(2017, 50));
+}
+
+TEST(Functions, InitialPointRejectsANonPositiveDimension) {
+  for (int n : {0, -1}) {
+    try {
+      InitialPoint(1, n);
+      ADD_FAILURE() << "no exception for " << n;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), "InitialPoint: n = " + std::to_string(n) + " must be >= 1");
+    }
+  }
 }
 
 }  // namespace

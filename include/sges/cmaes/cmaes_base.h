@@ -78,6 +78,9 @@ class CmaesBase : public Strategy {
   const std::string& who() const { return who_; }
 
  private:
+  // LoadState without the restore on failure.
+  void LoadStateUnchecked(const nlohmann::json& state);
+
   std::string who_;
   CmaesOptions options_;
   CmaesParameters params_;

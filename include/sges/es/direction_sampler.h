@@ -81,6 +81,12 @@ class TableSlices {
   std::uint64_t n_;
 };
 
+/// Returns how many distinct slices of n entries TableSlices gives in a row from a table of size entries.
+///
+/// Direction index i starts at (base + i n) mod (size - n + 1), so the starts repeat with period
+/// (size - n + 1) / gcd(n, size - n + 1): 1 when the table holds just one slice, whatever the seed.
+std::int64_t DistinctSlices(std::int64_t size, int n);
+
 /// Appends the full-space direction raw (n entries of the noise table), scaled per request.normalization.
 void AppendFullSpaceDirection(const double* raw, const SampleRequest& request, int n, DirectionSet* out);
 /// Appends all request.count directions as full-space ones, direction i from slices(first_index + i).

@@ -15,13 +15,13 @@ namespace sges {
 
 /// Options of the antithetic estimator; the defaults are the paper's black-box setting at n = 1000.
 struct GradientEsOptions {
-  std::uint64_t seed = 0;                  ///< Run seed; every direction is a function of it.
-  int num_directions = 50;                 ///< P: antithetic pairs per iteration (2P evaluations).
+  std::uint64_t seed = 0;                   ///< Run seed; every direction is a function of it.
+  int num_directions = 50;                  ///< P: antithetic pairs per iteration (2P evaluations).
   double sigma = 0.01 / std::sqrt(1000.0);  ///< sigma: perturbation scale, x +/- sigma eps.
-  int num_elite = 0;                       ///< b: keep the b best directions by min(f+, f-); 0 keeps all.
-  bool normalize_by_std = false;           ///< Divide by the std of the kept values (ARS, the RL code).
-  bool inverse_covariance = false;         ///< Weight directions by Sigma^-1 (the paper's Eq. 5).
-  Normalization normalization = Normalization::kGaussian;  ///< How directions are scaled.
+  int num_elite = 0;                        ///< b: keep the b best directions by min(f+, f-); 0 keeps all.
+  bool normalize_by_std = false;            ///< Divide by the std of the kept values (ARS, the RL code).
+  bool inverse_covariance = false;          ///< Weight directions by Sigma^-1 (the paper's Eq. 5).
+  Normalization normalization = Normalization::kGaussian;    ///< How directions are scaled.
   std::int64_t noise_table_size = NoiseTable::kDefaultSize;  ///< Entries of the shared noise table.
 
   /// Returns true if usable for dimension n; otherwise writes the offending field and value to why.
@@ -62,10 +62,13 @@ class GradientEs final : public Strategy {
   const NoiseTable& noise_table() const { return *table_; }
 
  private:
-  void Build(RngDomain domain, std::uint64_t first_index, int count, DirectionSet* dirs, CandidateBatch* batch);
+  void Build(RngDomain domain, std::uint64_t first_index, int count, DirectionSet* dirs,
+             CandidateBatch* batch);
   // Writes the estimate of dirs/values into g and min(f+, f-) per direction into best.
   void Estimate(const DirectionSet& dirs, std::span<const double> values, Eigen::VectorXd* g,
                 std::vector<double>* best);
+  // LoadState without the restore on failure.
+  void LoadStateUnchecked(const nlohmann::json& state);
 
   Eigen::VectorXd x_;
   GradientEsOptions options_;
@@ -78,6 +81,7 @@ class GradientEs final : public Strategy {
   DirectionSet probe_dirs_;
   CandidateBatch probe_batch_;
   Eigen::VectorXd estimate_;
+  Eigen::VectorXd next_estimate_;  // Tell's estimate, kept only if finite
   std::vector<double> best_;
   std::vector<int> order_;
   Eigen::VectorXd scratch_;

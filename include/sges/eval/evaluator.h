@@ -31,10 +31,19 @@ class Evaluator {
  public:
   virtual ~Evaluator() = default;
   /// Evaluates every candidate of batch into values (size batch.size()); throws CandidateError.
+  ///
+  /// An objective that is not thread-safe is cloned once per worker on its first batch and the clones are
+  /// reused until ResetClones(): between batches, change such an objective only through state its clones
+  /// share, or call ResetClones() (Minimize does at the start of every run).
   virtual void Evaluate(const Objective& f, const CandidateBatch& batch, std::span<double> values) = 0;
   /// Returns how many evaluations may run at once.
   virtual int concurrency() const = 0;
+  /// Drops the clones of the last objective, so that the next batch clones the objective it is given anew.
+  virtual void ResetClones() {}
 };
+
+/// Throws std::invalid_argument unless values has one slot per candidate of batch; who names the caller.
+void CheckValuesSize(const CandidateBatch& batch, std::span<double> values, const char* who);
 
 /// Evaluates candidates one after the other on the calling thread: the reference implementation.
 class SerialEvaluator final : public Evaluator {
@@ -66,6 +75,7 @@ class ThreadPoolEvaluator final : public Evaluator {
   explicit ThreadPoolEvaluator(int threads, Scheduling scheduling = Scheduling::kAdaptive);
   void Evaluate(const Objective& f, const CandidateBatch& batch, std::span<double> values) override;
   int concurrency() const override { return pool_.size(); }
+  void ResetClones() override;
   /// Returns the pool, for callers that run other per-worker loops on the same threads.
   ThreadPool& pool() { return pool_; }
   /// Returns how many batches ran on the calling thread alone.

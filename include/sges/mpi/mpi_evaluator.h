@@ -67,6 +67,7 @@ class MpiEvaluator final : public Evaluator {
   void Evaluate(const Objective& f, const CandidateBatch& batch, std::span<double> values) override;
   /// Returns ranks x threads.
   int concurrency() const override { return size_ * threads_; }
+  void ResetClones() override;
   /// Returns this process's rank.
   int rank() const { return rank_; }
   /// Returns the number of ranks.

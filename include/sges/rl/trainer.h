@@ -83,6 +83,8 @@ class Trainer {
   void LoadState(const nlohmann::json& state);
 
  private:
+  // LoadState without the restore on failure.
+  void LoadStateUnchecked(const nlohmann::json& state);
   RolloutObjective objective_;
   std::unique_ptr<Strategy> strategy_;
   TrainerOptions options_;
