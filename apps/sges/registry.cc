@@ -1,6 +1,7 @@
 #include "registry.h"
 
 #include <stdexcept>
+#include <string>
 
 #include "sges/cmaes/cmaes.h"
 #include "sges/cmaes/sep_cmaes.h"
@@ -33,6 +34,12 @@ StepOptions Step(const StrategyConfig& c) {
 CmaesOptions CmaOptions(const StrategyConfig& c) {
   CmaesOptions o;
   o.seed = c.seed;
+  // 0 is the flag's default, 2 * --pop; a negative value had silently meant the same. (1 is refused by
+  // CmaesOptions::IsValid.)
+  if (c.cmaes_population < 0) {
+    throw std::invalid_argument("--cmaes-pop: " + std::to_string(c.cmaes_population) +
+                                " must be 0 (2 * --pop) or >= 2");
+  }
   o.population = c.cmaes_population > 0 ? c.cmaes_population : 2 * c.num_directions;
   o.sigma0 = c.sigma;
   o.eigen_gap = c.cmaes_eigen_gap;
@@ -50,7 +57,8 @@ std::unique_ptr<Strategy> MakeSepCmaes(const StrategyConfig& c, Eigen::VectorXd 
   return std::make_unique<SepCmaes>(std::move(x0), CmaOptions(c));
 }
 
-std::unique_ptr<Strategy> MakeEs(const StrategyConfig& c, Eigen::VectorXd x0, std::shared_ptr<const NoiseTable> t) {
+std::unique_ptr<Strategy> MakeEs(const StrategyConfig& c, Eigen::VectorXd x0,
+                                 std::shared_ptr<const NoiseTable> t) {
   return MakeVanillaEs(std::move(x0), VanillaEsOptions{EsOptions(c), Step(c)}, std::move(t));
 }
 
@@ -124,8 +132,8 @@ std::unique_ptr<Strategy> MakeStrategy(const StrategyConfig& config, Eigen::Vect
   for (const auto& e : Algorithms()) {
     if (e.name == config.algo) return e.make(config, std::move(x0), std::move(table));
   }
-  throw std::invalid_argument("algo: unknown value '" + config.algo + "' (expected one of " + AlgorithmNames() +
-                              ")");
+  throw std::invalid_argument("algo: unknown value '" + config.algo + "' (expected one of " +
+                              AlgorithmNames() + ")");
 }
 
 }  // namespace sges::cli

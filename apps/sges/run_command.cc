@@ -98,6 +98,15 @@ int Run(const RunFlags& flags) {
   } else {
     throw UsageError("--non-finite: unknown value '" + flags.non_finite + "' (expected stop or skip)");
   }
+  if (flags.max_iterations < 0)
+    throw UsageError("--max-iterations: " + Str(flags.max_iterations) + " must be >= 0 (0: none)");
+  if (std::isnan(flags.target)) throw UsageError("--target: nan must be a number");
+  if (flags.variance_repeats < 0 || flags.variance_repeats == 1) {
+    throw UsageError("--variance-repeats: " + Str(flags.variance_repeats) + " must be 0 (off) or >= 2");
+  }
+  if (flags.variance_every < 1)
+    throw UsageError("--variance-every: " + Str(flags.variance_every) + " must be >= 1");
+  if (flags.progress < 0) throw UsageError("--progress: " + Str(flags.progress) + " must be >= 0 (0: none)");
   const bool resume = !flags.resume.empty();
   const std::string out = resume ? flags.resume : flags.out;
   const RunPaths paths = out.empty() ? RunPaths{} : RunPaths::For(out);
@@ -120,8 +129,6 @@ int Run(const RunFlags& flags) {
   const nlohmann::json options = ResolvedOptions(flags, config);
   auto table = NoiseTable::Shared(seed, config.noise_table_size, flags.threads);
   auto strategy = MakeStrategy(config, InitialPoint(seed, flags.dim), table);
-  // Said once the options are known to be valid, so that a usage error is not preceded by it.
-  if (!flags.seed && IsOutputRank()) std::cout << "seed: " << seed << " (drawn; pass --seed to fix it)\n";
   auto evaluator = MakeRunEvaluator(flags.threads);
 
   std::optional<RunResult> previous;
@@ -172,6 +179,13 @@ int Run(const RunFlags& flags) {
   run.non_finite = policy;
   run.variance_repeats = flags.variance_repeats;
   run.variance_every = flags.variance_every;
+  run.checkpoint_every = flags.checkpoint_every;
+  // Checked here, not first in Minimize, so that a refused option writes no file: a config.json left behind
+  // would make the corrected command fail with "--out already holds a run".
+  std::string why;
+  if (!run.IsValid(&why)) throw std::invalid_argument("RunOptions: " + why);
+  // Said once the options are known to be valid, so that a usage error is not preceded by it.
+  if (!flags.seed && IsOutputRank()) std::cout << "seed: " << seed << " (drawn; pass --seed to fix it)\n";
   run.stop_requested = AgreedStop(InstallStopHandlers());
   if (flags.progress > 0) {
     run.on_iteration = [&](const IterationRecord& r, const Strategy&) {
@@ -193,7 +207,6 @@ int Run(const RunFlags& flags) {
     // A resume with a new budget records it, so that the next --resume without flags keeps it.
     if (!resume || !SameBudget(checkpoint.at("options"), options))
       WriteFileAtomically(paths.config, doc.dump(2) + "\n");
-    run.checkpoint_every = flags.checkpoint_every;
     run.on_checkpoint = [&](const RunResult& so_far, const Strategy& s) {
       nlohmann::json state;
       s.SaveState(&state);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "cli/cli_support.h"
 #include "scratch_dir.h"
@@ -62,6 +63,37 @@ TEST(Cli, BadValuesExitTwoNamingFieldAndValue) {
   o = Sges("run --threads 100000 --seed 1 --dim 10 --k 3 --budget 100");
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.output.find("--threads: 100000 must be between 1 and 4096"), std::string::npos) << o.output;
+}
+
+// Each refused run option leaves --out as it was (a config.json written before Minimize refused the option
+// made the corrected command fail with "already holds a run"), and no drawn seed is announced before it.
+TEST(Cli, RefusedRunOptionsWriteNothing) {
+  const auto dir = TempDir();
+  const std::string out = (dir / "vo").string();
+  struct Case {
+    std::string flags;
+    std::string expected;
+  };
+  for (const Case& c :
+       std::vector<Case>{{"--variance-every -1", "--variance-every: -1 must be >= 1"},
+                         {"--variance-repeats 1", "--variance-repeats: 1 must be 0 (off) or >= 2"},
+                         {"--max-iterations -1", "--max-iterations: -1 must be >= 0 (0: none)"},
+                         {"--progress -5", "--progress: -5 must be >= 0 (0: none)"},
+                         {"--target nan", "--target: nan must be a number"},
+                         {"--algo cmaes --cmaes-pop -7", "--cmaes-pop: -7 must be 0 (2 * --pop) or >= 2"},
+                         {"--algo cmaes --cmaes-pop 1", "population (lambda) = 1 must be >= 2"}}) {
+    SCOPED_TRACE(c.flags);
+    const Outcome o = Sges("run --dim 10 --k 3 --budget 200 " + c.flags + " --out " + out);
+    EXPECT_EQ(o.status, 2) << o.output;
+    EXPECT_NE(o.output.find(c.expected), std::string::npos) << o.output;
+    EXPECT_EQ(o.output.find("(drawn"), std::string::npos) << o.output;
+    EXPECT_FALSE(std::filesystem::exists(out)) << o.output;
+  }
+  const Outcome o =
+      Sges("run --dim 10 --k 3 --budget 200 --variance-every 2 --variance-repeats 2 --out " + out);
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(out) / "config.json"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, RunWritesTheCsvAndConfigAndRefusesToOverwrite) {
