@@ -2,12 +2,14 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 
 #include "sges/core/format.h"
 
@@ -28,12 +30,23 @@ inline std::int64_t BudgetFlag(double budget) {
   return static_cast<std::int64_t>(budget);
 }
 
-/// Checks a seed flag's text: CLI11 would read "-1" into an unsigned seed as 2^64 - 1 without a word.
+/// Checks a seed flag's text and rewrites it in plain decimal (pass it to Option::transform: check would
+/// discard the rewrite). A seed is a whole number from 0 to 2^64 - 1 in decimal; CLI11 alone would read "-1"
+/// as 2^64 - 1, clamp a larger number to 2^64 - 1, read "010" as octal 8 and take "" for no seed, all
+/// without a word.
 inline CLI::Validator SeedValidator() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
         const auto first = text.find_first_not_of(" \t");
-        if (first != std::string::npos && text[first] == '-') return text + " must be a whole number >= 0";
+        const auto last = text.find_last_not_of(" \t");
+        const std::string digits = first == std::string::npos ? "" : text.substr(first, last + 1 - first);
+        std::uint64_t value = 0;
+        const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+        if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
+            error != std::errc() || end != digits.data() + digits.size()) {
+          return "'" + text + "' must be a whole number from 0 to 18446744073709551615";
+        }
+        text = std::to_string(value);
         return "";
       },
       "SEED >= 0");

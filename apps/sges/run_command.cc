@@ -249,7 +249,8 @@ void AddRunCommand(CLI::App* app, CommandAction* action) {
       ->capture_default_str();
   cmd->add_option("--dim", flags->dim, "Dimension n")->capture_default_str();
   cmd->add_option("--budget", flags->budget, "Evaluation budget")->capture_default_str();
-  cmd->add_option("--seed", flags->seed, "Run seed (drawn and printed if absent)")->check(SeedValidator());
+  cmd->add_option("--seed", flags->seed, "Run seed (drawn and printed if absent)")
+      ->transform(SeedValidator());
   cmd->add_option(
          "--threads", flags->threads,
          "Worker threads (batches too cheap to pay for them run on one; results do not depend on it)")

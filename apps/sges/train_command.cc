@@ -377,7 +377,7 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
       ->required();  // with --resume it comes from the run's config.json
   cmd->add_option("--algo", f->algo, "Algorithm: es (ARS V2-t), sges or ges")->capture_default_str();
   cmd->add_option("--preset", f->preset, "paper (the authors' settings) or none")->capture_default_str();
-  cmd->add_option("--seed", f->seed, "Run seed (drawn and printed if absent)")->check(SeedValidator());
+  cmd->add_option("--seed", f->seed, "Run seed (drawn and printed if absent)")->transform(SeedValidator());
   cmd->add_option("--threads", f->threads, "Rollout worker threads")->capture_default_str();
   cmd->add_option("--timesteps", f->timesteps, "Training step budget (default: the paper's for the task)");
   cmd->add_option("--iterations", f->iterations, "Iteration cap (default: the paper's; 0: none)");
@@ -416,7 +416,9 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   auto threads = std::make_shared<int>(1);
   ev->add_option("--policy", *path, "policy.json written by sges train")->required();
   ev->add_option("--episodes", *episodes, "Episodes")->capture_default_str();
-  ev->add_option("--seed", *seed, "Seed of the reset noise")->capture_default_str()->check(SeedValidator());
+  ev->add_option("--seed", *seed, "Seed of the reset noise")
+      ->capture_default_str()
+      ->transform(SeedValidator());
   ev->add_option("--threads", *threads, "Worker threads")->capture_default_str();
   ev->callback([action, path, episodes, seed, threads] {
     *action = [=] { return Eval(*path, *episodes, *seed, *threads); };

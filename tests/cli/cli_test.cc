@@ -58,11 +58,50 @@ TEST(Cli, BadValuesExitTwoNamingFieldAndValue) {
   // CLI11 alone reads -1 into the unsigned seed as 2^64 - 1.
   o = Sges("run --seed -1 --dim 10 --k 3 --budget 100");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--seed: -1 must be a whole number >= 0"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("--seed: '-1' must be a whole number from 0 to 18446744073709551615"),
+            std::string::npos)
+      << o.output;
   // A pool of 1e5 threads took minutes to start before the bound.
   o = Sges("run --threads 100000 --seed 1 --dim 10 --k 3 --budget 100");
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.output.find("--threads: 100000 must be between 1 and 4096"), std::string::npos) << o.output;
+}
+
+// CLI11 alone clamps a seed above 2^64 - 1 to it, takes "" for no seed (one is drawn) and "010" for octal 8.
+TEST(Cli, SeedsOutOfRangeOrEmptyExitTwoNamingSeedAndValue) {
+  const std::string small = " --dim 10 --k 3 --budget 200";
+  const std::string bound = " must be a whole number from 0 to 18446744073709551615";
+  for (const std::string& command : {"run" + small, std::string("train --env Swimmer-v2 --quiet"),
+                                     std::string("eval --policy no-such-policy.json")}) {
+    SCOPED_TRACE(command);
+    Outcome o = Sges(command + " --seed 18446744073709551616");
+    EXPECT_EQ(o.status, 2);
+    EXPECT_NE(o.output.find("--seed: '18446744073709551616'" + bound), std::string::npos) << o.output;
+    o = Sges(command + " --seed 99999999999999999999999");
+    EXPECT_EQ(o.status, 2);
+    EXPECT_NE(o.output.find("--seed: '99999999999999999999999'" + bound), std::string::npos) << o.output;
+    o = Sges(command + " --seed ''");
+    EXPECT_EQ(o.status, 2);
+    EXPECT_NE(o.output.find("--seed: ''" + bound), std::string::npos) << o.output;
+    EXPECT_EQ(o.output.find("(drawn"), std::string::npos) << o.output;  // none drawn
+  }
+  Outcome o = Sges("run --seed 18446744073709551615" + small);
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("seed=18446744073709551615 "), std::string::npos) << o.output;
+  o = Sges("run --seed 010" + small);
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("seed=10 "), std::string::npos) << o.output;
+  // The same in a config file: a number past 2^64 - 1 is read as a double.
+  const auto dir = TempDir();
+  std::ofstream(dir / "big.json") << R"({"command": "run", "options": {"seed": 18446744073709551616}})";
+  o = Sges("run --config " + (dir / "big.json").string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--seed: '1.8446744073709552e+19'" + bound), std::string::npos) << o.output;
+  std::ofstream(dir / "empty.json") << R"({"command": "run", "options": {"seed": ""}})";
+  o = Sges("run --config " + (dir / "empty.json").string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--seed: ''" + bound), std::string::npos) << o.output;
+  std::filesystem::remove_all(dir);
 }
 
 // Each refused run option leaves --out as it was (a config.json written before Minimize refused the option
