@@ -12,7 +12,7 @@ std::string Scalar(const nlohmann::json& v, const std::string& key) {
   if (v.is_number_unsigned()) return std::to_string(v.get<std::uint64_t>());
   if (v.is_number_integer()) return std::to_string(v.get<std::int64_t>());
   if (v.is_number_float()) return v.dump();
-  throw CLI::ConversionError("config key '" + key + "' has a value of unsupported type: " + v.dump());
+  throw JsonConfigError("has a value of unsupported type for option '" + key + "': " + v.dump());
 }
 
 }  // namespace
@@ -33,20 +33,20 @@ std::string JsonConfig::to_config(const CLI::App* app, bool default_also, bool, 
 }
 
 std::vector<CLI::ConfigItem> JsonConfig::from_config(std::istream& input) const {
+  ++files_read_;
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(input);
   } catch (const nlohmann::json::exception& e) {  // parse errors, and numbers out of range (found by fuzzing)
-    throw CLI::ConversionError(std::string("config file is not valid JSON: ") + e.what());
+    throw JsonConfigError(std::string("is not valid JSON (") + e.what() + ")");
   }
   if (!doc.is_object() || !doc.contains("command") || !doc["command"].is_string()) {
-    throw CLI::ConversionError(
-        "config file must be a JSON object with a \"command\" (such as \"run\") and its \"options\"");
+    throw JsonConfigError("must be a JSON object with a \"command\" (such as \"run\") and its \"options\"");
   }
   const std::string command = doc["command"].get<std::string>();
   last_command_ = command;
   if (!doc.contains("options") || !doc["options"].is_object()) {
-    throw CLI::ConversionError("config file has no \"options\" object");
+    throw JsonConfigError("has no \"options\" object");
   }
   doc = doc["options"];
   std::vector<CLI::ConfigItem> items;
@@ -57,13 +57,41 @@ std::vector<CLI::ConfigItem> JsonConfig::from_config(std::istream& input) const 
     if (it.value().is_array()) {
       for (const auto& v : it.value()) item.inputs.push_back(Scalar(v, it.key()));
     } else if (it.value().is_object()) {
-      throw CLI::ConversionError("config key '" + it.key() + "' must not be an object");
+      throw JsonConfigError("has an object for option '" + it.key() + "' (expected a value or an array)");
     } else {
       item.inputs.push_back(Scalar(it.value(), it.key()));
     }
     items.push_back(std::move(item));
   }
   return items;
+}
+
+std::string JsonConfig::file(const CLI::App& app) const {
+  const CLI::Option* option = app.get_config_ptr();
+  if (option == nullptr || files_read_ < 1) return "";
+  // CLI11 reads the --config files from the last given to the first.
+  const auto& given = option->results();
+  const auto at = static_cast<std::ptrdiff_t>(given.size()) - files_read_;
+  return at >= 0 ? given[static_cast<std::size_t>(at)] : "";
+}
+
+std::string JsonConfig::Describe(const CLI::App& app, const CLI::ConfigError& error) const {
+  const std::string name = file(app);
+  const std::string what = error.what();
+  std::string problem;
+  if (dynamic_cast<const JsonConfigError*>(&error) != nullptr) {
+    problem = what;
+  } else if (const std::string extras = "INI was not able to parse "; what.rfind(extras, 0) == 0) {
+    // An item CLI11 found no option for: "run.foo" is the option foo of sges run.
+    const std::string item = what.substr(extras.size());
+    const auto dot = item.find('.');
+    problem = dot == std::string::npos
+                  ? "has an unknown option '" + item + "'"
+                  : "has an unknown option '" + item.substr(dot + 1) + "' for sges " + item.substr(0, dot);
+  } else {
+    problem = "is refused: " + what;
+  }
+  return (name.empty() ? std::string("the config file") : "'" + name + "'") + " " + problem;
 }
 
 }  // namespace sges::cli

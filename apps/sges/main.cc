@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   // would.
   std::vector<std::string> args(argv + 1, argv + argc);
   std::reverse(args.begin(), args.end());  // CLI11 takes the arguments in reverse order
+  bool config_from_resume = false;         // --config added for --resume: errors name --resume
   {
     std::string resume;
     bool has_config = false;
@@ -54,6 +55,7 @@ int main(int argc, char** argv) {
       }
       args.insert(args.begin(), config);
       args.insert(args.begin() + 1, "--config");
+      config_from_resume = true;
     }
   }
   try {
@@ -64,13 +66,17 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ConfigError& e) {  // a config file that is not one, or has an unknown option
+    std::cerr << "sges: " << (config_from_resume ? "--resume: " : "--config: ") << config->Describe(app, e)
+              << "\n";
+    return 2;
   } catch (const CLI::ParseError& e) {
     std::cerr << "sges: " << e.what() << "\n";
     std::cerr << "Run with --help for usage.\n";
     return 2;
   }
   if (!config->last_command().empty() && !app.got_subcommand(config->last_command())) {
-    std::cerr << "sges: --config: the file is for 'sges " << config->last_command()
+    std::cerr << "sges: --config: '" << config->file(app) << "' is for 'sges " << config->last_command()
               << "', not this command\n";
     return 2;
   }

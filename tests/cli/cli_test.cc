@@ -169,19 +169,39 @@ TEST(Cli, RunWritesTheCsvAndConfigAndRefusesToOverwrite) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(Cli, MalformedConfigExitsTwo) {
+// Each message names the file (and says JSON: CLI11's own message for an unknown key spoke of INI).
+TEST(Cli, MalformedConfigExitsTwoNamingTheFile) {
   const auto dir = TempDir();
-  std::ofstream(dir / "bad.json") << R"({"command": "run", "options": {"seed": 1, "no-such-flag": 3}})";
-  Outcome o = Sges("run --config " + (dir / "bad.json").string());
+  const std::string bad = (dir / "bad.json").string();
+  std::ofstream(bad) << R"({"command": "run", "options": {"seed": 1, "no-such-flag": 3}})";
+  Outcome o = Sges("run --config " + bad);
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("no-such-flag"), std::string::npos) << o.output;
-  std::ofstream(dir / "broken.json") << "{\"seed\": ";
-  o = Sges("run --config " + (dir / "broken.json").string());
+  EXPECT_NE(o.output.find("--config: '" + bad + "' has an unknown option 'no-such-flag' for sges run"),
+            std::string::npos)
+      << o.output;
+  EXPECT_EQ(o.output.find("INI"), std::string::npos) << o.output;
+  const std::string broken = (dir / "broken.json").string();
+  std::ofstream(broken) << "{\"seed\": ";
+  o = Sges("run --config " + broken);
   EXPECT_EQ(o.status, 2);
-  std::ofstream(dir / "other.json") << R"({"command": "train", "options": {}})";
-  o = Sges("run --config " + (dir / "other.json").string());
+  EXPECT_NE(o.output.find("--config: '" + broken + "' is not valid JSON ("), std::string::npos) << o.output;
+  std::ofstream(broken) << "{";
+  o = Sges("--config " + broken + " run");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("train"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("--config: '" + broken + "' is not valid JSON ("), std::string::npos) << o.output;
+  const std::string other = (dir / "other.json").string();
+  std::ofstream(other) << R"({"command": "train", "options": {}})";
+  o = Sges("run --config " + other);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--config: '" + other + "' is for 'sges train', not this command"),
+            std::string::npos)
+      << o.output;
+  const std::string nested = (dir / "nested.json").string();
+  std::ofstream(nested) << R"({"command": "run", "options": {"dim": {"n": 3}}})";
+  o = Sges("run --config " + nested);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--config: '" + nested + "' has an object for option 'dim'"), std::string::npos)
+      << o.output;
   std::filesystem::remove_all(dir);
 }
 

@@ -332,6 +332,13 @@ TEST(Compare, ResumeRefusesOtherOptionsAndMissingComparisons) {
   EXPECT_EQ(o.status, 0);
   EXPECT_NE(o.output.find("already complete"), std::string::npos) << o.output;
   EXPECT_EQ(sges_test::ReadFile(dir / "report.md"), report);  // a complete comparison is left as it is
+  // A torn compare.json is named as such.
+  fs::resize_file(dir / "compare.json", 20);
+  o = Sges("compare --resume " + dir.string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--resume: '" + dir.string() + "/compare.json' is not valid JSON ("),
+            std::string::npos)
+      << o.output;
 }
 
 // SIGTERM (or SIGINT) ends a comparison at its runs' next iteration: the finished runs stay saved, the exit
