@@ -80,6 +80,21 @@ std::string OutcomePath(const RunSpec& spec) {
 
 namespace {
 
+// Whether a history read back is the one its record was saved with: one row per iteration from the start
+// (row i is iteration i), and a last row that spent the recorded evaluations and reached the recorded loss. A
+// run stopped by a NaN or inf spent the evaluations of its last batch without a row for them.
+bool HistoryMatches(const RunOutcome& out) {
+  const auto& h = out.history;
+  if (h.empty() || static_cast<std::int64_t>(h.size()) != out.iterations + 1) return false;
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    if (h[i].iteration != static_cast<std::int64_t>(i)) return false;
+  }
+  const bool stopped_by_value = out.termination == Termination::kNonFiniteValue;
+  if (stopped_by_value ? h.back().evaluations > out.evaluations : h.back().evaluations != out.evaluations)
+    return false;
+  return !std::isfinite(out.final_loss) || h.back().loss == out.final_loss;
+}
+
 nlohmann::json SpecJson(const RunSpec& spec) {
   return {{"label", spec.Label()},
           {"kind", ToString(spec.kind)},
@@ -132,7 +147,7 @@ std::optional<RunOutcome> LoadOutcome(const std::string& out_dir, const RunSpec&
     out.iterations = record.at("iterations").get<std::int64_t>();
     out.evaluations = record.at("evaluations").get<std::int64_t>();
     out.history = ReadHistoryCsvFile((dir / spec.CsvPath()).string());
-    if (out.history.empty()) return std::nullopt;
+    if (!HistoryMatches(out)) return std::nullopt;
     return out;
   } catch (const std::exception&) {
     return std::nullopt;  // unreadable: the run is simply done again

@@ -1,5 +1,5 @@
-// `sges compare`: running one planned run, and a list of them on worker threads, each saved as it ends so that
-// an interrupted comparison resumes.
+// `sges compare`: running one planned run, and a list of them on worker threads, each saved as it ends so
+// that an interrupted comparison resumes.
 #pragma once
 
 #include <atomic>
@@ -52,7 +52,8 @@ std::string OutcomePath(const RunSpec& spec);
 /// out_dir/OutcomePath(spec).
 void SaveOutcome(const std::string& out_dir, const RunSpec& spec, const RunOutcome& outcome);
 
-/// Reads a run saved by SaveOutcome; returns nothing if it is missing, unreadable or of another spec.
+/// Reads a run saved by SaveOutcome; returns nothing if it is missing, unreadable or of another spec, or if
+/// its history disagrees with its record (rows lost or changed: the run is then done again).
 std::optional<RunOutcome> LoadOutcome(const std::string& out_dir, const RunSpec& spec);
 
 /// What RunAll did besides running.

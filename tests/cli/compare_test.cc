@@ -276,8 +276,9 @@ std::vector<fs::path> OutcomeFiles(const fs::path& dir) {
   return files;
 }
 
-// --resume keeps the runs whose outcome was saved and runs the others (missing, or with an unreadable record)
-// again; the comparison it completes equals one run in a single invocation.
+// --resume keeps the runs whose outcome was saved and runs the others (missing, with an unreadable record, or
+// with a history that lost rows or was changed) again; the comparison it completes equals one run in a single
+// invocation.
 TEST_F(CompareTest, ResumeKeepsTheSavedRunsAndRunsTheRest) {
   ASSERT_EQ(first_->status, 0) << first_->output;
   const fs::path dir = TempDir("resumed");
@@ -291,6 +292,16 @@ TEST_F(CompareTest, ResumeKeepsTheSavedRunsAndRunsTheRest) {
       fs::remove(fs::path(saved[i]).replace_extension("").replace_extension(".csv"));
     } else if (i == 1) {
       fs::resize_file(saved[i], 7);  // a torn record: that run is done again
+    } else if (i == 3 || i == 5) {
+      // A history that lost its last row, or whose last row is another run's: that run is done again.
+      const fs::path csv = fs::path(saved[i]).replace_extension("").replace_extension(".csv");
+      std::string text = sges_test::ReadFile(csv);
+      ASSERT_GT(text.size(), 2u);
+      const std::size_t last = text.rfind('\n', text.size() - 2);
+      text = i == 3 ? text.substr(0, last + 1)
+                    : text.substr(0, last + 1) + text.substr(last + 1, text.find(',', last + 1) - last - 1) +
+                          ",1,2,,,,,3\n";
+      std::ofstream(csv, std::ios::trunc) << text;
     } else {
       ++kept;
     }
