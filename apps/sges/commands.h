@@ -21,14 +21,19 @@ class UsageError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// Returns a --budget flag as a number of evaluations, or throws UsageError unless it is a whole number
-/// from 1 to 9e18 (the largest budget an int64 holds with room to spare).
-inline std::int64_t BudgetFlag(double budget) {
-  if (!(budget >= 1.0) || budget != std::floor(budget) || budget > 9e18) {
-    throw UsageError("--budget: " + Str(budget) + " must be a whole number from 1 to 9e18");
+/// Returns flag's value as a count, or throws UsageError unless it is a whole number from min to 9e18 (the
+/// largest count an int64 holds with room to spare; a cast of a larger double, or of inf, is undefined).
+inline std::int64_t WholeNumberFlag(const std::string& flag, double value, std::int64_t min) {
+  if (!(value >= static_cast<double>(min)) || value != std::floor(value) || value > 9e18) {
+    throw UsageError(flag + ": " + Str(value) + " must be a whole number from " + std::to_string(min) +
+                     " to 9e18");
   }
-  return static_cast<std::int64_t>(budget);
+  return static_cast<std::int64_t>(value);
 }
+
+/// Returns a --budget flag as a number of evaluations, or throws UsageError unless it is a whole number
+/// from 1 to 9e18.
+inline std::int64_t BudgetFlag(double budget) { return WholeNumberFlag("--budget", budget, 1); }
 
 /// Checks a seed flag's text and rewrites it in plain decimal (pass it to Option::transform: check would
 /// discard the rewrite). A seed is a whole number from 0 to 2^64 - 1 in decimal; CLI11 alone would read "-1"

@@ -172,12 +172,19 @@ int Train(const TrainFlags& f) {
 
   rl::TrainerOptions t;
   t.seed = seed;
-  const double timesteps = f.timesteps.value_or(paper ? static_cast<double>(preset.timesteps) : 1e6);
-  if (!(timesteps >= 0) || timesteps != std::floor(timesteps)) {
-    throw UsageError("--timesteps: " + Str(timesteps) + " must be a whole number >= 0");
-  }
-  t.max_timesteps = static_cast<std::int64_t>(timesteps);
+  t.max_timesteps = WholeNumberFlag(
+      "--timesteps", f.timesteps.value_or(paper ? static_cast<double>(preset.timesteps) : 1e6), 0);
   t.max_iterations = f.iterations.value_or(paper ? preset.iterations : 0);
+  if (t.max_iterations < 0)
+    throw UsageError("--iterations: " + Str(t.max_iterations) + " must be >= 0 (0: none)");
+  if (t.max_timesteps == 0 && t.max_iterations == 0) {
+    throw UsageError("--timesteps 0 and --iterations 0: the training would never stop (give either a limit)");
+  }
+  if (f.eval_every < 1) throw UsageError("--eval-every: " + Str(f.eval_every) + " must be >= 1");
+  if (f.eval_episodes < 0)
+    throw UsageError("--eval-episodes: " + Str(f.eval_episodes) + " must be >= 0 (0: no evaluation)");
+  if (f.episode_steps < 0)
+    throw UsageError("--episode-steps: " + Str(f.episode_steps) + " must be >= 0 (0: the task's)");
   t.eval_every = f.eval_every;
   t.eval_episodes = f.eval_episodes;
   t.episode_steps = f.episode_steps;
@@ -375,18 +382,21 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--env", f->env,
                   "Task: HalfCheetah-v2, Swimmer-v2, Ant-v2, Humanoid-v2, Hopper-v2, Walker2d-v2")
       ->required();  // with --resume it comes from the run's config.json
-  cmd->add_option("--algo", f->algo, "Algorithm: es (ARS V2-t), sges or ges")->capture_default_str();
+  cmd->add_option("--algo", f->algo, "Algorithm: es (ARS V2-t), sges, ges, asebo, cmaes or sep-cmaes")
+      ->capture_default_str();
   cmd->add_option("--preset", f->preset, "paper (the authors' settings) or none")->capture_default_str();
   cmd->add_option("--seed", f->seed, "Run seed (drawn and printed if absent)")->transform(SeedValidator());
   cmd->add_option("--threads", f->threads, "Rollout worker threads")->capture_default_str();
-  cmd->add_option("--timesteps", f->timesteps, "Training step budget (default: the paper's for the task)");
+  cmd->add_option("--timesteps", f->timesteps,
+                  "Training step budget (default: the paper's for the task; 0: none, --iterations stops it)");
   cmd->add_option("--iterations", f->iterations, "Iteration cap (default: the paper's; 0: none)");
   cmd->add_option("--out", f->out, "Output directory (default runs/<env>-<algo>-<seed>)");
   cmd->add_flag("--force", f->force, "Overwrite a run already in --out");
   cmd->add_option("--save-every", f->save_every, "Write policy.json every N iterations")
       ->capture_default_str();
   cmd->add_option("--eval-every", f->eval_every, "Evaluate every N iterations")->capture_default_str();
-  cmd->add_option("--eval-episodes", f->eval_episodes, "Evaluation episodes")->capture_default_str();
+  cmd->add_option("--eval-episodes", f->eval_episodes, "Evaluation episodes (0: no evaluation)")
+      ->capture_default_str();
   cmd->add_option("--episode-steps", f->episode_steps, "Episode step cap (0: the task's, 1000)")
       ->capture_default_str();
   cmd->add_option("--lr", f->lr, "Learning rate (momentum SGD)");

@@ -7,10 +7,13 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "cli/cli_support.h"
 #include "scratch_dir.h"
@@ -172,6 +175,48 @@ TEST_F(TrainCli, BadInputExitsTwo) {
       Wait(Spawn({"train", "--env", "Swimmer-v2", "--quiet", "--out", Dir("m1").string()}, models.string())),
       2);
   EXPECT_EQ(Wait(Spawn({"eval", "--policy", (models / "nope.json").string()})), 2);
+}
+
+// sges run through the shell, with the model directory of the sources.
+sges_test::Outcome Sges(const std::string& args) {
+  setenv("SGES_MODEL_DIR", SGES_MODEL_DIR_SOURCE, 1);
+  return sges_test::Sges(args);
+}
+
+TEST_F(TrainCli, BadBudgetsAndFlagsExitTwoNamingThem) {
+  const fs::path dir = Dir("budgets");
+  const std::string base = "train --env Swimmer-v2 --seed 1 --quiet --out " + dir.string();
+  struct Case {
+    std::string flags;
+    std::string expected;
+  };
+  // A cast of inf or 1e30 to int64 was undefined, and the message showed the wrapped value.
+  for (const Case& c :
+       std::vector<Case>{{"--timesteps inf", "--timesteps: inf must be a whole number from 0 to 9e18"},
+                         {"--timesteps 1e30", "--timesteps: 1e+30 must be a whole number from 0 to 9e18"},
+                         {"--timesteps -5", "--timesteps: -5 must be a whole number from 0 to 9e18"},
+                         {"--timesteps 0 --iterations 0",
+                          "--timesteps 0 and --iterations 0: the training would never stop"},
+                         {"--iterations -1", "--iterations: -1 must be >= 0 (0: none)"},
+                         {"--eval-every 0", "--eval-every: 0 must be >= 1"},
+                         {"--eval-episodes -1", "--eval-episodes: -1 must be >= 0 (0: no evaluation)"},
+                         {"--episode-steps -1", "--episode-steps: -1 must be >= 0 (0: the task's)"}}) {
+    SCOPED_TRACE(c.flags);
+    const sges_test::Outcome o = Sges(base + " " + c.flags);
+    EXPECT_EQ(o.status, 2) << o.output;
+    EXPECT_NE(o.output.find(c.expected), std::string::npos) << o.output;
+    EXPECT_FALSE(fs::exists(dir));
+  }
+  const fs::path config = dir.parent_path() / "huge.json";
+  std::ofstream(config) << R"({"command": "train", "options": {"env": "Swimmer-v2", "timesteps": 1e30}})";
+  const sges_test::Outcome o =
+      Sges("train --config " + config.string() + " --seed 1 --quiet --out " + dir.string());
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("--timesteps: 1e+30 must be a whole number from 0 to 9e18"), std::string::npos)
+      << o.output;
+  const sges_test::Outcome help = Sges("train --help");
+  EXPECT_NE(help.output.find("es (ARS V2-t), sges, ges, asebo, cmaes or sep-cmaes"), std::string::npos)
+      << help.output;
 }
 
 }  // namespace
