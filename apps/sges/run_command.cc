@@ -265,7 +265,8 @@ void AddRunCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--resume", flags->resume,
                   "Continue the run in this --out path from its checkpoint (a larger --budget or "
                   "--max-iterations extends it)")
-      ->excludes("--out");
+      ->excludes("--out")
+      ->excludes("--force");
   cmd->add_option("--max-iterations", flags->max_iterations, "Iteration limit (0: none)")
       ->capture_default_str();
   cmd->add_option("--target", flags->target, "Stop once the loss is at or below this");

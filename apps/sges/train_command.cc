@@ -415,7 +415,9 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--checkpoint-every", f->checkpoint_every,
                   "Checkpoint every N iterations (also at the end and on SIGINT/SIGTERM; 0: only then)")
       ->capture_default_str();
-  cmd->add_option("--resume", f->resume, "Continue the run in this directory from its checkpoint");
+  cmd->add_option("--resume", f->resume, "Continue the run in this directory from its checkpoint")
+      ->excludes("--out")
+      ->excludes("--force");
   cmd->callback([action, f] { *action = [f] { return Train(*f); }; });
 
   auto* ev = app->add_subcommand("eval", "Replay a saved policy and print its returns");

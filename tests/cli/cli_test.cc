@@ -135,6 +135,19 @@ TEST(Cli, RefusedRunOptionsWriteNothing) {
   std::filesystem::remove_all(dir);
 }
 
+// --force with --resume was ignored without a word.
+TEST(Cli, ResumeExcludesOutAndForce) {
+  const auto dir = TempDir();
+  std::ofstream(dir / "config.json") << R"({"command": "run", "options": {}})";
+  Outcome o = Sges("run --resume " + dir.string() + " --force");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--force excludes --resume"), std::string::npos) << o.output;
+  o = Sges("run --resume " + dir.string() + " --out other-run");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--out excludes --resume"), std::string::npos) << o.output;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, RunWritesTheCsvAndConfigAndRefusesToOverwrite) {
   const auto dir = TempDir();
   const std::string csv = (dir / "run.csv").string();

@@ -207,10 +207,19 @@ TEST_F(TrainCli, BadBudgetsAndFlagsExitTwoNamingThem) {
     EXPECT_NE(o.output.find(c.expected), std::string::npos) << o.output;
     EXPECT_FALSE(fs::exists(dir));
   }
+  // --resume DIR --out OTHER resumed DIR, and --force was ignored, without a word.
+  const fs::path resumable = Dir("resumable");
+  fs::create_directories(resumable);
+  std::ofstream(resumable / "config.json") << R"({"command": "train", "options": {"env": "Swimmer-v2"}})";
+  sges_test::Outcome o = Sges("train --resume " + resumable.string() + " --out " + dir.string());
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("--out excludes --resume"), std::string::npos) << o.output;
+  o = Sges("train --resume " + resumable.string() + " --force");
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("--force excludes --resume"), std::string::npos) << o.output;
   const fs::path config = dir.parent_path() / "huge.json";
   std::ofstream(config) << R"({"command": "train", "options": {"env": "Swimmer-v2", "timesteps": 1e30}})";
-  const sges_test::Outcome o =
-      Sges("train --config " + config.string() + " --seed 1 --quiet --out " + dir.string());
+  o = Sges("train --config " + config.string() + " --seed 1 --quiet --out " + dir.string());
   EXPECT_EQ(o.status, 2) << o.output;
   EXPECT_NE(o.output.find("--timesteps: 1e+30 must be a whole number from 0 to 9e18"), std::string::npos)
       << o.output;
