@@ -277,6 +277,26 @@ int Train(const TrainFlags& f) {
       throw CheckpointError(checkpoint_path + ": " + e.what());
     }
     if (trainer.Done()) {
+      // Done under the new budget: a run that had not reached its own (killed or interrupted) is refused, as
+      // sges run refuses a budget below what a run has spent; a finished one is left as it is.
+      const nlohmann::json& before = checkpoint.at("options");
+      const std::int64_t old_timesteps = before.at("timesteps").get<std::int64_t>();
+      const std::int64_t old_iterations = before.at("iterations").get<std::int64_t>();
+      const std::int64_t done_timesteps = trainer.timesteps(),
+                         done_iterations = trainer.strategy().iteration();
+      const bool finished = (old_timesteps > 0 && done_timesteps >= old_timesteps) ||
+                            (old_iterations > 0 && done_iterations >= old_iterations);
+      if (!finished) {
+        const bool by_timesteps = t.max_timesteps > 0 && done_timesteps >= t.max_timesteps;
+        const std::string passed = by_timesteps
+                                       ? "--timesteps: " + Str(t.max_timesteps) + " is not above the " +
+                                             Str(done_timesteps) + " timesteps"
+                                       : "--iterations: " + Str(t.max_iterations) + " is not above the " +
+                                             Str(done_iterations) + " iterations";
+        throw UsageError(passed + " that the unfinished run in " + dir.string() +
+                         " has already done; nothing was done (resume without it to finish the run under its "
+                         "own budget, or with a larger one)");
+      }
       std::printf(
           "sges train: %s is already complete (%lld timesteps, %lld iterations); to train on, resume with a "
           "larger --timesteps or --iterations\n",

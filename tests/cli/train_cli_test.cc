@@ -228,4 +228,27 @@ TEST_F(TrainCli, BadBudgetsAndFlagsExitTwoNamingThem) {
       << help.output;
 }
 
+// A run killed before it reached its budget, resumed with a budget it has already passed: refused (as sges
+// run refuses it), and nothing is written; it was said to be "already complete".
+TEST_F(TrainCli, UnfinishedRunResumedBelowWhatItHasDoneIsRefused) {
+  const fs::path killed = Dir("killed_small");
+  const pid_t pid = Spawn(With(kTrain, {"--out", killed.string()}));
+  SignalAfterCheckpoint(pid, killed, SIGKILL);
+  EXPECT_EQ(Wait(pid), 128 + SIGKILL);
+  const std::string progress = sges_test::ReadFile(killed / "progress.csv");
+  const std::string config = sges_test::ReadFile(killed / "config.json");
+  sges_test::Outcome o = Sges("train --resume " + killed.string() + " --timesteps 8000 --quiet");
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("--timesteps: 8000 is not above the "), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find(" timesteps that the unfinished run in " + killed.string() +
+                          " has already done; nothing was done"),
+            std::string::npos)
+      << o.output;
+  o = Sges("train --resume " + killed.string() + " --iterations 1 --quiet");
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("--iterations: 1 is not above the "), std::string::npos) << o.output;
+  EXPECT_EQ(sges_test::ReadFile(killed / "progress.csv"), progress);
+  EXPECT_EQ(sges_test::ReadFile(killed / "config.json"), config);
+}
+
 }  // namespace
