@@ -71,9 +71,11 @@ std::string Duration(double seconds) {
   return buf;
 }
 
+// Flushed at once, so that a run killed during its first iteration leaves a progress.csv with its header.
 void WriteProgressHeader(std::ofstream& out) {
   out << "iteration,timesteps,episodes,train_return_mean,eval_return_mean,eval_return_std,eval_return_min,"
          "eval_return_max,alpha,unstable_episodes,steps_per_second,seconds\n";
+  out.flush();
 }
 
 std::string Num(double v) { return std::isnan(v) ? "" : Str(v); }

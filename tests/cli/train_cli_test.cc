@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -249,6 +250,25 @@ TEST_F(TrainCli, UnfinishedRunResumedBelowWhatItHasDoneIsRefused) {
   EXPECT_NE(o.output.find("--iterations: 1 is not above the "), std::string::npos) << o.output;
   EXPECT_EQ(sges_test::ReadFile(killed / "progress.csv"), progress);
   EXPECT_EQ(sges_test::ReadFile(killed / "config.json"), config);
+}
+
+// progress.csv has its header from the moment it is created: a run killed during its first iteration (here
+// 2 x 100 episodes of 1000 steps) left an empty file.
+TEST_F(TrainCli, ProgressHeaderIsWrittenBeforeTheFirstIteration) {
+  const fs::path dir = Dir("header");
+  const pid_t pid = Spawn({"train", "--env", "HalfCheetah-v2", "--seed", "1", "--pop", "100", "--elite",
+                           "100", "--quiet", "--out", dir.string()});
+  const fs::path csv = dir / "progress.csv";
+  for (int i = 0; i < 30000 && !fs::exists(csv); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  for (int i = 0; i < 2000 && fs::exists(csv) && fs::file_size(csv) == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  kill(pid, SIGKILL);
+  EXPECT_EQ(Wait(pid), 128 + SIGKILL);
+  const std::string text = sges_test::ReadFile(csv);
+  EXPECT_EQ(text.substr(0, 30), "iteration,timesteps,episodes,t") << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;  // the header, and no row yet
 }
 
 }  // namespace
