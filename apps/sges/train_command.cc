@@ -277,6 +277,8 @@ int Train(const TrainFlags& f) {
       for (const auto& r : checkpoint.at("progress")) rows.push_back(RowFromJson(r));
     } catch (const nlohmann::json::exception& e) {
       throw CheckpointError(checkpoint_path + ": " + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw CheckpointError(checkpoint_path + ": " + e.what());
     }
     if (trainer.Done()) {
       // Done under the new budget: a run that had not reached its own (killed or interrupted) is refused, as
@@ -386,10 +388,28 @@ int Eval(const std::string& path, int episodes, std::uint64_t seed, int threads)
   } catch (const std::runtime_error& e) {
     throw UsageError(std::string("--policy: ") + e.what());
   }
-  const rl::Policy policy = rl::Policy::FromJson(doc);
+  const std::string bad = "--policy: '" + path + "' is not a usable policy: ";
+  rl::Policy policy;
+  try {
+    policy = rl::Policy::FromJson(doc);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(bad + e.what());
+  }
+  std::unique_ptr<rl::Environment> env;
+  try {
+    env = MakeEnv(policy.env);
+  } catch (const UsageError&) {
+    throw;  // the task's model file, not the policy, is bad: MakeEnv's message names it
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(bad + e.what());  // an unknown task
+  }
+  if (env->observation_size() != policy.observation_size || env->action_size() != policy.action_size) {
+    throw UsageError(bad + "its sizes " + Str(policy.observation_size) + " x " + Str(policy.action_size) +
+                     " are not those of " + env->name() + " (" + Str(env->observation_size()) + " x " +
+                     Str(env->action_size()) + ")");
+  }
   auto evaluator = MakeRunEvaluator(threads);
-  const rl::ReturnSummary s =
-      rl::EvaluatePolicy(policy, MakeEnv(policy.env), seed, episodes, evaluator.get());
+  const rl::ReturnSummary s = rl::EvaluatePolicy(policy, std::move(env), seed, episodes, evaluator.get());
   std::printf("sges eval: env=%s episodes=%d mean=%.3f std=%.3f min=%.3f max=%.3f mean_steps=%.1f\n",
               policy.env.c_str(), s.episodes, s.mean, s.std, s.min, s.max, s.mean_steps);
   return 0;

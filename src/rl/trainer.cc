@@ -158,8 +158,16 @@ FilterSnapshot FilterFromJson(const nlohmann::json& doc, int n) {
     throw std::invalid_argument("filter: mean and std must have " + Str(n) + " entries");
   }
   FilterSnapshot f{Eigen::Map<const Eigen::VectorXd>(mean.data(), n), Eigen::VectorXd(n)};
+  // What the trainer writes: a finite mean, and a std of at least 1e-7 or null (+inf: an input that never
+  // varied, which the filter turns into 0). A std of 0 or below would scale an input by 1e8 or flip it.
   for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(f.mean[i]))
+      throw std::invalid_argument("filter: mean[" + Str(i) + "] = " + Str(f.mean[i]) + " must be finite");
     f.std[i] = stds[i].is_null() ? std::numeric_limits<double>::infinity() : stds[i].get<double>();
+    if (!(f.std[i] > 0.0)) {
+      throw std::invalid_argument("filter: std[" + Str(i) + "] = " + Str(f.std[i]) +
+                                  " must be > 0 (or null for an input that never varied)");
+    }
   }
   return f;
 }
@@ -230,6 +238,11 @@ Policy Policy::FromJson(const nlohmann::json& doc) {
     if (p.observation_size < 1 || p.action_size < 1 ||
         static_cast<std::int64_t>(w.size()) != std::int64_t{p.observation_size} * p.action_size) {
       throw std::invalid_argument("weights must have observation_size x action_size entries");
+    }
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      if (!std::isfinite(w[i]))
+        throw std::invalid_argument("weights[" + Str(static_cast<std::int64_t>(i)) + "] = " + Str(w[i]) +
+                                    " must be finite");
     }
     p.weights = Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size()));
     p.filter = FilterFromJson(doc.at("filter"), p.observation_size);

@@ -11,6 +11,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -269,6 +271,58 @@ TEST_F(TrainCli, ProgressHeaderIsWrittenBeforeTheFirstIteration) {
   const std::string text = sges_test::ReadFile(csv);
   EXPECT_EQ(text.substr(0, 30), "iteration,timesteps,episodes,t") << text;
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;  // the header, and no row yet
+}
+
+// A policy file that is well-formed JSON but not a usable policy is named, with the field at fault; a filter
+// std of 0 or below (the trainer writes >= 1e-7, or null for an input that never varied) is refused.
+TEST_F(TrainCli, EvalRefusesABadPolicyNamingTheFileAndField) {
+  const fs::path dir = Dir("policies");
+  fs::create_directories(dir);
+  nlohmann::json good = {
+      {"format", "sges-policy"},
+      {"version", 1},
+      {"env", "Swimmer-v2"},
+      {"observation_size", 8},
+      {"action_size", 2},
+      {"weights", std::vector<double>(16, 0.0)},
+      {"filter", {{"mean", std::vector<double>(8, 0.0)}, {"std", std::vector<double>(8, 1.0)}}}};
+  good["filter"]["std"][2] = nullptr;
+  auto write = [&](const std::string& name, const nlohmann::json& doc) {
+    std::ofstream(dir / name) << doc.dump();
+    return (dir / name).string();
+  };
+  sges_test::Outcome o = Sges("eval --episodes 1 --policy " + write("good.json", good));
+  EXPECT_EQ(o.status, 0) << o.output;
+  struct Case {
+    std::string name;
+    std::function<void(nlohmann::json*)> change;
+    std::string expected;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"nofilter.json", [](nlohmann::json* d) { d->erase("filter"); }, "key 'filter' not found"},
+           {"zero.json", [](nlohmann::json* d) { (*d)["filter"]["std"][3] = 0.0; },
+            "filter: std[3] = 0 must be > 0 (or null for an input that never varied)"},
+           {"negative.json", [](nlohmann::json* d) { (*d)["filter"]["std"][0] = -1.0; },
+            "filter: std[0] = -1 must be > 0"},
+           {"sizes.json",
+            [](nlohmann::json* d) {
+              (*d)["observation_size"] = 4;
+              (*d)["weights"] = std::vector<double>(8, 0.0);
+              (*d)["filter"] = {{"mean", std::vector<double>(4, 0.0)}, {"std", std::vector<double>(4, 1.0)}};
+            },
+            "its sizes 4 x 2 are not those of Swimmer-v2 (8 x 2)"},
+           {"env.json", [](nlohmann::json* d) { (*d)["env"] = "Pong-v0"; },
+            "unknown environment 'Pong-v0'"}}) {
+    SCOPED_TRACE(c.name);
+    nlohmann::json doc = good;
+    c.change(&doc);
+    const std::string path = write(c.name, doc);
+    o = Sges("eval --episodes 1 --policy " + path);
+    EXPECT_EQ(o.status, 2) << o.output;
+    EXPECT_NE(o.output.find("--policy: '" + path + "' is not a usable policy: "), std::string::npos)
+        << o.output;
+    EXPECT_NE(o.output.find(c.expected), std::string::npos) << o.output;
+  }
 }
 
 }  // namespace

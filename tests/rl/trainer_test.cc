@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "point_env.h"
 #include "sges/es/factories.h"
@@ -126,6 +129,42 @@ TEST(Trainer, PolicyJsonRoundTripsAndReplays) {
   bad = doc;
   bad["version"] = 2;
   EXPECT_THROW(Policy::FromJson(bad), std::invalid_argument);
+}
+
+// What the trainer writes is read back (a std of +inf, for an input that never varied, as null); a std of 0
+// or below, or a non-finite mean or weight, is refused naming the field (eval returned garbage with them).
+TEST(Trainer, PolicyFromJsonRefusesABadFilterOrWeights) {
+  FilterSnapshot filter = FilterSnapshot::Identity(3);
+  filter.std[1] = std::numeric_limits<double>::infinity();
+  const nlohmann::json written = ToJson(filter);
+  EXPECT_TRUE(written.at("std")[1].is_null());
+  EXPECT_EQ(FilterFromJson(written, 3).std, filter.std);
+  nlohmann::json policy = {{"format", "sges-policy"}, {"version", 1},
+                           {"env", "point"},          {"observation_size", 3},
+                           {"action_size", 1},        {"weights", std::vector<double>(3, 0.5)},
+                           {"filter", written}};
+  EXPECT_EQ(Policy::FromJson(policy).filter.std, filter.std);
+  auto message = [](const nlohmann::json& doc) {
+    try {
+      Policy::FromJson(doc);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  nlohmann::json bad = policy;
+  bad["filter"]["std"][2] = 0.0;
+  EXPECT_EQ(message(bad), "filter: std[2] = 0 must be > 0 (or null for an input that never varied)");
+  bad["filter"]["std"][2] = -2.0;
+  EXPECT_EQ(message(bad), "filter: std[2] = -2 must be > 0 (or null for an input that never varied)");
+  bad["filter"]["std"][2] = std::nan("");
+  EXPECT_EQ(message(bad), "filter: std[2] = nan must be > 0 (or null for an input that never varied)");
+  bad = policy;
+  bad["filter"]["mean"][0] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(message(bad), "filter: mean[0] = inf must be finite");
+  bad = policy;
+  bad["weights"][1] = std::nan("");
+  EXPECT_EQ(message(bad), "weights[1] = nan must be finite");
 }
 
 TEST(Trainer, RejectsMismatchedStrategyAndOptions) {
