@@ -71,9 +71,11 @@ std::string Duration(double seconds) {
   return buf;
 }
 
+// Flushed at once, so that a run killed during its first iteration leaves a progress.csv with its header.
 void WriteProgressHeader(std::ofstream& out) {
   out << "iteration,timesteps,episodes,train_return_mean,eval_return_mean,eval_return_std,eval_return_min,"
          "eval_return_max,alpha,unstable_episodes,steps_per_second,seconds\n";
+  out.flush();
 }
 
 std::string Num(double v) { return std::isnan(v) ? "" : Str(v); }
@@ -172,12 +174,19 @@ int Train(const TrainFlags& f) {
 
   rl::TrainerOptions t;
   t.seed = seed;
-  const double timesteps = f.timesteps.value_or(paper ? static_cast<double>(preset.timesteps) : 1e6);
-  if (!(timesteps >= 0) || timesteps != std::floor(timesteps)) {
-    throw UsageError("--timesteps: " + Str(timesteps) + " must be a whole number >= 0");
-  }
-  t.max_timesteps = static_cast<std::int64_t>(timesteps);
+  t.max_timesteps = WholeNumberFlag(
+      "--timesteps", f.timesteps.value_or(paper ? static_cast<double>(preset.timesteps) : 1e6), 0);
   t.max_iterations = f.iterations.value_or(paper ? preset.iterations : 0);
+  if (t.max_iterations < 0)
+    throw UsageError("--iterations: " + Str(t.max_iterations) + " must be >= 0 (0: none)");
+  if (t.max_timesteps == 0 && t.max_iterations == 0) {
+    throw UsageError("--timesteps 0 and --iterations 0: the training would never stop (give either a limit)");
+  }
+  if (f.eval_every < 1) throw UsageError("--eval-every: " + Str(f.eval_every) + " must be >= 1");
+  if (f.eval_episodes < 0)
+    throw UsageError("--eval-episodes: " + Str(f.eval_episodes) + " must be >= 0 (0: no evaluation)");
+  if (f.episode_steps < 0)
+    throw UsageError("--episode-steps: " + Str(f.episode_steps) + " must be >= 0 (0: the task's)");
   t.eval_every = f.eval_every;
   t.eval_episodes = f.eval_episodes;
   t.episode_steps = f.episode_steps;
@@ -268,8 +277,30 @@ int Train(const TrainFlags& f) {
       for (const auto& r : checkpoint.at("progress")) rows.push_back(RowFromJson(r));
     } catch (const nlohmann::json::exception& e) {
       throw CheckpointError(checkpoint_path + ": " + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw CheckpointError(checkpoint_path + ": " + e.what());
     }
     if (trainer.Done()) {
+      // Done under the new budget: a run that had not reached its own (killed or interrupted) is refused, as
+      // sges run refuses a budget below what a run has spent; a finished one is left as it is.
+      const nlohmann::json& before = checkpoint.at("options");
+      const std::int64_t old_timesteps = before.at("timesteps").get<std::int64_t>();
+      const std::int64_t old_iterations = before.at("iterations").get<std::int64_t>();
+      const std::int64_t done_timesteps = trainer.timesteps(),
+                         done_iterations = trainer.strategy().iteration();
+      const bool finished = (old_timesteps > 0 && done_timesteps >= old_timesteps) ||
+                            (old_iterations > 0 && done_iterations >= old_iterations);
+      if (!finished) {
+        const bool by_timesteps = t.max_timesteps > 0 && done_timesteps >= t.max_timesteps;
+        const std::string passed = by_timesteps
+                                       ? "--timesteps: " + Str(t.max_timesteps) + " is not above the " +
+                                             Str(done_timesteps) + " timesteps"
+                                       : "--iterations: " + Str(t.max_iterations) + " is not above the " +
+                                             Str(done_iterations) + " iterations";
+        throw UsageError(passed + " that the unfinished run in " + dir.string() +
+                         " has already done; nothing was done (resume without it to finish the run under its "
+                         "own budget, or with a larger one)");
+      }
       std::printf(
           "sges train: %s is already complete (%lld timesteps, %lld iterations); to train on, resume with a "
           "larger --timesteps or --iterations\n",
@@ -357,10 +388,28 @@ int Eval(const std::string& path, int episodes, std::uint64_t seed, int threads)
   } catch (const std::runtime_error& e) {
     throw UsageError(std::string("--policy: ") + e.what());
   }
-  const rl::Policy policy = rl::Policy::FromJson(doc);
+  const std::string bad = "--policy: '" + path + "' is not a usable policy: ";
+  rl::Policy policy;
+  try {
+    policy = rl::Policy::FromJson(doc);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(bad + e.what());
+  }
+  std::unique_ptr<rl::Environment> env;
+  try {
+    env = MakeEnv(policy.env);
+  } catch (const UsageError&) {
+    throw;  // the task's model file, not the policy, is bad: MakeEnv's message names it
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(bad + e.what());  // an unknown task
+  }
+  if (env->observation_size() != policy.observation_size || env->action_size() != policy.action_size) {
+    throw UsageError(bad + "its sizes " + Str(policy.observation_size) + " x " + Str(policy.action_size) +
+                     " are not those of " + env->name() + " (" + Str(env->observation_size()) + " x " +
+                     Str(env->action_size()) + ")");
+  }
   auto evaluator = MakeRunEvaluator(threads);
-  const rl::ReturnSummary s =
-      rl::EvaluatePolicy(policy, MakeEnv(policy.env), seed, episodes, evaluator.get());
+  const rl::ReturnSummary s = rl::EvaluatePolicy(policy, std::move(env), seed, episodes, evaluator.get());
   std::printf("sges eval: env=%s episodes=%d mean=%.3f std=%.3f min=%.3f max=%.3f mean_steps=%.1f\n",
               policy.env.c_str(), s.episodes, s.mean, s.std, s.min, s.max, s.mean_steps);
   return 0;
@@ -375,18 +424,21 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--env", f->env,
                   "Task: HalfCheetah-v2, Swimmer-v2, Ant-v2, Humanoid-v2, Hopper-v2, Walker2d-v2")
       ->required();  // with --resume it comes from the run's config.json
-  cmd->add_option("--algo", f->algo, "Algorithm: es (ARS V2-t), sges or ges")->capture_default_str();
+  cmd->add_option("--algo", f->algo, "Algorithm: es (ARS V2-t), sges, ges, asebo, cmaes or sep-cmaes")
+      ->capture_default_str();
   cmd->add_option("--preset", f->preset, "paper (the authors' settings) or none")->capture_default_str();
-  cmd->add_option("--seed", f->seed, "Run seed (drawn and printed if absent)")->check(SeedValidator());
+  cmd->add_option("--seed", f->seed, "Run seed (drawn and printed if absent)")->transform(SeedValidator());
   cmd->add_option("--threads", f->threads, "Rollout worker threads")->capture_default_str();
-  cmd->add_option("--timesteps", f->timesteps, "Training step budget (default: the paper's for the task)");
+  cmd->add_option("--timesteps", f->timesteps,
+                  "Training step budget (default: the paper's for the task; 0: none, --iterations stops it)");
   cmd->add_option("--iterations", f->iterations, "Iteration cap (default: the paper's; 0: none)");
   cmd->add_option("--out", f->out, "Output directory (default runs/<env>-<algo>-<seed>)");
   cmd->add_flag("--force", f->force, "Overwrite a run already in --out");
   cmd->add_option("--save-every", f->save_every, "Write policy.json every N iterations")
       ->capture_default_str();
   cmd->add_option("--eval-every", f->eval_every, "Evaluate every N iterations")->capture_default_str();
-  cmd->add_option("--eval-episodes", f->eval_episodes, "Evaluation episodes")->capture_default_str();
+  cmd->add_option("--eval-episodes", f->eval_episodes, "Evaluation episodes (0: no evaluation)")
+      ->capture_default_str();
   cmd->add_option("--episode-steps", f->episode_steps, "Episode step cap (0: the task's, 1000)")
       ->capture_default_str();
   cmd->add_option("--lr", f->lr, "Learning rate (momentum SGD)");
@@ -405,7 +457,9 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--checkpoint-every", f->checkpoint_every,
                   "Checkpoint every N iterations (also at the end and on SIGINT/SIGTERM; 0: only then)")
       ->capture_default_str();
-  cmd->add_option("--resume", f->resume, "Continue the run in this directory from its checkpoint");
+  cmd->add_option("--resume", f->resume, "Continue the run in this directory from its checkpoint")
+      ->excludes("--out")
+      ->excludes("--force");
   cmd->callback([action, f] { *action = [f] { return Train(*f); }; });
 
   auto* ev = app->add_subcommand("eval", "Replay a saved policy and print its returns");
@@ -416,7 +470,9 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   auto threads = std::make_shared<int>(1);
   ev->add_option("--policy", *path, "policy.json written by sges train")->required();
   ev->add_option("--episodes", *episodes, "Episodes")->capture_default_str();
-  ev->add_option("--seed", *seed, "Seed of the reset noise")->capture_default_str()->check(SeedValidator());
+  ev->add_option("--seed", *seed, "Seed of the reset noise")
+      ->capture_default_str()
+      ->transform(SeedValidator());
   ev->add_option("--threads", *threads, "Worker threads")->capture_default_str();
   ev->callback([action, path, episodes, seed, threads] {
     *action = [=] { return Eval(*path, *episodes, *seed, *threads); };

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "cli/cli_support.h"
 #include "scratch_dir.h"
@@ -57,11 +58,94 @@ TEST(Cli, BadValuesExitTwoNamingFieldAndValue) {
   // CLI11 alone reads -1 into the unsigned seed as 2^64 - 1.
   o = Sges("run --seed -1 --dim 10 --k 3 --budget 100");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--seed: -1 must be a whole number >= 0"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("--seed: '-1' must be a whole number from 0 to 18446744073709551615"),
+            std::string::npos)
+      << o.output;
   // A pool of 1e5 threads took minutes to start before the bound.
   o = Sges("run --threads 100000 --seed 1 --dim 10 --k 3 --budget 100");
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.output.find("--threads: 100000 must be between 1 and 4096"), std::string::npos) << o.output;
+}
+
+// CLI11 alone clamps a seed above 2^64 - 1 to it, takes "" for no seed (one is drawn) and "010" for octal 8.
+TEST(Cli, SeedsOutOfRangeOrEmptyExitTwoNamingSeedAndValue) {
+  const std::string small = " --dim 10 --k 3 --budget 200";
+  const std::string bound = " must be a whole number from 0 to 18446744073709551615";
+  for (const std::string& command : {"run" + small, std::string("train --env Swimmer-v2 --quiet"),
+                                     std::string("eval --policy no-such-policy.json")}) {
+    SCOPED_TRACE(command);
+    Outcome o = Sges(command + " --seed 18446744073709551616");
+    EXPECT_EQ(o.status, 2);
+    EXPECT_NE(o.output.find("--seed: '18446744073709551616'" + bound), std::string::npos) << o.output;
+    o = Sges(command + " --seed 99999999999999999999999");
+    EXPECT_EQ(o.status, 2);
+    EXPECT_NE(o.output.find("--seed: '99999999999999999999999'" + bound), std::string::npos) << o.output;
+    o = Sges(command + " --seed ''");
+    EXPECT_EQ(o.status, 2);
+    EXPECT_NE(o.output.find("--seed: ''" + bound), std::string::npos) << o.output;
+    EXPECT_EQ(o.output.find("(drawn"), std::string::npos) << o.output;  // none drawn
+  }
+  Outcome o = Sges("run --seed 18446744073709551615" + small);
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("seed=18446744073709551615 "), std::string::npos) << o.output;
+  o = Sges("run --seed 010" + small);
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("seed=10 "), std::string::npos) << o.output;
+  // The same in a config file: a number past 2^64 - 1 is read as a double.
+  const auto dir = TempDir();
+  std::ofstream(dir / "big.json") << R"({"command": "run", "options": {"seed": 18446744073709551616}})";
+  o = Sges("run --config " + (dir / "big.json").string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--seed: '1.8446744073709552e+19'" + bound), std::string::npos) << o.output;
+  std::ofstream(dir / "empty.json") << R"({"command": "run", "options": {"seed": ""}})";
+  o = Sges("run --config " + (dir / "empty.json").string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--seed: ''" + bound), std::string::npos) << o.output;
+  std::filesystem::remove_all(dir);
+}
+
+// Each refused run option leaves --out as it was (a config.json written before Minimize refused the option
+// made the corrected command fail with "already holds a run"), and no drawn seed is announced before it.
+TEST(Cli, RefusedRunOptionsWriteNothing) {
+  const auto dir = TempDir();
+  const std::string out = (dir / "vo").string();
+  struct Case {
+    std::string flags;
+    std::string expected;
+  };
+  for (const Case& c :
+       std::vector<Case>{{"--variance-every -1", "--variance-every: -1 must be >= 1"},
+                         {"--variance-repeats 1", "--variance-repeats: 1 must be 0 (off) or >= 2"},
+                         {"--max-iterations -1", "--max-iterations: -1 must be >= 0 (0: none)"},
+                         {"--progress -5", "--progress: -5 must be >= 0 (0: none)"},
+                         {"--target nan", "--target: nan must be a number"},
+                         {"--algo cmaes --cmaes-pop -7", "--cmaes-pop: -7 must be 0 (2 * --pop) or >= 2"},
+                         {"--algo cmaes --cmaes-pop 1", "population (lambda) = 1 must be >= 2"}}) {
+    SCOPED_TRACE(c.flags);
+    const Outcome o = Sges("run --dim 10 --k 3 --budget 200 " + c.flags + " --out " + out);
+    EXPECT_EQ(o.status, 2) << o.output;
+    EXPECT_NE(o.output.find(c.expected), std::string::npos) << o.output;
+    EXPECT_EQ(o.output.find("(drawn"), std::string::npos) << o.output;
+    EXPECT_FALSE(std::filesystem::exists(out)) << o.output;
+  }
+  const Outcome o =
+      Sges("run --dim 10 --k 3 --budget 200 --variance-every 2 --variance-repeats 2 --out " + out);
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(out) / "config.json"));
+  std::filesystem::remove_all(dir);
+}
+
+// --force with --resume was ignored without a word.
+TEST(Cli, ResumeExcludesOutAndForce) {
+  const auto dir = TempDir();
+  std::ofstream(dir / "config.json") << R"({"command": "run", "options": {}})";
+  Outcome o = Sges("run --resume " + dir.string() + " --force");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--force excludes --resume"), std::string::npos) << o.output;
+  o = Sges("run --resume " + dir.string() + " --out other-run");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--out excludes --resume"), std::string::npos) << o.output;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, RunWritesTheCsvAndConfigAndRefusesToOverwrite) {
@@ -98,19 +182,39 @@ TEST(Cli, RunWritesTheCsvAndConfigAndRefusesToOverwrite) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(Cli, MalformedConfigExitsTwo) {
+// Each message names the file (and says JSON: CLI11's own message for an unknown key spoke of INI).
+TEST(Cli, MalformedConfigExitsTwoNamingTheFile) {
   const auto dir = TempDir();
-  std::ofstream(dir / "bad.json") << R"({"command": "run", "options": {"seed": 1, "no-such-flag": 3}})";
-  Outcome o = Sges("run --config " + (dir / "bad.json").string());
+  const std::string bad = (dir / "bad.json").string();
+  std::ofstream(bad) << R"({"command": "run", "options": {"seed": 1, "no-such-flag": 3}})";
+  Outcome o = Sges("run --config " + bad);
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("no-such-flag"), std::string::npos) << o.output;
-  std::ofstream(dir / "broken.json") << "{\"seed\": ";
-  o = Sges("run --config " + (dir / "broken.json").string());
+  EXPECT_NE(o.output.find("--config: '" + bad + "' has an unknown option 'no-such-flag' for sges run"),
+            std::string::npos)
+      << o.output;
+  EXPECT_EQ(o.output.find("INI"), std::string::npos) << o.output;
+  const std::string broken = (dir / "broken.json").string();
+  std::ofstream(broken) << "{\"seed\": ";
+  o = Sges("run --config " + broken);
   EXPECT_EQ(o.status, 2);
-  std::ofstream(dir / "other.json") << R"({"command": "train", "options": {}})";
-  o = Sges("run --config " + (dir / "other.json").string());
+  EXPECT_NE(o.output.find("--config: '" + broken + "' is not valid JSON ("), std::string::npos) << o.output;
+  std::ofstream(broken) << "{";
+  o = Sges("--config " + broken + " run");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("train"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("--config: '" + broken + "' is not valid JSON ("), std::string::npos) << o.output;
+  const std::string other = (dir / "other.json").string();
+  std::ofstream(other) << R"({"command": "train", "options": {}})";
+  o = Sges("run --config " + other);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--config: '" + other + "' is for 'sges train', not this command"),
+            std::string::npos)
+      << o.output;
+  const std::string nested = (dir / "nested.json").string();
+  std::ofstream(nested) << R"({"command": "run", "options": {"dim": {"n": 3}}})";
+  o = Sges("run --config " + nested);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.output.find("--config: '" + nested + "' has an object for option 'dim'"), std::string::npos)
+      << o.output;
   std::filesystem::remove_all(dir);
 }
 

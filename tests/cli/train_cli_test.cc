@@ -6,11 +6,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "cli/cli_support.h"
 #include "scratch_dir.h"
@@ -172,6 +178,151 @@ TEST_F(TrainCli, BadInputExitsTwo) {
       Wait(Spawn({"train", "--env", "Swimmer-v2", "--quiet", "--out", Dir("m1").string()}, models.string())),
       2);
   EXPECT_EQ(Wait(Spawn({"eval", "--policy", (models / "nope.json").string()})), 2);
+}
+
+// sges run through the shell, with the model directory of the sources.
+sges_test::Outcome Sges(const std::string& args) {
+  setenv("SGES_MODEL_DIR", SGES_MODEL_DIR_SOURCE, 1);
+  return sges_test::Sges(args);
+}
+
+TEST_F(TrainCli, BadBudgetsAndFlagsExitTwoNamingThem) {
+  const fs::path dir = Dir("budgets");
+  const std::string base = "train --env Swimmer-v2 --seed 1 --quiet --out " + dir.string();
+  struct Case {
+    std::string flags;
+    std::string expected;
+  };
+  // A cast of inf or 1e30 to int64 was undefined, and the message showed the wrapped value.
+  for (const Case& c :
+       std::vector<Case>{{"--timesteps inf", "--timesteps: inf must be a whole number from 0 to 9e18"},
+                         {"--timesteps 1e30", "--timesteps: 1e+30 must be a whole number from 0 to 9e18"},
+                         {"--timesteps -5", "--timesteps: -5 must be a whole number from 0 to 9e18"},
+                         {"--timesteps 0 --iterations 0",
+                          "--timesteps 0 and --iterations 0: the training would never stop"},
+                         {"--iterations -1", "--iterations: -1 must be >= 0 (0: none)"},
+                         {"--eval-every 0", "--eval-every: 0 must be >= 1"},
+                         {"--eval-episodes -1", "--eval-episodes: -1 must be >= 0 (0: no evaluation)"},
+                         {"--episode-steps -1", "--episode-steps: -1 must be >= 0 (0: the task's)"}}) {
+    SCOPED_TRACE(c.flags);
+    const sges_test::Outcome o = Sges(base + " " + c.flags);
+    EXPECT_EQ(o.status, 2) << o.output;
+    EXPECT_NE(o.output.find(c.expected), std::string::npos) << o.output;
+    EXPECT_FALSE(fs::exists(dir));
+  }
+  // --resume DIR --out OTHER resumed DIR, and --force was ignored, without a word.
+  const fs::path resumable = Dir("resumable");
+  fs::create_directories(resumable);
+  std::ofstream(resumable / "config.json") << R"({"command": "train", "options": {"env": "Swimmer-v2"}})";
+  sges_test::Outcome o = Sges("train --resume " + resumable.string() + " --out " + dir.string());
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("--out excludes --resume"), std::string::npos) << o.output;
+  o = Sges("train --resume " + resumable.string() + " --force");
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("--force excludes --resume"), std::string::npos) << o.output;
+  const fs::path config = dir.parent_path() / "huge.json";
+  std::ofstream(config) << R"({"command": "train", "options": {"env": "Swimmer-v2", "timesteps": 1e30}})";
+  o = Sges("train --config " + config.string() + " --seed 1 --quiet --out " + dir.string());
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("--timesteps: 1e+30 must be a whole number from 0 to 9e18"), std::string::npos)
+      << o.output;
+  const sges_test::Outcome help = Sges("train --help");
+  EXPECT_NE(help.output.find("es (ARS V2-t), sges, ges, asebo, cmaes or sep-cmaes"), std::string::npos)
+      << help.output;
+}
+
+// A run killed before it reached its budget, resumed with a budget it has already passed: refused (as sges
+// run refuses it), and nothing is written; it was said to be "already complete".
+TEST_F(TrainCli, UnfinishedRunResumedBelowWhatItHasDoneIsRefused) {
+  const fs::path killed = Dir("killed_small");
+  const pid_t pid = Spawn(With(kTrain, {"--out", killed.string()}));
+  SignalAfterCheckpoint(pid, killed, SIGKILL);
+  EXPECT_EQ(Wait(pid), 128 + SIGKILL);
+  const std::string progress = sges_test::ReadFile(killed / "progress.csv");
+  const std::string config = sges_test::ReadFile(killed / "config.json");
+  sges_test::Outcome o = Sges("train --resume " + killed.string() + " --timesteps 8000 --quiet");
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("--timesteps: 8000 is not above the "), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find(" timesteps that the unfinished run in " + killed.string() +
+                          " has already done; nothing was done"),
+            std::string::npos)
+      << o.output;
+  o = Sges("train --resume " + killed.string() + " --iterations 1 --quiet");
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("--iterations: 1 is not above the "), std::string::npos) << o.output;
+  EXPECT_EQ(sges_test::ReadFile(killed / "progress.csv"), progress);
+  EXPECT_EQ(sges_test::ReadFile(killed / "config.json"), config);
+}
+
+// progress.csv has its header from the moment it is created: a run killed during its first iteration (here
+// 2 x 100 episodes of 1000 steps) left an empty file.
+TEST_F(TrainCli, ProgressHeaderIsWrittenBeforeTheFirstIteration) {
+  const fs::path dir = Dir("header");
+  const pid_t pid = Spawn({"train", "--env", "HalfCheetah-v2", "--seed", "1", "--pop", "100", "--elite",
+                           "100", "--quiet", "--out", dir.string()});
+  const fs::path csv = dir / "progress.csv";
+  for (int i = 0; i < 30000 && !fs::exists(csv); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  for (int i = 0; i < 2000 && fs::exists(csv) && fs::file_size(csv) == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  kill(pid, SIGKILL);
+  EXPECT_EQ(Wait(pid), 128 + SIGKILL);
+  const std::string text = sges_test::ReadFile(csv);
+  EXPECT_EQ(text.substr(0, 30), "iteration,timesteps,episodes,t") << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;  // the header, and no row yet
+}
+
+// A policy file that is well-formed JSON but not a usable policy is named, with the field at fault; a filter
+// std of 0 or below (the trainer writes >= 1e-7, or null for an input that never varied) is refused.
+TEST_F(TrainCli, EvalRefusesABadPolicyNamingTheFileAndField) {
+  const fs::path dir = Dir("policies");
+  fs::create_directories(dir);
+  nlohmann::json good = {
+      {"format", "sges-policy"},
+      {"version", 1},
+      {"env", "Swimmer-v2"},
+      {"observation_size", 8},
+      {"action_size", 2},
+      {"weights", std::vector<double>(16, 0.0)},
+      {"filter", {{"mean", std::vector<double>(8, 0.0)}, {"std", std::vector<double>(8, 1.0)}}}};
+  good["filter"]["std"][2] = nullptr;
+  auto write = [&](const std::string& name, const nlohmann::json& doc) {
+    std::ofstream(dir / name) << doc.dump();
+    return (dir / name).string();
+  };
+  sges_test::Outcome o = Sges("eval --episodes 1 --policy " + write("good.json", good));
+  EXPECT_EQ(o.status, 0) << o.output;
+  struct Case {
+    std::string name;
+    std::function<void(nlohmann::json*)> change;
+    std::string expected;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"nofilter.json", [](nlohmann::json* d) { d->erase("filter"); }, "key 'filter' not found"},
+           {"zero.json", [](nlohmann::json* d) { (*d)["filter"]["std"][3] = 0.0; },
+            "filter: std[3] = 0 must be > 0 (or null for an input that never varied)"},
+           {"negative.json", [](nlohmann::json* d) { (*d)["filter"]["std"][0] = -1.0; },
+            "filter: std[0] = -1 must be > 0"},
+           {"sizes.json",
+            [](nlohmann::json* d) {
+              (*d)["observation_size"] = 4;
+              (*d)["weights"] = std::vector<double>(8, 0.0);
+              (*d)["filter"] = {{"mean", std::vector<double>(4, 0.0)}, {"std", std::vector<double>(4, 1.0)}};
+            },
+            "its sizes 4 x 2 are not those of Swimmer-v2 (8 x 2)"},
+           {"env.json", [](nlohmann::json* d) { (*d)["env"] = "Pong-v0"; },
+            "unknown environment 'Pong-v0'"}}) {
+    SCOPED_TRACE(c.name);
+    nlohmann::json doc = good;
+    c.change(&doc);
+    const std::string path = write(c.name, doc);
+    o = Sges("eval --episodes 1 --policy " + path);
+    EXPECT_EQ(o.status, 2) << o.output;
+    EXPECT_NE(o.output.find("--policy: '" + path + "' is not a usable policy: "), std::string::npos)
+        << o.output;
+    EXPECT_NE(o.output.find(c.expected), std::string::npos) << o.output;
+  }
 }
 
 }  // namespace
