@@ -110,7 +110,8 @@ struct Policy {
 
 /// Writes the filter snapshot (infinite std entries as null).
 nlohmann::json ToJson(const FilterSnapshot& filter);
-/// Reads what ToJson wrote; throws std::invalid_argument if the lengths differ from n.
+/// Reads what ToJson wrote; throws std::invalid_argument if the lengths differ from n, a mean is not finite
+/// or a std is not above 0 (null: infinite).
 FilterSnapshot FilterFromJson(const nlohmann::json& doc, int n);
 
 /// Evaluates a policy for episodes episodes with seeds from seed on the evaluator's workers.
