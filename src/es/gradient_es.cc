@@ -92,7 +92,7 @@ const CandidateBatch& GradientEs::Ask() {
   return batch_;
 }
 
-void GradientEs::Estimate(const DirectionSet& dirs, std::span<const double> values, Eigen::VectorXd* g,
+bool GradientEs::Estimate(const DirectionSet& dirs, std::span<const double> values, Eigen::VectorXd* g,
                           std::vector<double>* best) {
   const int m = dirs.size();
   const int n = dimension();
@@ -110,9 +110,11 @@ void GradientEs::Estimate(const DirectionSet& dirs, std::span<const double> valu
     order_.resize(static_cast<size_t>(options_.num_elite));
     std::sort(order_.begin(), order_.end());  // sum in index order, whatever the ranking
   }
-  g->setZero(n);
   const int kept = static_cast<int>(order_.size());
-  if (kept == 0) return;
+  if (kept == 0) {
+    g->setZero(n);
+    return true;
+  }
   double divisor = 2.0 * options_.sigma * kept;
   if (options_.normalize_by_std) {
     double mean = 0.0;
@@ -126,8 +128,15 @@ void GradientEs::Estimate(const DirectionSet& dirs, std::span<const double> valu
     const double sd = std::sqrt(var / (2.0 * kept));
     if (sd > 0.0 && std::isfinite(sd)) divisor *= sd;
   }
+  weights_.clear();
   for (int i : order_) {
-    const double w = (values[2 * i] - values[2 * i + 1]) / divisor * dirs.scale[i];
+    weights_.push_back((values[2 * i] - values[2 * i + 1]) / divisor * dirs.scale[i]);
+    if (!std::isfinite(weights_.back())) return false;  // g as it was
+  }
+  g->setZero(n);
+  for (size_t q = 0; q < order_.size(); ++q) {
+    const int i = order_[q];
+    const double w = weights_[q];
     if (options_.inverse_covariance) {
       scratch_ = w * dirs.Raw(i, n);
       sampler_->ApplyInverseCovariance(dirs.origin[i], scratch_);
@@ -136,6 +145,7 @@ void GradientEs::Estimate(const DirectionSet& dirs, std::span<const double> valu
       g->noalias() += w * dirs.Raw(i, n);
     }
   }
+  return true;
 }
 
 void GradientEs::Tell(std::span<const double> values) {
@@ -144,12 +154,12 @@ void GradientEs::Tell(std::span<const double> values) {
     throw std::invalid_argument("GradientEs::Tell: got " + Str(static_cast<int>(values.size())) +
                                 " values for " + Str(batch_.size()) + " candidates");
   }
-  Estimate(dirs_, values, &next_estimate_, &best_);
-  if (!next_estimate_.allFinite()) {
+  // A weight that overflows is caught before the estimate is touched; a sum of finite weights that
+  // overflows (|w| near 1e307) leaves the estimate non-finite, but the rest of the state as it was.
+  if (!Estimate(dirs_, values, &estimate_, &best_) || !estimate_.allFinite()) {
     throw NonFiniteUpdate(name() + ": the gradient estimate of iteration " + Str(iteration_) +
                           " is not finite: the values are finite but differ by more than a double holds");
   }
-  estimate_.swap(next_estimate_);
   int sub = 0;
   for (Origin o : dirs_.origin) sub += o == Origin::kSubspace;
   subspace_fraction_ = dirs_.size() > 0 ? static_cast<double>(sub) / dirs_.size() : 0.0;

@@ -64,8 +64,9 @@ class GradientEs final : public Strategy {
  private:
   void Build(RngDomain domain, std::uint64_t first_index, int count, DirectionSet* dirs,
              CandidateBatch* batch);
-  // Writes the estimate of dirs/values into g and min(f+, f-) per direction into best.
-  void Estimate(const DirectionSet& dirs, std::span<const double> values, Eigen::VectorXd* g,
+  // Writes the estimate of dirs/values into g and min(f+, f-) per direction into best; returns false,
+  // leaving g as it was, if a direction's weight is not finite (finite values whose difference overflows).
+  bool Estimate(const DirectionSet& dirs, std::span<const double> values, Eigen::VectorXd* g,
                 std::vector<double>* best);
   // LoadState without the restore on failure.
   void LoadStateUnchecked(const nlohmann::json& state);
@@ -81,7 +82,7 @@ class GradientEs final : public Strategy {
   DirectionSet probe_dirs_;
   CandidateBatch probe_batch_;
   Eigen::VectorXd estimate_;
-  Eigen::VectorXd next_estimate_;  // Tell's estimate, kept only if finite
+  std::vector<double> weights_;  // Estimate's weight per kept direction
   std::vector<double> best_;
   std::vector<int> order_;
   Eigen::VectorXd scratch_;
