@@ -23,7 +23,7 @@ struct StrategyInfo {
 };
 
 /// Thrown by Tell when finite values would make a non-finite update (their differences overflow a double);
-/// the strategy is left as it was before that Tell.
+/// the iterate and the search distribution are left as they were before that Tell.
 class NonFiniteUpdate : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
