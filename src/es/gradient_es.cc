@@ -187,7 +187,9 @@ Eigen::VectorXd GradientEs::ProbeEstimate(std::span<const double> values) {
   }
   Eigen::VectorXd g;
   std::vector<double> best;
-  Estimate(probe_dirs_, values, &g, &best);
+  // An overflowing probe is a non-finite estimate (so is its variance), not a missing one.
+  if (!Estimate(probe_dirs_, values, &g, &best))
+    g.setConstant(dimension(), std::numeric_limits<double>::infinity());
   return g;
 }
 

@@ -219,6 +219,12 @@ TEST(GradientEs, OverflowingTellChangesNothing) {
   values[0] = values[1] = 1.0;
   es->Tell(values);
   EXPECT_EQ(es->iteration(), 1);
+  es->AskProbe(0);
+  values[0] = 1e308;
+  values[1] = -1e308;
+  const Eigen::VectorXd probe = es->ProbeEstimate(values);  // non-finite, of size n
+  EXPECT_EQ(probe.size(), kN);
+  EXPECT_FALSE(probe.allFinite());
 }
 
 // A table of n entries holds one slice of n: every direction would be the same vector.
