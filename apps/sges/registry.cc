@@ -1,10 +1,12 @@
 #include "registry.h"
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "sges/cmaes/cmaes.h"
 #include "sges/cmaes/sep_cmaes.h"
+#include "sges/core/format.h"
 #include "sges/es/factories.h"
 
 namespace sges::cli {
@@ -34,11 +36,17 @@ StepOptions Step(const StrategyConfig& c) {
 CmaesOptions CmaOptions(const StrategyConfig& c) {
   CmaesOptions o;
   o.seed = c.seed;
-  // 0 is the flag's default, 2 * --pop; a negative value had silently meant the same. (1 is refused by
-  // CmaesOptions::IsValid.)
-  if (c.cmaes_population < 0) {
-    throw std::invalid_argument("--cmaes-pop: " + std::to_string(c.cmaes_population) +
-                                " must be 0 (2 * --pop) or >= 2");
+  // The CLI's bounds, checked here so that the message names its flags: CmaesOptions::IsValid would refuse a
+  // lambda of 1, or a 2 * --pop below 2, with the library's hint "(or 0 for 4 + floor(3 ln n))", which is not
+  // what --cmaes-pop 0 means here; a --pop of 0 gave lambda = 0, that is 4 + floor(3 ln n), without a word,
+  // and a --pop of 2^30 or more overflowed. A negative --cmaes-pop had silently meant 2 * --pop.
+  if (c.cmaes_population < 0 || c.cmaes_population == 1) {
+    throw std::invalid_argument("--cmaes-pop: " + Str(c.cmaes_population) + " must be 0 (2 * --pop) or >= 2");
+  }
+  constexpr int kMaxPop = std::numeric_limits<int>::max() / 2;
+  if (c.cmaes_population == 0 && (c.num_directions < 1 || c.num_directions > kMaxPop)) {
+    throw std::invalid_argument("--pop: " + Str(c.num_directions) + " must be from 1 to " + Str(kMaxPop) +
+                                " for CMA-ES (its lambda is 2 * --pop)");
   }
   o.population = c.cmaes_population > 0 ? c.cmaes_population : 2 * c.num_directions;
   o.sigma0 = c.sigma;

@@ -18,11 +18,13 @@ void StrategyFlags::Add(CLI::App* app, bool with_algo) {
   app->add_option("--alpha-max", alpha_max, "Upper clamp kappa1 of alpha")->capture_default_str();
   app->add_option("--alpha-min", alpha_min, "Lower clamp kappa2 of alpha")->capture_default_str();
   app->add_flag("--fixed-alpha", fixed_alpha, "Keep alpha at --alpha0 (no adaptation)");
-  app->add_option("--exploration", exploration, "Non-subspace draws: full or complement")->capture_default_str();
+  app->add_option("--exploration", exploration, "Non-subspace draws: full or complement")
+      ->capture_default_str();
   app->add_option("--normalization", normalization, "Direction scaling: gaussian or exact-norm")
       ->capture_default_str();
   app->add_flag("--inverse-cov", inverse_cov, "Use the Sigma^-1 estimator of the paper's Eq. 5");
-  app->add_option("--cmaes-pop", cmaes_pop, "CMA-ES population lambda (0: 2 * --pop)")->capture_default_str();
+  app->add_option("--cmaes-pop", cmaes_pop, "CMA-ES population lambda >= 2 (0: 2 * --pop)")
+      ->capture_default_str();
   app->add_option("--eigen-gap", eigen_gap, "CMA-ES generations between eigendecompositions (0: automatic)")
       ->capture_default_str();
   app->add_option("--cmaes-threads", cmaes_threads, "CMA-ES threads for its matrix products (same results)")
@@ -35,13 +37,16 @@ void StrategyFlags::Add(CLI::App* app, bool with_algo) {
       ->capture_default_str();
   app->add_option("--asebo-min-components", asebo_min_components, "ASEBO: at least this many components")
       ->capture_default_str();
-  app->add_option("--asebo-ratio", asebo_ratio, "ASEBO: a from in-over-out (SGES paper) or out-over-in (ASEBO)")
+  app->add_option("--asebo-ratio", asebo_ratio,
+                  "ASEBO: a from in-over-out (SGES paper) or out-over-in (ASEBO)")
       ->capture_default_str();
-  app->add_option("--asebo-complement", asebo_complement,
-                  "ASEBO: 'out' of the subspace is the full complement (full) or the other eigenvectors (history)")
+  app->add_option(
+         "--asebo-complement", asebo_complement,
+         "ASEBO: 'out' of the subspace is the full complement (full) or the other eigenvectors (history)")
       ->capture_default_str();
   app->add_option("--asebo-alpha0", asebo_alpha0, "ASEBO: a after the warm-up")->capture_default_str();
-  app->add_option("--asebo-truncation", asebo_truncation, "ASEBO: covariance truncation budget (share of trace)")
+  app->add_option("--asebo-truncation", asebo_truncation,
+                  "ASEBO: covariance truncation budget (share of trace)")
       ->capture_default_str();
 }
 

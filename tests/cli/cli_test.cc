@@ -120,7 +120,9 @@ TEST(Cli, RefusedRunOptionsWriteNothing) {
                          {"--progress -5", "--progress: -5 must be >= 0 (0: none)"},
                          {"--target nan", "--target: nan must be a number"},
                          {"--algo cmaes --cmaes-pop -7", "--cmaes-pop: -7 must be 0 (2 * --pop) or >= 2"},
-                         {"--algo cmaes --cmaes-pop 1", "population (lambda) = 1 must be >= 2"}}) {
+                         {"--algo cmaes --cmaes-pop 1", "--cmaes-pop: 1 must be 0 (2 * --pop) or >= 2"},
+                         {"--algo cmaes --pop 0", "--pop: 0 must be from 1 to 1073741823 for CMA-ES"},
+                         {"--algo sep-cmaes --pop 1073741824", "--pop: 1073741824 must be from 1 to"}}) {
     SCOPED_TRACE(c.flags);
     const Outcome o = Sges("run --dim 10 --k 3 --budget 200 " + c.flags + " --out " + out);
     EXPECT_EQ(o.status, 2) << o.output;

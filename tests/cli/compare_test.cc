@@ -241,7 +241,10 @@ TEST(Compare, UsageErrorsExitTwoNamingTheProblem) {
                                          {" --threads -1 --k 5", "--threads"},
                                          {" --variance-repeats 1 --k 5", "--variance-repeats"},
                                          {" --bogus 3 --k 5", "--bogus"},
-                                         {" --k 50", "subspace_dim (k) = 50"}}) {
+                                         {" --k 50", "subspace_dim (k) = 50"},
+                                         // 2 * --pop overflowed into the library's lambda >= 2 check.
+                                         {" --algos cmaes --pop 1073741824 --k 5",
+                                          "--pop: 1073741824 must be from 1 to 1073741823 for CMA-ES"}}) {
     const Outcome o = Sges(base + c.args);
     EXPECT_EQ(o.status, 2) << c.args << "\n" << o.output;
     EXPECT_NE(o.output.find(c.expected), std::string::npos) << c.args << "\n" << o.output;

@@ -59,7 +59,9 @@ INSTANTIATE_TEST_SUITE_P(BothVariants, CmaesCli, ::testing::Values("cmaes", "sep
 TEST(CmaesCliErrors, BadOptionsExitTwoNamingTheField) {
   Outcome o = Sges("run --algo cmaes --cmaes-pop 1 --seed 1 --dim 5 --budget 100");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("population (lambda) = 1"), std::string::npos) << o.output;
+  // The CLI's bound, not the library's hint "(or 0 for 4 + floor(3 ln n))": --cmaes-pop 0 means 2 * --pop.
+  EXPECT_NE(o.output.find("--cmaes-pop: 1 must be 0 (2 * --pop) or >= 2"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("floor(3 ln n)"), std::string::npos) << o.output;
   o = Sges("run --algo sep-cmaes --eigen-gap -3 --seed 1 --dim 5 --budget 100");
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.output.find("eigen_gap = -3"), std::string::npos) << o.output;
