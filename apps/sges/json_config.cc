@@ -1,5 +1,6 @@
 #include "json_config.h"
 
+#include <cctype>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -49,6 +50,14 @@ std::vector<CLI::ConfigItem> JsonConfig::from_config(std::istream& input) const 
     throw JsonConfigError("has no \"options\" object");
   }
   doc = doc["options"];
+  // The options still without a value take this file's (CLI11 has parsed the command line and the files
+  // read before; it gives an option the first value it sees): note where their values come from.
+  const CLI::App* sub = nullptr;
+  try {
+    sub = app_->get_subcommand(command);
+  } catch (const CLI::OptionNotFound&) {  // not a command: CLI11 refuses the file's options
+  }
+  const std::string name = file(*app_);
   std::vector<CLI::ConfigItem> items;
   for (auto it = doc.begin(); it != doc.end(); ++it) {
     CLI::ConfigItem item;
@@ -60,6 +69,10 @@ std::vector<CLI::ConfigItem> JsonConfig::from_config(std::istream& input) const 
       throw JsonConfigError("has an object for option '" + it.key() + "' (expected a value or an array)");
     } else {
       item.inputs.push_back(Scalar(it.value(), it.key()));
+    }
+    if (sub != nullptr) {
+      const CLI::Option* option = sub->get_option_no_throw("--" + item.name);
+      if (option != nullptr && option->empty()) sources_.try_emplace("--" + item.name, name);
     }
     items.push_back(std::move(item));
   }
@@ -73,6 +86,21 @@ std::string JsonConfig::file(const CLI::App& app) const {
   const auto& given = option->results();
   const auto at = static_cast<std::ptrdiff_t>(given.size()) - files_read_;
   return at >= 0 ? given[static_cast<std::size_t>(at)] : "";
+}
+
+std::string JsonConfig::FileOfFlagIn(const std::string& message) const {
+  // The first word that starts with "--", up to the end of the flag's name.
+  for (std::size_t at = message.find("--"); at != std::string::npos; at = message.find("--", at + 2)) {
+    if (at > 0 && message[at - 1] != ' ') continue;
+    std::size_t end = at + 2;
+    while (end < message.size() &&
+           (std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '-'))
+      ++end;
+    if (end == at + 2) continue;
+    const auto found = sources_.find(message.substr(at, end - at));
+    return found == sources_.end() ? "" : found->second;
+  }
+  return "";
 }
 
 std::string JsonConfig::Describe(const CLI::App& app, const CLI::ConfigError& error) const {

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <istream>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,6 +24,8 @@ class JsonConfigError : public CLI::ConfigError {
 /// numbers, booleans or arrays of them. An unknown option is an error (CLI11's config extras).
 class JsonConfig : public CLI::Config {
  public:
+  /// Reads files for app (which must outlive it), noting which of its options each file gives a value.
+  explicit JsonConfig(const CLI::App* app) : app_(app) {}
   std::string to_config(const CLI::App* app, bool default_also, bool write_description,
                         std::string prefix) const override;
   std::vector<CLI::ConfigItem> from_config(std::istream& input) const override;
@@ -33,10 +36,16 @@ class JsonConfig : public CLI::Config {
   /// Returns what is wrong with the file being read when error was thrown, naming the file: "'c.json' is not
   /// valid JSON (...)", "'c.json' has an unknown option 'foo' for sges run".
   std::string Describe(const CLI::App& app, const CLI::ConfigError& error) const;
+  /// Returns the file that gave its value to the flag an error message names first ("--dim: -3 must be >= 1",
+  /// "Could not convert: --dim = abc"), as given to app's config option; "" if the message names no flag or
+  /// the flag's value did not come from a file (the command line gives precedence over it).
+  std::string FileOfFlagIn(const std::string& message) const;
 
  private:
+  const CLI::App* app_;
   mutable std::string last_command_;
   mutable int files_read_ = 0;
+  mutable std::map<std::string, std::string> sources_;  // "--dim" -> the file that gave its value
 };
 
 }  // namespace sges::cli

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   CLI::App app{"sges: gradient-estimating evolution strategies (Self-Guided ES, IJCAI-20)"};
   app.set_version_flag("--version", std::string("sges ") + SGES_VERSION + " (" + SGES_GIT_COMMIT + ")");
   app.require_subcommand(1);
-  auto config = std::make_shared<sges::cli::JsonConfig>();
+  auto config = std::make_shared<sges::cli::JsonConfig>(&app);
   app.config_formatter(config);
   app.allow_config_extras(CLI::config_extras_mode::error);
   app.set_config("--config", "", "Re-run from a config.json written by a run; flags given override it");
@@ -58,6 +58,12 @@ int main(int argc, char** argv) {
       config_from_resume = true;
     }
   }
+  // Names the config file that gave the value a message refuses ("--config: 'c.json': "), if one did.
+  const auto from_file = [&config, &config_from_resume](const std::string& message) {
+    const std::string file = config->FileOfFlagIn(message);
+    if (file.empty()) return std::string();
+    return std::string(config_from_resume ? "--resume: '" : "--config: '") + file + "': ";
+  };
   try {
     app.parse(args);
   } catch (const CLI::CallForHelp& e) {
@@ -71,7 +77,7 @@ int main(int argc, char** argv) {
               << "\n";
     return 2;
   } catch (const CLI::ParseError& e) {
-    std::cerr << "sges: " << e.what() << "\n";
+    std::cerr << "sges: " << from_file(e.what()) << e.what() << "\n";
     std::cerr << "Run with --help for usage.\n";
     return 2;
   }
@@ -90,10 +96,10 @@ int main(int argc, char** argv) {
   try {
     return action ? sges::cli::RunCommand(action) : 2;
   } catch (const sges::cli::UsageError& e) {
-    std::cerr << "sges: " << e.what() << "\n";
+    std::cerr << "sges: " << from_file(e.what()) << e.what() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "sges: invalid option: " << e.what() << "\n";
+    std::cerr << "sges: " << from_file(e.what()) << "invalid option: " << e.what() << "\n";
     return 2;
   } catch (const sges::RunError& e) {
     std::cerr << "sges: run failed: " << e.what() << "\n";

@@ -220,6 +220,58 @@ TEST(Cli, MalformedConfigExitsTwoNamingTheFile) {
   std::filesystem::remove_all(dir);
 }
 
+// A value a config file gives is refused as on the command line, and the message names the file too; a flag
+// given on the command line overrides the file's value, and its message names no file.
+TEST(Cli, BadValueInAConfigExitsTwoNamingTheFile) {
+  const auto dir = TempDir();
+  struct Case {
+    std::string options;
+    std::string expected;
+  };
+  int i = 0;
+  for (const Case& c : std::vector<Case>{{R"("dim": "abc")", "Could not convert: --dim = abc"},
+                                         {R"("dim": -3)", "--dim: -3 must be >= 1"},
+                                         {R"("seed": "x")", "--seed: 'x' must be a whole number"},
+                                         {R"("algo": "cmaes", "cmaes-pop": 1, "dim": 5)",
+                                          "invalid option: --cmaes-pop: 1 must be 0 (2 * --pop)"},
+                                         {R"("dim": 10, "k": 3, "variance-repeats": 1)",
+                                          "--variance-repeats: 1 must be 0 (off) or >= 2"}}) {
+    SCOPED_TRACE(c.options);
+    const std::string file = (dir / ("bad" + std::to_string(i++) + ".json")).string();
+    std::ofstream(file) << R"({"command": "run", "options": {"budget": 100, )" << c.options << "}}";
+    const Outcome o = Sges("run --config " + file);
+    EXPECT_EQ(o.status, 2) << o.output;
+    EXPECT_NE(o.output.find("sges: --config: '" + file + "': " + c.expected), std::string::npos) << o.output;
+  }
+  const std::string file = (dir / "dim.json").string();
+  std::ofstream(file) << R"({"command": "run", "options": {"dim": -3}})";
+  Outcome o = Sges("run --config " + file + " --dim -4");
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("sges: --dim: -4 must be >= 1"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find(file), std::string::npos) << o.output;
+  // A bad command-line value is named alone, whatever else the file holds.
+  o = Sges("run --config " + file + " --budget 0");
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("sges: --budget: 0 must be a whole number"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find(file), std::string::npos) << o.output;
+  // The config.json that --resume reads is named after --resume; sges compare's compare.json too.
+  const auto run = dir / "edited";
+  std::filesystem::create_directories(run);
+  std::ofstream(run / "config.json") << R"({"command": "run", "options": {"dim": -3}})";
+  o = Sges("run --resume " + run.string());
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("sges: --resume: '" + (run / "config.json").string() + "': --dim: -3 must be >= 1"),
+            std::string::npos)
+      << o.output;
+  std::ofstream(dir / "compare.json") << R"({"command": "compare", "options": {"pop": 0}})";
+  o = Sges("compare --config " + (dir / "compare.json").string() + " --out " + (dir / "cmp").string());
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("sges: --config: '" + (dir / "compare.json").string() + "': --pop: 0 must be >= 1"),
+            std::string::npos)
+      << o.output;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, NonFiniteRunExitsOne) {
   // Sphere with a learning rate of 1e200 overflows to inf in the first step.
   const Outcome o = Sges("run --algo es --func sphere --dim 20 --lr 1e200 --budget 100000 --seed 1");
