@@ -171,6 +171,14 @@ void CheckOutput(const fs::path& out, bool force) {
   }
 }
 
+// Removes the temporaries left in out by a comparison killed while it wrote a file (they are never read, but
+// would pile up): those of its own outputs whose process is gone, and nothing else.
+void RemoveStaleOutputTemporaries(const fs::path& out) {
+  for (const char* name : kOutputs) RemoveStaleTemporaries((out / name).string());
+  RemoveStaleTemporariesUnder((out / "runs").string());
+  RemoveStaleTemporariesUnder((out / "figures").string());
+}
+
 void ClearOutput(const fs::path& out) {
   for (const char* name : kOutputs) fs::remove_all(out / name);
   fs::create_directories(out);
@@ -280,6 +288,7 @@ int Compare(const CompareFlags& flags) {
   }
   Preflight(s, tables);
   if (!resume) ClearOutput(out);
+  RemoveStaleOutputTemporaries(out);
   WriteFileAtomically((out / "compare.json").string(), ConfigJson(s, threads, "running").dump(2) + "\n");
   const std::atomic<bool>* stop = InstallStopHandlers();
   const RunAllOptions run_all{stop, resume};

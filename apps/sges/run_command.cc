@@ -199,6 +199,10 @@ int Run(const RunFlags& flags) {
   }
   if (!out.empty() && IsOutputRank()) {
     if (!paths.directory.empty()) std::filesystem::create_directories(paths.directory);
+    // Temporaries left by a run killed while it wrote one of its files (never read, but they would pile up):
+    // those of this run's files whose process is gone, and nothing else of a directory other runs may share.
+    for (const std::string& file : {paths.history, paths.config, paths.checkpoint})
+      RemoveStaleTemporaries(file);
     const nlohmann::json doc = {{"command", "run"},
                                 {"version", SGES_VERSION},
                                 {"commit", SGES_GIT_COMMIT},

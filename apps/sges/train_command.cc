@@ -313,6 +313,10 @@ int Train(const TrainFlags& f) {
   const bool write_config = !resume || !SameBudget(checkpoint.at("options"), options);
   std::ofstream progress;  // stays closed on ranks other than 0: only rank 0 writes files
   if (IsOutputRank()) {
+    // Temporaries left by a run killed while it wrote one of its files (never read, but they would pile up):
+    // those of its own files whose process is gone, and nothing else.
+    for (const char* name : {"config.json", "policy.json", "checkpoint.ckpt"})
+      RemoveStaleTemporaries((dir / name).string());
     if (write_config) WriteFileAtomically((dir / "config.json").string(), config.dump(2) + "\n");
     // On resume the rows after the checkpoint (if the run was killed) are dropped: the file restarts from it.
     progress.open(dir / "progress.csv", std::ios::trunc);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cli/cli_support.h"
+#include "dead_pid.h"
 #include "scratch_dir.h"
 #include "sges/history_csv.h"
 
@@ -316,8 +317,21 @@ TEST_F(CompareTest, ResumeKeepsTheSavedRunsAndRunsTheRest) {
   ASSERT_NE(at, std::string::npos) << record;
   record.replace(at, 10, "\"running\"");
   std::ofstream(dir / "compare.json") << record;
+  // And the temporaries of the files it was writing: those of its outputs go, anything else stays.
+  const std::string dead = std::to_string(sges_test::DeadPid()), live = std::to_string(::getpid());
+  fs::create_directories(dir / "figures");
+  const std::vector<fs::path> stale_temporaries = {
+      dir / ("compare.json.tmp." + dead), dir / ("summary.csv.tmp." + dead),
+      saved[1].parent_path() / ("history.csv.tmp." + dead), dir / "figures" / ("sphere.dat.tmp." + dead)};
+  const std::vector<fs::path> kept_temporaries = {dir / ("compare.json.tmp." + live),
+                                                  dir / ("notes.txt.tmp." + dead),
+                                                  saved[1].parent_path() / ("history.csv.tmp." + live)};
+  for (const auto& path : stale_temporaries) std::ofstream(path) << "x";
+  for (const auto& path : kept_temporaries) std::ofstream(path) << "x";
   const Outcome o = Sges("compare --resume " + dir.string());
   ASSERT_EQ(o.status, 0) << o.output;
+  for (const auto& path : stale_temporaries) EXPECT_FALSE(fs::exists(path)) << path;
+  for (const auto& path : kept_temporaries) EXPECT_TRUE(fs::exists(path)) << path;
   EXPECT_NE(o.output.find("(" + std::to_string(kept) + " of them saved by an earlier invocation)"),
             std::string::npos)
       << o.output;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cli/cli_support.h"
+#include "dead_pid.h"
 #include "scratch_dir.h"
 
 namespace {
@@ -139,6 +140,41 @@ TEST(Resume, ResumedWithAHigherIterationLimitRunsOn) {
   ASSERT_EQ(Sges({"run", "--resume", extended.string(), "--max-iterations", "0", "--budget", "200"}), 0);
   EXPECT_EQ(sges_test::ReadFile(extended / "config.json"), before);
   EXPECT_EQ(History(extended), History(whole));
+}
+
+// A run killed while it wrote one of its files leaves "<file>.tmp.<pid>" behind. The next process that
+// writes the run removes those of the run's own files whose process is gone, and nothing else: not those of
+// a live process, of other files, or of another run in a directory the run shares.
+TEST(Resume, RemovesTheTemporariesOfKilledProcessesAndNothingElse) {
+  const std::vector<std::string> small = {"run", "--dim", "30", "--k", "3", "--seed", "3"};
+  const std::string dead = std::to_string(sges_test::DeadPid()), live = std::to_string(::getpid());
+  const auto touch = [](const fs::path& dir, const std::vector<std::string>& names) {
+    for (const auto& name : names) std::ofstream(dir / name) << "x";
+  };
+  const fs::path dir = Dir("temporaries");
+  ASSERT_EQ(Sges(With(small, {"--budget", "1000", "--out", dir.string()})), 0);
+  const std::vector<std::string> stale = {"history.csv.tmp." + dead, "checkpoint.ckpt.tmp." + dead,
+                                          "config.json.tmp." + dead};
+  const std::vector<std::string> kept = {"history.csv.tmp." + live, "checkpoint.ckpt.tmp." + live,
+                                         "notes.txt.tmp." + dead, "history.csv.tmp.0" + dead,
+                                         "history.csv.bak." + dead};
+  touch(dir, stale);
+  touch(dir, kept);
+  ASSERT_EQ(Sges({"run", "--resume", dir.string(), "--budget", "2000"}), 0);
+  for (const auto& name : stale) EXPECT_FALSE(fs::exists(dir / name)) << name;
+  for (const auto& name : kept) EXPECT_TRUE(fs::exists(dir / name)) << name;
+
+  // --out FILE.csv: the run's three files, in a directory it shares with the run b.csv.
+  const fs::path shared = Dir("shared");
+  fs::create_directories(shared);
+  const std::vector<std::string> own = {"a.csv.tmp." + dead, "a.ckpt.tmp." + dead,
+                                        "a.config.json.tmp." + dead};
+  const std::vector<std::string> others = {"b.csv.tmp." + dead, "b.ckpt.tmp." + dead, "a.json.tmp." + dead};
+  touch(shared, own);
+  touch(shared, others);
+  ASSERT_EQ(Sges(With(small, {"--budget", "1000", "--out", (shared / "a.csv").string()})), 0);
+  for (const auto& name : own) EXPECT_FALSE(fs::exists(shared / name)) << name;
+  for (const auto& name : others) EXPECT_TRUE(fs::exists(shared / name)) << name;
 }
 
 }  // namespace

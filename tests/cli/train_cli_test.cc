@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cli/cli_support.h"
+#include "dead_pid.h"
 #include "scratch_dir.h"
 #include "sges/config.h"
 
@@ -97,7 +98,17 @@ TEST_F(TrainCli, KilledAndInterruptedTrainingsResumeBitIdentically) {
   pid_t pid = Spawn(With(kTrain, {"--out", killed.string()}));
   SignalAfterCheckpoint(pid, killed, SIGKILL);
   EXPECT_EQ(Wait(pid), 128 + SIGKILL);
+  // The temporaries of a process killed while it wrote a file (here made up): the resume removes those of
+  // the run's files whose process is gone, and nothing else.
+  const std::string dead = std::to_string(sges_test::DeadPid()), live = std::to_string(::getpid());
+  const std::vector<std::string> stale = {"checkpoint.ckpt.tmp." + dead, "policy.json.tmp." + dead,
+                                          "config.json.tmp." + dead};
+  const std::vector<std::string> kept = {"checkpoint.ckpt.tmp." + live, "notes.txt.tmp." + dead};
+  for (const auto& name : stale) std::ofstream(killed / name) << "x";
+  for (const auto& name : kept) std::ofstream(killed / name) << "x";
   ASSERT_EQ(Wait(Spawn({"train", "--resume", killed.string(), "--threads", "2", "--quiet"})), 0);
+  for (const auto& name : stale) EXPECT_FALSE(fs::exists(killed / name)) << name;
+  for (const auto& name : kept) EXPECT_TRUE(fs::exists(killed / name)) << name;
   EXPECT_EQ(Progress(killed), Progress(full));
   EXPECT_EQ(sges_test::ReadFile(killed / "policy.json"), sges_test::ReadFile(full / "policy.json"));
   pid = Spawn(With(kTrain, {"--out", stopped.string()}));
