@@ -54,6 +54,10 @@ bool RunOptions::IsValid(std::string* why) const {
   }
   if (variance_every < 1) return fail("variance_every = " + Str(variance_every) + " must be >= 1");
   if (checkpoint_every < 0) return fail("checkpoint_every = " + Str(checkpoint_every) + " must be >= 0");
+  if (non_finite != NonFinitePolicy::kStop && non_finite != NonFinitePolicy::kSkipPair) {
+    return fail("non_finite = " + Str(static_cast<int>(non_finite)) +
+                " is not a NonFinitePolicy (stop or skip)");
+  }
   return true;
 }
 

@@ -164,6 +164,24 @@ TEST(Minimize, WrongSizedStartOrBadRunOptionsThrow) {
   EXPECT_THROW(Minimize(f, Eigen::VectorXd::Zero(10), VanillaEsOptions{}, run), std::invalid_argument);
 }
 
+// A policy cast in from an integer would behave as kSkipPair without saying so.
+TEST(Minimize, NonFinitePolicyOutsideTheEnumIsRefusedNamingTheValue) {
+  const Sphere f(10);
+  RunOptions run;
+  run.non_finite = static_cast<NonFinitePolicy>(4);
+  std::string why;
+  EXPECT_FALSE(run.IsValid(&why));
+  EXPECT_EQ(why, "non_finite = 4 is not a NonFinitePolicy (stop or skip)");
+  try {
+    Minimize(f, Eigen::VectorXd::Zero(10), VanillaEsOptions{}, run);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "RunOptions: non_finite = 4 is not a NonFinitePolicy (stop or skip)");
+  }
+  run.non_finite = NonFinitePolicy::kSkipPair;
+  EXPECT_TRUE(run.IsValid(&why));
+}
+
 TEST(Minimize, StopsAtTargetIterationsAndUserRequest) {
   const Sphere f(10);
   VanillaEsOptions o;

@@ -47,6 +47,14 @@ bool AseboSamplerOptions::IsValid(int n, std::string* why) const {
   if (!(truncation >= 0.0 && truncation < 1.0)) {
     return fail("truncation = " + Str(truncation) + " must be in [0, 1)");
   }
+  if (ratio != AseboRatio::kInOverOut && ratio != AseboRatio::kOutOverIn) {
+    return fail("ratio = " + Str(static_cast<int>(ratio)) +
+                " is not an AseboRatio (in-over-out or out-over-in)");
+  }
+  if (complement != AseboComplement::kFullSpace && complement != AseboComplement::kHistory) {
+    return fail("complement = " + Str(static_cast<int>(complement)) +
+                " is not an AseboComplement (full or history)");
+  }
   return true;
 }
 

@@ -23,6 +23,10 @@ bool GradientEsOptions::IsValid(int n, std::string* why) const {
     return fail("num_elite (b) = " + Str(num_elite) +
                 " must be in [0, num_directions = " + Str(num_directions) + "]");
   }
+  if (normalization != Normalization::kGaussian && normalization != Normalization::kExactNorm) {
+    return fail("normalization = " + Str(static_cast<int>(normalization)) +
+                " is not a Normalization (gaussian or exact-norm)");
+  }
   if (noise_table_size < n) {
     return fail("noise_table_size = " + Str(noise_table_size) + " must be >= the dimension n = " + Str(n));
   }

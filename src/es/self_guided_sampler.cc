@@ -33,6 +33,10 @@ bool SelfGuidedOptions::IsValid(int n, std::string* why) const {
   if (warmup < subspace_dim) {
     return fail("warmup (Tw) = " + Str(warmup) + " must be >= subspace_dim (k) = " + Str(subspace_dim));
   }
+  if (exploration != Exploration::kFullSpace && exploration != Exploration::kComplement) {
+    return fail("exploration = " + Str(static_cast<int>(exploration)) +
+                " is not an Exploration (full or complement)");
+  }
   return alpha.IsValid(why);
 }
 

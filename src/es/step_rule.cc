@@ -33,6 +33,9 @@ bool StepOptions::IsValid(std::string* why) const {
     if (why) *why = msg;
     return false;
   };
+  if (kind != StepKind::kSgd && kind != StepKind::kMomentum && kind != StepKind::kAdam) {
+    return fail("kind = " + Str(static_cast<int>(kind)) + " is not a StepKind (sgd, momentum or adam)");
+  }
   if (!(learning_rate > 0.0) || !std::isfinite(learning_rate)) {
     return fail("learning_rate = " + Str(learning_rate) + " must be a finite number > 0");
   }

@@ -303,6 +303,27 @@ TEST(AseboSampler, InvalidOptionsThrowNamingFieldAndValue) {
   EXPECT_THROW(AseboRatioFromString("sideways"), std::invalid_argument);
 }
 
+// A ratio or complement cast in from an integer would silently act as out-over-in or history.
+TEST(AseboSampler, RatioAndComplementOutsideTheirEnumsAreRefusedNamingTheValue) {
+  auto message = [](AseboSamplerOptions o) {
+    try {
+      AseboSampler s(20, o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  AseboSamplerOptions o;
+  o.ratio = static_cast<AseboRatio>(5);
+  EXPECT_EQ(message(o), "AseboSamplerOptions: ratio = 5 is not an AseboRatio (in-over-out or out-over-in)");
+  o = {};
+  o.complement = static_cast<AseboComplement>(-3);
+  EXPECT_EQ(message(o), "AseboSamplerOptions: complement = -3 is not an AseboComplement (full or history)");
+  o.complement = AseboComplement::kHistory;
+  o.ratio = AseboRatio::kOutOverIn;
+  EXPECT_EQ(message(o), "");
+}
+
 // n = 200000: an n x n covariance would need 320 GB, so running at all shows none is formed. 20 estimates
 // and 10 sampled iterations take about a second here (the bar is 10 s) and the process's peak
 // resident memory stays below 1.5 GB (the stored basis is n x at most 2 m + 17 doubles, ~80 MB here).

@@ -284,5 +284,28 @@ TEST(GradientEs, InvalidOptionsThrowNamingFieldAndValue) {
   EXPECT_NE(message({}, {}, Eigen::VectorXd()).find("x0 is empty"), std::string::npos);
 }
 
+// A normalization cast in from an integer would scale directions as Gaussian ones while ToString named it
+// exact-norm.
+TEST(GradientEs, NormalizationOutsideTheEnumIsRefusedNamingTheValue) {
+  GradientEsOptions o;
+  o.normalization = static_cast<Normalization>(9);
+  std::string why;
+  EXPECT_FALSE(o.IsValid(kN, &why));
+  EXPECT_EQ(why, "normalization = 9 is not a Normalization (gaussian or exact-norm)");
+  try {
+    MakeVanillaEs(Eigen::VectorXd::Zero(kN), VanillaEsOptions{o, {}}, Table());
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "GradientEsOptions: normalization = 9 is not a Normalization (gaussian or exact-norm)");
+  }
+  StepOptions step;
+  step.kind = static_cast<StepKind>(3);
+  EXPECT_THROW(MakeVanillaEs(Eigen::VectorXd::Zero(kN), VanillaEsOptions{{}, step}, Table()),
+               std::invalid_argument);
+  o.normalization = Normalization::kExactNorm;
+  EXPECT_TRUE(o.IsValid(kN, &why));
+}
+
 }  // namespace
 }  // namespace sges

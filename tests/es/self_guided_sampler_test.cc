@@ -75,8 +75,9 @@ TEST_P(SamplerMoments, SecondMomentMatchesClosedForm) {
   const Eigen::MatrixXd p = u * u.transpose();
   const Eigen::MatrixXd eye = Eigen::MatrixXd::Identity(kN, kN);
   Eigen::MatrixXd sigma = alpha * (double(kN) / kK) * p;
-  sigma += exploration == Exploration::kFullSpace ? Eigen::MatrixXd((1 - alpha) * eye)
-                                                  : Eigen::MatrixXd((1 - alpha) * kN / double(kN - kK) * (eye - p));
+  sigma += exploration == Exploration::kFullSpace
+               ? Eigen::MatrixXd((1 - alpha) * eye)
+               : Eigen::MatrixXd((1 - alpha) * kN / double(kN - kK) * (eye - p));
   for (int i = 0; i < kN; ++i) {
     for (int j = 0; j < kN; ++j) {
       const Eigen::ArrayXd prod = eps.row(i).array() * eps.row(j).array();
@@ -90,9 +91,10 @@ TEST_P(SamplerMoments, SecondMomentMatchesClosedForm) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllOptions, SamplerMoments,
-                         ::testing::Combine(::testing::Values(Exploration::kFullSpace, Exploration::kComplement),
-                                            ::testing::Values(Normalization::kGaussian, Normalization::kExactNorm)));
+INSTANTIATE_TEST_SUITE_P(
+    AllOptions, SamplerMoments,
+    ::testing::Combine(::testing::Values(Exploration::kFullSpace, Exploration::kComplement),
+                       ::testing::Values(Normalization::kGaussian, Normalization::kExactNorm)));
 
 TEST(SelfGuidedSampler, SubspaceDrawsLieInSpanAndComplementDrawsAreOrthogonal) {
   SelfGuidedSampler s = ReadySampler(Exploration::kComplement, 0.5);
@@ -156,7 +158,8 @@ TEST(SelfGuidedSampler, SameRequestSameDirections) {
   SelfGuidedSampler b = ReadySampler(Exploration::kFullSpace, 0.5);
   const NoiseTable table(5, NoiseTable::kBlockSize);
   std::vector<Origin> oa, ob;
-  EXPECT_EQ(Draw(a, table, Normalization::kGaussian, 3, &oa), Draw(b, table, Normalization::kGaussian, 3, &ob));
+  EXPECT_EQ(Draw(a, table, Normalization::kGaussian, 3, &oa),
+            Draw(b, table, Normalization::kGaussian, 3, &ob));
 }
 
 TEST(SelfGuidedSampler, InvalidOptionsThrowNamingTheField) {
@@ -182,6 +185,24 @@ TEST(SelfGuidedSampler, InvalidOptionsThrowNamingTheField) {
   o = {};
   o.alpha.delta = 0.99;
   EXPECT_NE(message(o, 100).find("delta = 0.99"), std::string::npos);
+}
+
+// An exploration cast in from an integer would draw full-space directions while ToString named it complement.
+TEST(SelfGuidedSampler, ExplorationOutsideTheEnumIsRefusedNamingTheValue) {
+  SelfGuidedOptions o;
+  o.exploration = static_cast<Exploration>(2);
+  std::string why;
+  EXPECT_FALSE(o.IsValid(100, &why));
+  EXPECT_EQ(why, "exploration = 2 is not an Exploration (full or complement)");
+  try {
+    SelfGuidedSampler s(100, o);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "SelfGuidedOptions: exploration = 2 is not an Exploration (full or complement)");
+  }
+  o.exploration = Exploration::kComplement;
+  EXPECT_TRUE(o.IsValid(100, &why));
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace sges {
 namespace {
@@ -55,6 +57,28 @@ TEST(StepRule, InvalidOptionsNameTheField) {
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("momentum = 1"), std::string::npos);
   EXPECT_THROW(StepKindFromString("rmsprop"), std::invalid_argument);
+}
+
+// A kind cast in from an integer that names no rule would make Apply do nothing at all.
+TEST(StepRule, KindOutsideTheEnumIsRefusedNamingTheValue) {
+  StepOptions o;
+  o.kind = static_cast<StepKind>(7);
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "kind = 7 is not a StepKind (sgd, momentum or adam)");
+  try {
+    StepRule rule(3, o);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "StepOptions: kind = 7 is not a StepKind (sgd, momentum or adam)");
+  }
+  o.kind = static_cast<StepKind>(-1);
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("kind = -1"), std::string::npos) << why;
+  for (StepKind kind : {StepKind::kSgd, StepKind::kMomentum, StepKind::kAdam}) {
+    o.kind = kind;
+    EXPECT_TRUE(o.IsValid(&why)) << ToString(kind);
+  }
 }
 
 }  // namespace
