@@ -27,14 +27,31 @@ void CheckValuesSize(const CandidateBatch& batch, std::span<double> values, cons
   }
 }
 
+ThreadSafety CheckedThreadSafety(const Objective& f, const char* who) {
+  const ThreadSafety safety = f.thread_safety();
+  if (safety != ThreadSafety::kNone && safety != ThreadSafety::kConst) {
+    throw std::invalid_argument(std::string(who) +
+                                ": thread_safety() = " + std::to_string(static_cast<int>(safety)) +
+                                " of objective '" + f.name() + "' is not a ThreadSafety (none or const)");
+  }
+  return safety;
+}
+
 void SerialEvaluator::Evaluate(const Objective& f, const CandidateBatch& batch, std::span<double> values) {
   CheckValuesSize(batch, values, "SerialEvaluator::Evaluate");
+  CheckedThreadSafety(f, "SerialEvaluator::Evaluate");  // unused here, but refused as on more threads
   point_.resize(batch.dimension());
   for (int j = 0; j < batch.size(); ++j) values[j] = EvaluateOne(f, batch, j, point_);
 }
 
 ThreadPoolEvaluator::ThreadPoolEvaluator(int threads, Scheduling scheduling)
-    : pool_(threads), scheduling_(scheduling), points_(static_cast<size_t>(threads)) {}
+    : pool_(threads), scheduling_(scheduling), points_(static_cast<size_t>(threads)) {
+  if (scheduling != Scheduling::kAdaptive && scheduling != Scheduling::kParallel) {
+    throw std::invalid_argument(
+        "ThreadPoolEvaluator: scheduling = " + std::to_string(static_cast<int>(scheduling)) +
+        " is not a Scheduling (adaptive or parallel)");
+  }
+}
 
 void ThreadPoolEvaluator::RecentTimes::Add(double seconds) {
   last_[count_ % 3] = seconds;
@@ -82,7 +99,8 @@ void ThreadPoolEvaluator::Evaluate(const Objective& f, const CandidateBatch& bat
   CheckValuesSize(batch, values, "ThreadPoolEvaluator::Evaluate");
   const int workers = pool_.size();
   for (Eigen::VectorXd& p : points_) p.resize(batch.dimension());
-  const bool needs_clones = f.thread_safety() == ThreadSafety::kNone && workers > 1;
+  const bool needs_clones =
+      CheckedThreadSafety(f, "ThreadPoolEvaluator::Evaluate") == ThreadSafety::kNone && workers > 1;
   if (needs_clones && cloned_from_ != &f) {
     clones_.clear();
     for (int w = 0; w < workers; ++w) {

@@ -352,7 +352,7 @@ void MpiEvaluator::Evaluate(const Objective& f, const CandidateBatch& batch, std
     throw std::invalid_argument("MpiEvaluator: batch of " + std::to_string(m) + " candidates with " +
                                 std::to_string(s.side) + " side doubles each is too large for one broadcast");
   }
-  s.needs_clones = f.thread_safety() == ThreadSafety::kNone && threads_ > 1;
+  s.needs_clones = CheckedThreadSafety(f, "MpiEvaluator::Evaluate") == ThreadSafety::kNone && threads_ > 1;
   if (s.needs_clones) PrepareClones(f);
   s.fault =
       options_.fault_rank == rank_ && static_cast<std::int64_t>(batch.iteration) == options_.fault_iteration;

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "point_env.h"
 #include "sges/driver.h"
@@ -66,6 +67,35 @@ TEST(MpiEvaluator, RejectsZeroThreads) {
   EXPECT_THROW(MpiEvaluator(MPI_COMM_WORLD, MpiEvaluatorOptions{.threads = 0}), std::invalid_argument);
   EXPECT_THROW(MpiEvaluator(MPI_COMM_WORLD, MpiEvaluatorOptions{.threads = kMaxThreads + 1}),
                std::invalid_argument);
+}
+
+// Every rank refuses an objective whose thread_safety() is no ThreadSafety before any message is sent.
+TEST(MpiEvaluator, RefusesAThreadSafetyOutsideTheEnumOnEveryRank) {
+  class Confused final : public Objective {
+   public:
+    int dimension() const override { return 20; }
+    double Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const EvalKey&) const override {
+      return x.sum();
+    }
+    ThreadSafety thread_safety() const override { return static_cast<ThreadSafety>(3); }
+    std::string name() const override { return "confused"; }
+  };
+  const Confused f;
+  auto strategy = Sphere20Sges(5);
+  const CandidateBatch& batch = strategy->Ask();
+  std::vector<double> values(static_cast<size_t>(batch.size()));
+  MpiEvaluator ev(MPI_COMM_WORLD, MpiEvaluatorOptions{.threads = 2});
+  try {
+    ev.Evaluate(f, batch, values);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(
+        std::string(e.what()),
+        "MpiEvaluator::Evaluate: thread_safety() = 3 of objective 'confused' is not a ThreadSafety (none or "
+        "const)");
+  }
+  auto sphere = MakeBenchmarkFunction("sphere", 20);
+  EXPECT_NO_THROW(ev.Evaluate(*sphere, batch, values));  // the evaluator is still usable
 }
 
 TEST(MpiEvaluator, SameHistoryAndIterateAsSerialForOneAndTwoThreads) {

@@ -44,6 +44,9 @@ class Evaluator {
 
 /// Throws std::invalid_argument unless values has one slot per candidate of batch; who names the caller.
 void CheckValuesSize(const CandidateBatch& batch, std::span<double> values, const char* who);
+/// Returns f.thread_safety(); throws std::invalid_argument, naming who, f and the value, if it is no
+/// ThreadSafety.
+ThreadSafety CheckedThreadSafety(const Objective& f, const char* who);
 
 /// Evaluates candidates one after the other on the calling thread: the reference implementation.
 class SerialEvaluator final : public Evaluator {
@@ -71,7 +74,7 @@ enum class Scheduling {
 /// way re-timed every 64 batches (sooner after a move to the pool). Values never depend on the choice.
 class ThreadPoolEvaluator final : public Evaluator {
  public:
-  /// Starts a pool of threads workers (threads >= 1).
+  /// Starts a pool of threads workers (threads >= 1); throws std::invalid_argument on an unknown scheduling.
   explicit ThreadPoolEvaluator(int threads, Scheduling scheduling = Scheduling::kAdaptive);
   void Evaluate(const Objective& f, const CandidateBatch& batch, std::span<double> values) override;
   int concurrency() const override { return pool_.size(); }
