@@ -16,6 +16,14 @@ double Draw(Rng& rng, ResetNoise::Kind kind, double scale) {
   return scale * (2.0 * rng.Uniform() - 1.0);
 }
 
+// Throws std::invalid_argument naming the task, the field and the value unless kind is a ResetNoise::Kind.
+void CheckKind(const std::string& task, const char* field, ResetNoise::Kind kind) {
+  if (kind != ResetNoise::Kind::kUniform && kind != ResetNoise::Kind::kNormal) {
+    throw std::invalid_argument(task + ": " + field + " = " + std::to_string(static_cast<int>(kind)) +
+                                " is not a ResetNoise::Kind (uniform or normal)");
+  }
+}
+
 bool AllFinite(const double* x, int n) {
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(x[i])) return false;
@@ -27,6 +35,8 @@ bool AllFinite(const double* x, int n) {
 
 MujocoEnv::MujocoEnv(ModelPtr model, TaskSpec spec) : model_(std::move(model)), spec_(std::move(spec)) {
   if (model_ == nullptr) throw std::invalid_argument(spec_.name + ": the model is null");
+  CheckKind(spec_.name, "noise.qpos_kind", spec_.noise.qpos_kind);
+  CheckKind(spec_.name, "noise.qvel_kind", spec_.noise.qvel_kind);
   const mjModel* m = model_.get();
   if (m->nq != spec_.nq || m->nv != spec_.nv || m->nu != spec_.nu || m->nbody != spec_.nbody) {
     throw std::invalid_argument(spec_.name + " needs a model with nq=" + std::to_string(spec_.nq) +

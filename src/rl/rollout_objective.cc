@@ -1,10 +1,22 @@
 #include "sges/rl/rollout_objective.h"
 
 #include <stdexcept>
+#include <string>
 
 #include "sges/core/rng.h"
 
 namespace sges::rl {
+namespace {
+
+// Throws std::invalid_argument naming who and the value unless mode is a RolloutMode.
+void CheckMode(RolloutMode mode, const char* who) {
+  if (mode != RolloutMode::kTrain && mode != RolloutMode::kEvaluate) {
+    throw std::invalid_argument(std::string(who) + ": mode = " + std::to_string(static_cast<int>(mode)) +
+                                " is not a RolloutMode (train or evaluate)");
+  }
+}
+
+}  // namespace
 
 RolloutObjective::RolloutObjective(std::unique_ptr<Environment> env, std::uint64_t seed, int max_steps)
     : RolloutObjective(std::move(env), seed, max_steps, std::make_shared<RolloutBatchState>()) {}
@@ -29,6 +41,7 @@ std::unique_ptr<Objective> RolloutObjective::Clone() const {
 }
 
 void RolloutObjective::BeginBatch(int size, const FilterSnapshot& filter, RolloutMode mode) {
+  CheckMode(mode, "RolloutObjective::BeginBatch");
   batch_->filter = filter;
   batch_->mode = mode;
   batch_->records.assign(static_cast<size_t>(size), RolloutRecord{EpisodeResult{}, RunningStat(0)});
@@ -37,7 +50,9 @@ void RolloutObjective::BeginBatch(int size, const FilterSnapshot& filter, Rollou
   }
 }
 
-std::uint64_t RolloutObjective::ResetSeed(RolloutMode mode, std::uint64_t iteration, std::uint32_t index) const {
+std::uint64_t RolloutObjective::ResetSeed(RolloutMode mode, std::uint64_t iteration,
+                                          std::uint32_t index) const {
+  CheckMode(mode, "RolloutObjective::ResetSeed");
   const std::uint64_t b = (mode == RolloutMode::kTrain ? 0 : std::uint64_t{1} << 32) | index;
   return Rng(seed_, RngDomain::kEnvReset, iteration, b).NextU64();
 }

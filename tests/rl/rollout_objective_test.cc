@@ -98,5 +98,22 @@ TEST(RolloutObjective, RejectsACandidateOutsideTheBatchAndBadArguments) {
   EXPECT_THROW(RolloutObjective(std::make_unique<PointEnv>(), 1, -1), std::invalid_argument);
 }
 
+// A mode cast in from an integer would draw evaluation resets and record nothing, as if evaluating.
+TEST(RolloutObjective, ModeOutsideTheEnumIsRefusedNamingTheValue) {
+  RolloutObjective f(std::make_unique<PointEnv>(), 11);
+  const auto bad = static_cast<RolloutMode>(2);
+  try {
+    f.BeginBatch(2, FilterSnapshot::Identity(4), bad);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "RolloutObjective::BeginBatch: mode = 2 is not a RolloutMode (train or evaluate)");
+  }
+  EXPECT_EQ(f.batch().mode, RolloutMode::kTrain);  // the batch is as it was
+  EXPECT_TRUE(f.batch().records.empty());
+  EXPECT_THROW(f.ResetSeed(bad, 0, 0), std::invalid_argument);
+  EXPECT_NE(f.ResetSeed(RolloutMode::kTrain, 0, 0), f.ResetSeed(RolloutMode::kEvaluate, 0, 0));
+}
+
 }  // namespace
 }  // namespace sges::rl

@@ -104,7 +104,8 @@ class MujocoEnv : public rl::Environment {
   const EpisodeStats& episode_stats() const { return stats_; }
 
  protected:
-  /// Builds an instance over model; throws std::invalid_argument if its sizes do not match spec.
+  /// Builds an instance over model; throws std::invalid_argument if its sizes do not match spec or a reset
+  /// noise kind is no ResetNoise::Kind.
   MujocoEnv(ModelPtr model, TaskSpec spec);
 
   /// Returns the coordinate whose change over a step, divided by dt, is the forward-progress reward.

@@ -27,9 +27,9 @@ enum class RolloutMode {
 /// Evaluate() is const and runs concurrently on clones; each call writes only the record of its own
 /// candidate index, and the trainer reads the records after the batch, in index order.
 struct RolloutBatchState {
-  FilterSnapshot filter;               ///< Normalisation in force for the batch.
+  FilterSnapshot filter;                   ///< Normalisation in force for the batch.
   RolloutMode mode = RolloutMode::kTrain;  ///< Train or evaluate.
-  std::vector<RolloutRecord> records;  ///< One per candidate.
+  std::vector<RolloutRecord> records;      ///< One per candidate.
 };
 
 /// Minimises -(episode return) of a linear policy on an environment.
@@ -49,7 +49,8 @@ class RolloutObjective final : public Objective {
   /// Restores the record of candidate from what PackSide wrote.
   void UnpackSide(int candidate, const double* in) const override;
 
-  /// Prepares the records of a batch of size candidates under filter (call before evaluating it).
+  /// Prepares the records of a batch of size candidates under filter (call before evaluating it); throws
+  /// std::invalid_argument if mode is no RolloutMode.
   void BeginBatch(int size, const FilterSnapshot& filter, RolloutMode mode);
   /// Returns the batch state (filled by Evaluate).
   const RolloutBatchState& batch() const { return *batch_; }
@@ -57,7 +58,8 @@ class RolloutObjective final : public Objective {
   Environment& environment() const { return *env_; }
   /// Returns the episode step cap.
   int max_steps() const { return max_steps_; }
-  /// Returns the reset seed of a training pair or an evaluation episode.
+  /// Returns the reset seed of a training pair or an evaluation episode; throws std::invalid_argument if mode
+  /// is no RolloutMode.
   std::uint64_t ResetSeed(RolloutMode mode, std::uint64_t iteration, std::uint32_t index) const;
 
  private:
