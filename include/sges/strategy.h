@@ -52,7 +52,8 @@ class Strategy {
   virtual StrategyInfo info() const = 0;
   /// Writes the complete mutable state (enough to continue bit-identically).
   virtual void SaveState(nlohmann::json* state) const = 0;
-  /// Restores what SaveState wrote; throws std::invalid_argument if it does not fit this strategy.
+  /// Restores what SaveState wrote; throws std::invalid_argument if it does not fit this strategy or holds a
+  /// value no run produces (the built-in strategies then stay as they were).
   virtual void LoadState(const nlohmann::json& state) = 0;
 
   /// Returns true if the strategy estimates gradients and supports the variance probe below.

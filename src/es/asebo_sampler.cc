@@ -204,13 +204,25 @@ void AseboSampler::SaveState(nlohmann::json* state) const {
 
 void AseboSampler::LoadState(const nlohmann::json& state) {
   DirectionSampler::LoadState(state);
-  cov_.LoadState(state.at("covariance"));
-  const std::string a = state.at("a").get<std::string>();
-  if (std::from_chars(a.data(), a.data() + a.size(), a_).ec != std::errc()) {
-    throw std::invalid_argument("AseboSampler: saved a '" + a + "' is not a number");
+  const std::string text = state.at("a").get<std::string>();
+  double a = 0.0;
+  if (std::from_chars(text.data(), text.data() + text.size(), a).ec != std::errc()) {
+    throw std::invalid_argument("AseboSampler: saved a '" + text + "' is not a number");
   }
-  observed_ = state.at("observed").get<std::int64_t>();
-  fallbacks_ = state.at("fallbacks").get<std::int64_t>();
+  const auto observed = state.at("observed").get<std::int64_t>();
+  const auto fallbacks = state.at("fallbacks").get<std::int64_t>();
+  if (observed < 0) {
+    throw std::invalid_argument("AseboSampler: saved observed = " + Str(observed) + " must be >= 0");
+  }
+  // Every fallback is an observed iteration.
+  if (fallbacks < 0 || fallbacks > observed) {
+    throw std::invalid_argument("AseboSampler: saved fallbacks = " + Str(fallbacks) +
+                                " must be in [0, observed = " + Str(observed) + "]");
+  }
+  cov_.LoadState(state.at("covariance"));
+  a_ = a;
+  observed_ = observed;
+  fallbacks_ = fallbacks;
   if (observed_ >= options_.warmup) {
     Refresh();
   } else {

@@ -219,6 +219,9 @@ void DecayedCovariance::LoadState(const nlohmann::json& state) {
       values.size() != static_cast<size_t>(m)) {
     throw std::invalid_argument("DecayedCovariance: saved state is inconsistent");
   }
+  const auto pushes = state.at("pushes").get<std::int64_t>();
+  if (pushes < 0)
+    throw std::invalid_argument("DecayedCovariance: saved pushes = " + Str(pushes) + " must be >= 0");
   b_.resize(n_, std::max(8, m0));
   if (m0 > 0) b_.leftCols(m0) = Eigen::Map<const Eigen::MatrixXd>(basis.data(), n_, m0);
   m0_ = m0;
@@ -226,7 +229,7 @@ void DecayedCovariance::LoadState(const nlohmann::json& state) {
   d_ = Eigen::Map<const Eigen::VectorXd>(values.data(), m);
   trace_ = state.at("trace").get<double>();
   dropped_ = state.at("dropped").get<double>();
-  pushes_ = state.at("pushes").get<std::int64_t>();
+  pushes_ = pushes;
   healthy_ = state.at("healthy").get<bool>();
 }
 

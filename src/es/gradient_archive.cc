@@ -107,6 +107,11 @@ void GradientArchive::LoadState(const nlohmann::json& state) {
       size < 0 || size > k || next < 0 || next >= k) {
     throw std::invalid_argument("GradientArchive: saved archive is inconsistent");
   }
+  // The ring is written from slot 0 on: until it is full, the next slot is the first free one.
+  if (size < k && next != size) {
+    throw std::invalid_argument("GradientArchive: saved next = " + std::to_string(next) +
+                                " must equal size = " + std::to_string(size) + " until the archive is full");
+  }
   g_ = Eigen::Map<const Eigen::MatrixXd>(data.data(), n, k);
   size_ = size;
   next_ = next;

@@ -249,12 +249,21 @@ void GradientEs::LoadStateUnchecked(const nlohmann::json& state) {
     throw std::invalid_argument("GradientEs: state has dimension " + Str(static_cast<int>(x.size())) +
                                 ", expected " + Str(dimension()));
   }
+  // x and the estimate are not checked: an overflowing run can leave either non-finite (and saves it).
+  const auto iteration = state.at("iteration").get<std::int64_t>();
+  if (iteration < 0)
+    throw std::invalid_argument("GradientEs: saved iteration = " + Str(iteration) + " must be >= 0");
+  const double fraction = state.at("subspace_fraction").get<double>();
+  if (!(fraction >= 0.0 && fraction <= 1.0)) {
+    throw std::invalid_argument("GradientEs: saved subspace_fraction = " + Str(fraction) +
+                                " must be in [0, 1]");
+  }
   sampler_->LoadState(state.at("sampler"));
   step_.LoadState(state.at("step"));
   x_ = Eigen::Map<const Eigen::VectorXd>(x.data(), dimension());
   estimate_ = Eigen::Map<const Eigen::VectorXd>(g.data(), dimension());
-  iteration_ = state.at("iteration").get<std::int64_t>();
-  subspace_fraction_ = state.at("subspace_fraction").get<double>();
+  iteration_ = iteration;
+  subspace_fraction_ = fraction;
   asked_ = false;
 }
 

@@ -165,8 +165,12 @@ void GuidedSampler::SaveState(nlohmann::json* state) const {
 
 void GuidedSampler::LoadState(const nlohmann::json& state) {
   DirectionSampler::LoadState(state);
+  const auto observed = state.at("observed").get<std::int64_t>();
+  if (observed < 0) {
+    throw std::invalid_argument("GuidedSampler: saved observed = " + Str(observed) + " must be >= 0");
+  }
   archive_.LoadState(state.at("archive"));
-  observed_ = state.at("observed").get<std::int64_t>();
+  observed_ = observed;
   if (state.contains("surrogates")) {
     const auto& s = state.at("surrogates");
     auto archive = std::make_unique<GradientArchive>(n_, s.at("capacity").get<int>());

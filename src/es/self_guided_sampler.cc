@@ -185,9 +185,18 @@ void SelfGuidedSampler::SaveState(nlohmann::json* state) const {
 
 void SelfGuidedSampler::LoadState(const nlohmann::json& state) {
   DirectionSampler::LoadState(state);
+  const double alpha = state.at("alpha").get<double>();
+  const auto observed = state.at("observed").get<std::int64_t>();
+  // alpha starts at alpha0 and moves between alpha_min and alpha_max, all three in (0, 1).
+  if (!(alpha > 0.0 && alpha < 1.0)) {
+    throw std::invalid_argument("SelfGuidedSampler: saved alpha = " + Str(alpha) + " must be in (0, 1)");
+  }
+  if (observed < 0) {
+    throw std::invalid_argument("SelfGuidedSampler: saved observed = " + Str(observed) + " must be >= 0");
+  }
   archive_.LoadState(state.at("archive"));
-  alpha_ = state.at("alpha").get<double>();
-  observed_ = state.at("observed").get<std::int64_t>();
+  alpha_ = alpha;
+  observed_ = observed;
 }
 
 }  // namespace sges

@@ -88,9 +88,24 @@ void StepRule::LoadState(const nlohmann::json& state) {
   if (static_cast<Eigen::Index>(m.size()) != m_.size() || static_cast<Eigen::Index>(v.size()) != v_.size()) {
     throw std::invalid_argument("StepRule: saved moments have the wrong size");
   }
+  const auto steps = state.at("steps").get<std::int64_t>();
+  if (steps < 0) throw std::invalid_argument("StepRule: saved steps = " + Str(steps) + " must be >= 0");
+  // Averages of finite estimates: m is never NaN (an overflow makes it infinite), v never below 0 or NaN.
+  for (size_t i = 0; i < m.size(); ++i) {
+    if (std::isnan(m[i])) {
+      throw std::invalid_argument("StepRule: saved m[" + Str(static_cast<std::int64_t>(i)) +
+                                  "] = " + Str(m[i]) + " is not a number");
+    }
+  }
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!(v[i] >= 0.0)) {
+      throw std::invalid_argument("StepRule: saved v[" + Str(static_cast<std::int64_t>(i)) +
+                                  "] = " + Str(v[i]) + " must be >= 0");
+    }
+  }
   m_ = Eigen::Map<const Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size()));
   v_ = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-  steps_ = state.at("steps").get<std::int64_t>();
+  steps_ = steps;
 }
 
 }  // namespace sges

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "edited_state.h"
 #include "sges/driver.h"
 #include "sges/es/factories.h"
 #include "sges/es/isotropic_sampler.h"
@@ -271,6 +272,32 @@ TEST(Asebo, SaveLoadContinuesBitIdentically) {
   }
   EXPECT_EQ(a->current(), b->current());
   EXPECT_EQ(a->info().num_directions, b->info().num_directions);
+}
+
+// Counts edited by hand into a saved state are refused, and the strategy stays as it was; a non-finite a,
+// which the ratio can produce, loads.
+TEST(Asebo, LoadStateRefusesCountsNoRunProduces) {
+  using testing::Edited;
+  using testing::ExpectRefusedAndKept;
+  const int n = 20;
+  const Sphere f(n);
+  auto table = NoiseTable::Shared(2, std::int64_t{1} << 20);
+  auto a = MakeAsebo(InitialPoint(1, n), SmallAsebo(2), table);
+  for (int t = 0; t < 25; ++t) a->Tell(Values(f, a->Ask()));
+  nlohmann::json saved;
+  a->SaveState(&saved);
+  auto b = MakeAsebo(InitialPoint(1, n), SmallAsebo(2), table);
+  for (int t = 0; t < 3; ++t) b->Tell(Values(f, b->Ask()));
+  ExpectRefusedAndKept(*b, Edited(saved, "/sampler/observed", -1),
+                       "AseboSampler: saved observed = -1 must be >= 0");
+  ExpectRefusedAndKept(*b, Edited(saved, "/sampler/fallbacks", 26),
+                       "AseboSampler: saved fallbacks = 26 must be in [0, observed = 25]");
+  ExpectRefusedAndKept(*b, Edited(saved, "/sampler/fallbacks", -2), "saved fallbacks = -2");
+  ExpectRefusedAndKept(*b, Edited(saved, "/sampler/covariance/pushes", -7),
+                       "DecayedCovariance: saved pushes = -7 must be >= 0");
+  ExpectRefusedAndKept(*b, Edited(saved, "/iteration", -1), "GradientEs: saved iteration = -1 must be >= 0");
+  b->LoadState(Edited(saved, "/sampler/a", "inf"));
+  EXPECT_EQ(b->sampler().alpha(), 0.0);  // isotropic fallback
 }
 
 TEST(AseboSampler, InvalidOptionsThrowNamingFieldAndValue) {

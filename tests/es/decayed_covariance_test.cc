@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
+#include "edited_state.h"
 #include "sges/problems/functions.h"
 
 namespace sges {
@@ -79,6 +80,17 @@ TEST(DecayedCovariance, SaveLoadContinuesBitIdentically) {
   EXPECT_EQ(a.ToDense(), b.ToDense());
   DecayedCovariance other(n, 0.8, 1e-3);
   EXPECT_THROW(other.LoadState(state), std::invalid_argument);
+}
+
+TEST(DecayedCovariance, LoadStateRefusesANegativePushCount) {
+  const int n = 10;
+  DecayedCovariance a(n, 0.9, 1e-3), b(n, 0.9, 1e-3);
+  for (int t = 0; t < 5; ++t) a.Push(Estimate(n, t));
+  b.Push(Estimate(n, 9));
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/pushes", -1),
+                                "DecayedCovariance: saved pushes = -1 must be >= 0");
 }
 
 TEST(DecayedCovariance, ChecksItsInput) {

@@ -5,6 +5,7 @@
 #include <Eigen/QR>
 #include <nlohmann/json.hpp>
 
+#include "edited_state.h"
 #include "sges/problems/functions.h"
 
 namespace sges {
@@ -85,6 +86,26 @@ TEST(GradientArchive, SaveLoadRoundTripsBitForBit) {
   EXPECT_EQ(a.columns(), b.columns());
   GradientArchive wrong(n + 1, 3);
   EXPECT_THROW(wrong.LoadState(state), std::invalid_argument);
+}
+
+// Until the ring is full, the next slot is the first free one; a state saying otherwise is refused.
+TEST(GradientArchive, LoadStateRefusesARingPositionNoPushesProduce) {
+  using testing::Edited;
+  using testing::ExpectRefusedAndKept;
+  const int n = 20;
+  GradientArchive a(n, 4), b(n, 4);
+  for (int i = 0; i < 2; ++i) a.Push(InitialPoint(i, n));
+  b.Push(InitialPoint(9, n));
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  ExpectRefusedAndKept(b, Edited(saved, "/next", 3),
+                       "GradientArchive: saved next = 3 must equal size = 2 until the archive is full");
+  ExpectRefusedAndKept(b, Edited(saved, "/size", 5), "GradientArchive: saved archive is inconsistent");
+  for (int i = 2; i < 5; ++i) a.Push(InitialPoint(i, n));  // full: the ring has wrapped to slot 1
+  a.SaveState(&saved);
+  EXPECT_EQ(saved.at("next"), 1);
+  b.LoadState(saved);
+  EXPECT_EQ(b.columns(), a.columns());
 }
 
 TEST(GradientArchive, RejectsBadSizes) {

@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
+#include "edited_state.h"
 #include "sges/es/direction_sampler.h"
 #include "sges/es/factories.h"
 #include "sges/es/isotropic_sampler.h"
@@ -201,6 +205,52 @@ TEST(GradientEs, LoadStateIsAllOrNothing) {
   }
   b->SaveState(&after);
   EXPECT_EQ(after.dump(), before.dump());
+}
+
+// A state with a valid shape but a value no run produces (edited by hand) is refused naming the field and
+// value, and the strategy stays as it was; the values a run does reach load.
+TEST(GradientEs, LoadStateRefusesValuesNoRunProduces) {
+  using testing::Edited;
+  using testing::ExpectRefusedAndKept;
+  const Sphere f(kN);
+  SgesOptions o = SmallSges(Exploration::kFullSpace, false, 0.5);
+  o.sampler.alpha.adaptive = true;
+  o.step.kind = StepKind::kAdam;
+  auto a = MakeSges(InitialPoint(1, kN), o, Table());
+  WarmUp(*a, f, 7);
+  nlohmann::json saved;
+  a->SaveState(&saved);
+  auto b = MakeSges(InitialPoint(2, kN), o, Table());
+  WarmUp(*b, f, 2);  // differs from the saved state everywhere
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ExpectRefusedAndKept(*b, Edited(saved, "/iteration", -5), "GradientEs: saved iteration = -5 must be >= 0");
+  ExpectRefusedAndKept(*b, Edited(saved, "/subspace_fraction", 1.5),
+                       "GradientEs: saved subspace_fraction = 1.5 must be in [0, 1]");
+  ExpectRefusedAndKept(*b, Edited(saved, "/subspace_fraction", nan), "subspace_fraction = nan");
+  ExpectRefusedAndKept(*b, Edited(saved, "/sampler/alpha", nan),
+                       "SelfGuidedSampler: saved alpha = nan must be in (0, 1)");
+  ExpectRefusedAndKept(*b, Edited(saved, "/sampler/alpha", 1.0), "saved alpha = 1 must be in (0, 1)");
+  ExpectRefusedAndKept(*b, Edited(saved, "/sampler/alpha", -0.2), "saved alpha = -0.2 must be in (0, 1)");
+  ExpectRefusedAndKept(*b, Edited(saved, "/sampler/observed", -1),
+                       "SelfGuidedSampler: saved observed = -1 must be >= 0");
+  ExpectRefusedAndKept(*b, Edited(saved, "/step/steps", -3), "StepRule: saved steps = -3 must be >= 0");
+  ExpectRefusedAndKept(*b, Edited(saved, "/step/m/2", nan), "StepRule: saved m[2] = nan is not a number");
+  ExpectRefusedAndKept(*b, Edited(saved, "/step/v/4", -1e-9), "StepRule: saved v[4] = -1e-09 must be >= 0");
+  ExpectRefusedAndKept(*b, Edited(saved, "/x", std::vector<double>(kN - 1, 0.0)), "state has dimension 19");
+  ExpectRefusedAndKept(*b, Edited(saved, "/estimate", std::vector<double>(kN + 1, 0.0)), "expected 20");
+
+  // Reachable: alpha at either clamp bound, iteration 0 with an empty archive, an infinite Adam moment.
+  for (double alpha : {o.sampler.alpha.alpha_min, o.sampler.alpha.alpha_max}) {
+    b->LoadState(Edited(saved, "/sampler/alpha", alpha));
+    EXPECT_EQ(b->sampler().alpha(), alpha);
+  }
+  b->LoadState(Edited(saved, "/step/v/0", std::numeric_limits<double>::infinity()));
+  auto fresh = MakeSges(InitialPoint(1, kN), o, Table());
+  nlohmann::json start;
+  fresh->SaveState(&start);
+  b->LoadState(start);
+  EXPECT_EQ(b->iteration(), 0);
+  EXPECT_EQ(b->current(), fresh->current());
 }
 
 // Finite values 1e308 and -1e308 give an infinite estimate: Tell throws and leaves everything as it was,

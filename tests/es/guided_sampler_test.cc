@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "edited_state.h"
 #include "sges/driver.h"
 #include "sges/es/factories.h"
 #include "sges/es/isotropic_sampler.h"
@@ -246,6 +247,24 @@ TEST(GuidedSampler, SaveLoadRestoresArchiveAndSurrogates) {
   b.LoadState(nlohmann::json::parse(state.dump()));
   EXPECT_FALSE(b.has_surrogates());
   EXPECT_EQ(Draw(a, Table(), Normalization::kGaussian, 2), Draw(b, Table(), Normalization::kGaussian, 2));
+}
+
+TEST(GuidedSampler, LoadStateRefusesANegativeCountOrARingOutOfPlace) {
+  using testing::Edited;
+  using testing::ExpectRefusedAndKept;
+  GuidedSampler a = ReadySampler(0.5);
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  GuidedSampler b(kN, Options(0.5));
+  ExpectRefusedAndKept(b, Edited(saved, "/observed", -4), "GuidedSampler: saved observed = -4 must be >= 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/archive/capacity", 0), "GradientArchive: saved archive is");
+  GuidedSampler empty(kN, Options(0.5));
+  nlohmann::json start;
+  empty.SaveState(&start);
+  ExpectRefusedAndKept(b, Edited(start, "/archive/next", 1),
+                       "GradientArchive: saved next = 1 must equal size = 0 until the archive is full");
+  b.LoadState(start);  // an empty archive loads
+  EXPECT_EQ(b.archive().size(), 0);
 }
 
 TEST(GuidedSampler, InvalidOptionsThrowNamingFieldAndValue) {

@@ -3,8 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "edited_state.h"
 
 namespace sges {
 namespace {
@@ -57,6 +62,33 @@ TEST(StepRule, InvalidOptionsNameTheField) {
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("momentum = 1"), std::string::npos);
   EXPECT_THROW(StepKindFromString("rmsprop"), std::invalid_argument);
+}
+
+// Moments and a step count no sequence of finite estimates produces are refused, and the rule is kept.
+TEST(StepRule, LoadStateRefusesMomentsAndCountsNoRunProduces) {
+  using testing::Edited;
+  using testing::ExpectRefusedAndKept;
+  StepOptions o;
+  o.kind = StepKind::kAdam;
+  StepRule a(3, o), b(3, o);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(3), g(3);
+  g << 1e300, -2, 0;
+  a.Apply(g, x);
+  a.Apply(g, x);
+  b.Apply(-g, x);
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  EXPECT_TRUE(std::isinf(saved.at("v").at(0).get<double>()));  // (1e300)^2 overflows: reachable, and loads
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ExpectRefusedAndKept(b, Edited(saved, "/steps", -1), "StepRule: saved steps = -1 must be >= 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/m/1", nan), "StepRule: saved m[1] = nan is not a number");
+  ExpectRefusedAndKept(b, Edited(saved, "/v/2", -0.5), "StepRule: saved v[2] = -0.5 must be >= 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/v/0", nan), "StepRule: saved v[0] = nan must be >= 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/m", std::vector<double>(2, 0.0)), "wrong size");
+  b.LoadState(saved);
+  nlohmann::json back;
+  b.SaveState(&back);
+  EXPECT_EQ(nlohmann::json::to_cbor(back), nlohmann::json::to_cbor(saved));
 }
 
 // A kind cast in from an integer that names no rule would make Apply do nothing at all.

@@ -43,7 +43,8 @@ class GradientArchive {
 
   /// Writes the archive (estimates, ring position) to state.
   void SaveState(nlohmann::json* state) const;
-  /// Restores what SaveState wrote; throws std::invalid_argument if the sizes differ.
+  /// Restores what SaveState wrote; throws std::invalid_argument if the sizes differ or the ring position
+  /// does not fit the size.
   void LoadState(const nlohmann::json& state);
 
  private:

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
@@ -45,7 +44,8 @@ class StepRule {
   const StepOptions& options() const { return options_; }
   /// Writes the moments and step count.
   void SaveState(nlohmann::json* state) const;
-  /// Restores what SaveState wrote; throws std::invalid_argument if the sizes differ.
+  /// Restores what SaveState wrote; throws std::invalid_argument if the sizes differ, steps < 0, an m entry
+  /// is NaN or a v entry is not >= 0.
   void LoadState(const nlohmann::json& state);
 
  private:
