@@ -129,6 +129,22 @@ void Cmaes::LoadModel(const nlohmann::json& model) {
   const bool identity = model.at("b_is_identity").get<bool>();
   Eigen::MatrixXd b =
       identity ? Eigen::MatrixXd::Identity(n, n) : cmaes_internal::MatrixFromJson(model, "b", n, who());
+  // D is 1 or the square root of the (finite, floored at 0) eigenvalues of a decomposition that succeeded.
+  for (int i = 0; i < n; ++i) {
+    if (!(d[i] >= 0.0) || !std::isfinite(d[i])) {
+      throw std::invalid_argument(who() + ": saved d[" + Str(i) + "] = " + Str(d[i]) +
+                                  " must be a finite number >= 0");
+    }
+  }
+  const auto eigen_iteration = model.at("eigen_iteration").get<std::int64_t>();
+  const auto eigen_count = model.at("eigen_count").get<std::int64_t>();
+  if (eigen_iteration < 0) {
+    throw std::invalid_argument(who() + ": saved eigen_iteration = " + Str(eigen_iteration) +
+                                " must be >= 0");
+  }
+  if (eigen_count < 0) {
+    throw std::invalid_argument(who() + ": saved eigen_count = " + Str(eigen_count) + " must be >= 0");
+  }
   c_ = std::move(c);
   b_ = std::move(b);
   d_ = std::move(d);
@@ -138,8 +154,8 @@ void Cmaes::LoadModel(const nlohmann::json& model) {
   } else {
     bd_.noalias() = b_ * d_.asDiagonal();
   }
-  eigen_iteration_ = model.at("eigen_iteration").get<std::int64_t>();
-  eigen_count_ = model.at("eigen_count").get<std::int64_t>();
+  eigen_iteration_ = eigen_iteration;
+  eigen_count_ = eigen_count;
 }
 
 }  // namespace sges

@@ -167,13 +167,21 @@ void CmaesBase::LoadStateUnchecked(const nlohmann::json& state) {
   Eigen::VectorXd mean = VectorFromJson(state, "mean", n, who_);
   Eigen::VectorXd p_sigma = VectorFromJson(state, "p_sigma", n, who_);
   Eigen::VectorXd p_c = VectorFromJson(state, "p_c", n, who_);
+  const auto iteration = state.at("iteration").get<std::int64_t>();
+  if (iteration < 0)
+    throw std::invalid_argument(who_ + ": saved iteration = " + Str(iteration) + " must be >= 0");
+  // sigma0 > 0 is multiplied by exp(x) with x >= -c_sigma / d_sigma > -1/2 every iteration: sigma never
+  // reaches 0 (nor NaN), but can overflow to +inf on an objective unbounded below, and a run saves it so.
+  const double sigma = state.at("sigma").get<double>();
+  if (!(sigma > 0.0)) throw std::invalid_argument(who_ + ": saved sigma = " + Str(sigma) + " must be > 0");
+  const bool h_sigma = state.at("h_sigma").get<bool>();
   LoadModel(state.at("model"));
   mean_ = std::move(mean);
   p_sigma_ = std::move(p_sigma);
   p_c_ = std::move(p_c);
-  sigma_ = state.at("sigma").get<double>();
-  h_sigma_ = state.at("h_sigma").get<bool>();
-  iteration_ = state.at("iteration").get<std::int64_t>();
+  sigma_ = sigma;
+  h_sigma_ = h_sigma;
+  iteration_ = iteration;
   asked_ = false;
 }
 

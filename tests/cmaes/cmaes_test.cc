@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cmaes_test_util.h"
+#include "edited_state.h"
 #include "sges/problems/functions.h"
 
 namespace sges {
@@ -359,6 +360,56 @@ TEST(Cmaes, LoadStateRejectsAnotherRun) {
   EXPECT_THROW(Cmaes(Eigen::VectorXd::Zero(5), bigger).LoadState(state), std::invalid_argument);
   state["mean"] = std::vector<double>(4, 0.0);
   EXPECT_THROW(Cmaes(Eigen::VectorXd::Zero(5), Options(1, 0.5)).LoadState(state), std::invalid_argument);
+}
+
+// A state edited by hand to hold a value no run produces is refused naming the field and value, and the
+// strategy stays as it was; an infinite sigma, which a run on an objective unbounded below reaches, loads.
+TEST(Cmaes, LoadStateRefusesValuesNoRunProduces) {
+  using testing::Edited;
+  using testing::ExpectRefusedAndKept;
+  const Sphere f(5);
+  Cmaes a(InitialPoint(3, 5), Options(1, 0.5));
+  for (int t = 0; t < 30; ++t) a.Tell(Values(a.Ask(), f));
+  ASSERT_GT(a.eigen_count(), 0);
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  Cmaes b(Eigen::VectorXd::Zero(5), Options(1, 0.5));
+  for (int t = 0; t < 2; ++t) b.Tell(Values(b.Ask(), f));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ExpectRefusedAndKept(b, Edited(saved, "/iteration", -5), "Cmaes: saved iteration = -5 must be >= 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/sigma", 0.0), "Cmaes: saved sigma = 0 must be > 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/sigma", -0.25), "Cmaes: saved sigma = -0.25 must be > 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/sigma", nan), "Cmaes: saved sigma = nan must be > 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/model/d/1", -1.0),
+                       "Cmaes: saved d[1] = -1 must be a finite number >= 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/model/d/4", nan), "Cmaes: saved d[4] = nan");
+  ExpectRefusedAndKept(b, Edited(saved, "/model/eigen_iteration", -1),
+                       "Cmaes: saved eigen_iteration = -1 must be >= 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/model/eigen_count", -2),
+                       "Cmaes: saved eigen_count = -2 must be >= 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/p_c", std::vector<double>(6, 0.0)),
+                       "Cmaes: state field 'p_c' has 6 entries, expected 5");
+  b.LoadState(Edited(saved, "/sigma", std::numeric_limits<double>::infinity()));
+  EXPECT_TRUE(std::isinf(b.sigma()));
+  Cmaes fresh(Eigen::VectorXd::Zero(5), Options(1, 0.5));
+  nlohmann::json start;
+  fresh.SaveState(&start);
+  b.LoadState(start);  // iteration 0, C = I
+  EXPECT_EQ(b.iteration(), 0);
+}
+
+// An objective unbounded below drives sigma to +inf within a few thousand iterations; the state is saved
+// as it is and must load again (resuming a run that ended so must not fail).
+TEST(Cmaes, StepSizeOverflowsOnAnUnboundedObjectiveAndTheStateLoads) {
+  const FunctionObjective f = LinearObjective(3);
+  Cmaes a(Eigen::VectorXd::Zero(3), Options(2, 1.0));
+  for (int t = 0; t < 100000 && std::isfinite(a.sigma()); ++t) a.Tell(Values(a.Ask(), f));
+  ASSERT_TRUE(std::isinf(a.sigma()));
+  nlohmann::json state;
+  a.SaveState(&state);
+  Cmaes b(Eigen::VectorXd::Zero(3), Options(2, 1.0));
+  b.LoadState(nlohmann::json::from_cbor(nlohmann::json::to_cbor(state)));
+  EXPECT_EQ(b.iteration(), a.iteration());
 }
 
 // A state that fails half-way (its model is malformed after the mean was read) leaves the strategy as it

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cmaes_test_util.h"
+#include "edited_state.h"
 #include "sges/cmaes/cmaes.h"
 #include "sges/problems/functions.h"
 
@@ -164,6 +165,22 @@ TEST(SepCmaes, SameSeedGivesTheSameHistory) {
   for (size_t i = 0; i < ra.history.size(); ++i)
     EXPECT_TRUE(ra.history[i].SameAs(rb.history[i])) << "row " << i;
   EXPECT_TRUE(a.variances() == b.variances());
+}
+
+TEST(SepCmaes, LoadStateRefusesAStepSizeOrIterationNoRunProduces) {
+  using testing::Edited;
+  using testing::ExpectRefusedAndKept;
+  const Sphere f(6);
+  SepCmaes a(InitialPoint(3, 6), Options(1, 0.5));
+  for (int t = 0; t < 10; ++t) a.Tell(Values(a.Ask(), f));
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  SepCmaes b(Eigen::VectorXd::Zero(6), Options(1, 0.5));
+  b.Tell(Values(b.Ask(), f));
+  ExpectRefusedAndKept(b, Edited(saved, "/sigma", -1.0), "SepCmaes: saved sigma = -1 must be > 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/iteration", -3), "SepCmaes: saved iteration = -3 must be >= 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/model/c_diag", std::vector<double>(5, 1.0)),
+                       "SepCmaes: state field 'c_diag' has 5 entries, expected 6");
 }
 
 TEST(SepCmaes, SaveAndLoadMidRunContinuesBitIdentically) {
