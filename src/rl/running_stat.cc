@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "sges/core/format.h"
+
 namespace sges::rl {
 
 RunningStat::RunningStat(int n) : mean_(Eigen::VectorXd::Zero(n)), m2_(Eigen::VectorXd::Zero(n)) {}
@@ -74,7 +76,16 @@ void RunningStat::LoadState(const nlohmann::json& state) {
     throw std::invalid_argument("RunningStat: saved statistic has length " + std::to_string(mean.size()) +
                                 ", expected " + std::to_string(size()));
   }
-  count_ = state.at("count").get<std::int64_t>();
+  const auto count = state.at("count").get<std::int64_t>();
+  if (count < 0) throw std::invalid_argument("RunningStat: saved count = " + Str(count) + " must be >= 0");
+  // Sums of products of two deviations of the same sign (Welford) and of squares (Chan): never below 0.
+  for (int i = 0; i < size(); ++i) {
+    if (m2[static_cast<size_t>(i)] < 0.0) {
+      throw std::invalid_argument("RunningStat: saved m2[" + Str(i) +
+                                  "] = " + Str(m2[static_cast<size_t>(i)]) + " must be >= 0");
+    }
+  }
+  count_ = count;
   mean_ = Eigen::Map<const Eigen::VectorXd>(mean.data(), size());
   m2_ = Eigen::Map<const Eigen::VectorXd>(m2.data(), size());
 }

@@ -219,14 +219,30 @@ void Trainer::LoadStateUnchecked(const nlohmann::json& state) {
                                 std::to_string(state.at("seed").get<std::uint64_t>()) + ", this run has " +
                                 std::to_string(options_.seed));
   }
+  const auto timesteps = state.at("timesteps").get<std::int64_t>();
+  const auto episodes = state.at("episodes").get<std::int64_t>();
+  const auto unstable = state.at("unstable").get<std::int64_t>();
+  const double seconds = state.at("seconds").get<double>();
+  if (timesteps < 0)
+    throw std::invalid_argument("Trainer: saved timesteps = " + Str(timesteps) + " must be >= 0");
+  if (episodes < 0)
+    throw std::invalid_argument("Trainer: saved episodes = " + Str(episodes) + " must be >= 0");
+  // Only training episodes are counted, and each at most once as unstable.
+  if (unstable < 0 || unstable > episodes) {
+    throw std::invalid_argument("Trainer: saved unstable = " + Str(unstable) +
+                                " must be in [0, episodes = " + Str(episodes) + "]");
+  }
+  if (!(seconds >= 0.0) || !std::isfinite(seconds)) {
+    throw std::invalid_argument("Trainer: saved seconds = " + Str(seconds) + " must be a finite number >= 0");
+  }
   strategy_->LoadState(state.at("strategy"));
   filter_.mutable_stat().LoadState(state.at("filter_stat"));
   filter_.set_snapshot(
       FilterFromJson(state.at("filter_snapshot"), objective_.environment().observation_size()));
-  timesteps_ = state.at("timesteps").get<std::int64_t>();
-  episodes_ = state.at("episodes").get<std::int64_t>();
-  unstable_ = state.at("unstable").get<std::int64_t>();
-  seconds_ = state.at("seconds").get<double>();
+  timesteps_ = timesteps;
+  episodes_ = episodes;
+  unstable_ = unstable;
+  seconds_ = seconds;
 }
 
 Policy Policy::FromJson(const nlohmann::json& doc) {

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
+#include "edited_state.h"
 #include "sges/problems/functions.h"
 
 namespace sges::rl {
@@ -36,8 +39,10 @@ TEST(RunningStat, MomentsAreTheSampleMoments) {
   RunningStat s(1);
   for (double v : {1.0, 2.0, 4.0}) s.Push(Eigen::VectorXd::Constant(1, v));
   EXPECT_DOUBLE_EQ(s.mean()[0], 7.0 / 3.0);
-  EXPECT_NEAR(s.Variance()[0], ((1 - 7.0 / 3) * (1 - 7.0 / 3) + (2 - 7.0 / 3) * (2 - 7.0 / 3) +
-                                    (4 - 7.0 / 3) * (4 - 7.0 / 3)) / 2.0, 1e-14);
+  EXPECT_NEAR(
+      s.Variance()[0],
+      ((1 - 7.0 / 3) * (1 - 7.0 / 3) + (2 - 7.0 / 3) * (2 - 7.0 / 3) + (4 - 7.0 / 3) * (4 - 7.0 / 3)) / 2.0,
+      1e-14);
   RunningStat one(1);
   one.Push(Eigen::VectorXd::Constant(1, 3.0));
   EXPECT_DOUBLE_EQ(one.Variance()[0], 9.0);  // ARS's convention for a single sample
@@ -55,6 +60,20 @@ TEST(RunningStat, SaveLoadIsExactAndChecksTheSize) {
   RunningStat wrong(4);
   EXPECT_THROW(wrong.LoadState(state), std::invalid_argument);
   EXPECT_THROW(wrong.Merge(s), std::invalid_argument);
+}
+
+TEST(RunningStat, LoadStateRefusesANegativeCountOrM2) {
+  RunningStat s(3), t(3);
+  for (int i = 0; i < 10; ++i) s.Push(InitialPoint(i, 3));
+  t.Push(InitialPoint(20, 3));
+  nlohmann::json saved;
+  s.SaveState(&saved);
+  sges::testing::ExpectRefusedAndKept(t, sges::testing::Edited(saved, "/count", -1),
+                                      "RunningStat: saved count = -1 must be >= 0");
+  sges::testing::ExpectRefusedAndKept(t, sges::testing::Edited(saved, "/m2/2", -1e-3),
+                                      "RunningStat: saved m2[2] = -0.001 must be >= 0");
+  t.LoadState(sges::testing::Edited(saved, "/m2/2", std::numeric_limits<double>::quiet_NaN()));  // NaN inputs
+  EXPECT_TRUE(std::isnan(t.m2()[2]));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "edited_state.h"
 #include "point_env.h"
 #include "sges/es/factories.h"
 
@@ -103,6 +104,43 @@ TEST(Trainer, SaveLoadContinuesIdentically) {
   while (!b.Done()) rb.push_back(b.Step());
   ExpectSameRows(ra, rb);
   EXPECT_EQ(a.strategy().current(), b.strategy().current());
+}
+
+// Counters and statistics no run produces, edited into a saved state by hand, are refused naming the field
+// and value, and the trainer (its strategy included) stays as it was.
+TEST(Trainer, LoadStateRefusesValuesNoRunProduces) {
+  using sges::testing::Edited;
+  using sges::testing::ExpectRefusedAndKept;
+  auto ev = MakeEvaluator(1);
+  Trainer a(std::make_unique<PointEnv>(), RlSges(3), Options(12), ev.get());
+  for (int i = 0; i < 6; ++i) a.Step();
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  Trainer b(std::make_unique<PointEnv>(), RlSges(3), Options(12), ev.get());
+  b.Step();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ExpectRefusedAndKept(b, Edited(saved, "/timesteps", -100), "Trainer: saved timesteps = -100 must be >= 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/episodes", -1), "Trainer: saved episodes = -1 must be >= 0");
+  const std::int64_t episodes = saved.at("episodes").get<std::int64_t>();
+  ExpectRefusedAndKept(b, Edited(saved, "/unstable", episodes + 1),
+                       "Trainer: saved unstable = " + std::to_string(episodes + 1) +
+                           " must be in [0, episodes = " + std::to_string(episodes) + "]");
+  ExpectRefusedAndKept(b, Edited(saved, "/seconds", nan),
+                       "Trainer: saved seconds = nan must be a finite number");
+  ExpectRefusedAndKept(b, Edited(saved, "/seconds", -1.0), "Trainer: saved seconds = -1");
+  ExpectRefusedAndKept(b, Edited(saved, "/strategy/iteration", -5),
+                       "GradientEs: saved iteration = -5 must be >= 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/strategy/sampler/alpha", nan),
+                       "saved alpha = nan must be in (0, 1)");
+  ExpectRefusedAndKept(b, Edited(saved, "/filter_stat/count", -1),
+                       "RunningStat: saved count = -1 must be >= 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/filter_stat/m2/0", -2.0),
+                       "RunningStat: saved m2[0] = -2 must be >= 0");
+  ExpectRefusedAndKept(b, Edited(saved, "/filter_snapshot/std/1", 0.0), "filter: std[1] = 0 must be > 0");
+  b.LoadState(Edited(saved, "/unstable", episodes));  // every episode unstable: possible
+  nlohmann::json back;
+  b.SaveState(&back);
+  EXPECT_EQ(back.at("unstable"), episodes);
 }
 
 TEST(Trainer, PolicyJsonRoundTripsAndReplays) {

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
 
@@ -36,7 +35,8 @@ class RunningStat {
   Eigen::VectorXd Std() const { return Variance().cwiseSqrt(); }
   /// Writes count, mean and m2 exactly.
   void SaveState(nlohmann::json* state) const;
-  /// Restores what SaveState wrote; throws std::invalid_argument if the length differs.
+  /// Restores what SaveState wrote; throws std::invalid_argument if the length differs, the count is negative
+  /// or an m2 entry is below 0.
   void LoadState(const nlohmann::json& state);
 
  private:

@@ -79,7 +79,8 @@ class Trainer {
   nlohmann::json PolicyJson(const nlohmann::json& extra) const;
   /// Writes the complete state (strategy, filter, counters) for a bit-identical resume.
   void SaveState(nlohmann::json* state) const;
-  /// Restores what SaveState wrote; throws std::invalid_argument if it belongs to another run.
+  /// Restores what SaveState wrote; throws std::invalid_argument, leaving the trainer as it was, if it
+  /// belongs to another run or holds a value no run produces (a negative count, for one).
   void LoadState(const nlohmann::json& state);
 
  private:
