@@ -335,11 +335,27 @@ RunResult RunResultFromJson(const nlohmann::json& doc) {
     r.evaluations = doc.at("evaluations").get<std::int64_t>();
     r.iterations = doc.at("iterations").get<std::int64_t>();
     r.seconds = doc.at("seconds").get<double>();
+    if (r.evaluations < 0)
+      throw std::invalid_argument("evaluations = " + Str(r.evaluations) + " must be >= 0");
+    if (r.iterations < 0) throw std::invalid_argument("iterations = " + Str(r.iterations) + " must be >= 0");
+    if (!(r.seconds >= 0.0) || !std::isfinite(r.seconds)) {
+      throw std::invalid_argument("seconds = " + Str(r.seconds) + " must be a finite number >= 0");
+    }
+    // best_x is empty until a finite value is seen, then a point like final_x.
+    if (r.best_x.size() != 0 && r.best_x.size() != r.final_x.size()) {
+      throw std::invalid_argument("best_x has " + Str(static_cast<std::int64_t>(r.best_x.size())) +
+                                  " entries, final_x " + Str(static_cast<std::int64_t>(r.final_x.size())));
+    }
     for (const auto& row : doc.at("history")) {
       if (!row.is_array() || row.size() != 8) throw std::invalid_argument("history rows must have 8 fields");
       IterationRecord h;
       h.iteration = row[0].get<std::int64_t>();
       h.evaluations = row[1].get<std::int64_t>();
+      if (h.iteration < 0 || h.evaluations < 0) {
+        throw std::invalid_argument("history row " + Str(static_cast<std::int64_t>(r.history.size())) +
+                                    " has iteration = " + Str(h.iteration) +
+                                    " and evaluations = " + Str(h.evaluations) + "; both must be >= 0");
+      }
       h.loss = Num(row[2]);
       h.alpha = Num(row[3]);
       h.subspace_fraction = Num(row[4]);
@@ -351,6 +367,8 @@ RunResult RunResultFromJson(const nlohmann::json& doc) {
     if (r.history.empty()) throw std::invalid_argument("history is empty");
     return r;
   } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("run result: ") + e.what());
+  } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("run result: ") + e.what());
   }
 }

@@ -8,7 +8,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
+#include "edited_state.h"
 #include "sges/es/factories.h"
 #include "sges/eval/evaluator.h"
 #include "sges/problems/functions.h"
@@ -325,6 +328,41 @@ TEST(RunResultJson, BestValueOfInfinitySurvivesJsonText) {
   EXPECT_EQ(back.best_value, std::numeric_limits<double>::infinity());
   r.best_value = 2.5;
   EXPECT_EQ(RunResultFromJson(nlohmann::json::parse(ToJson(r).dump())).best_value, 2.5);
+}
+
+// A result edited by hand to hold a count, a time or a point no run produces is refused naming the field;
+// a run that ended before its first iteration (iterations 0, a single history row) reads back.
+TEST(RunResultJson, RefusesValuesNoRunProduces) {
+  using testing::Edited;
+  const Sphere f(10);
+  RunOptions run;
+  run.max_iterations = 3;
+  const nlohmann::json saved = ToJson(Minimize(f, Eigen::VectorXd::Ones(10), VanillaEsOptions{}, run));
+  auto message = [](const nlohmann::json& doc) {
+    try {
+      RunResultFromJson(doc);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(saved), "");
+  EXPECT_EQ(message(Edited(saved, "/evaluations", -5)), "run result: evaluations = -5 must be >= 0");
+  EXPECT_EQ(message(Edited(saved, "/iterations", -1)), "run result: iterations = -1 must be >= 0");
+  EXPECT_EQ(message(Edited(saved, "/seconds", -2.5)),
+            "run result: seconds = -2.5 must be a finite number >= 0");
+  EXPECT_EQ(message(Edited(saved, "/seconds", std::numeric_limits<double>::infinity())),
+            "run result: seconds = inf must be a finite number >= 0");
+  EXPECT_EQ(message(Edited(saved, "/best_x", std::vector<double>(3, 0.0))),
+            "run result: best_x has 3 entries, final_x 10");
+  EXPECT_EQ(message(Edited(saved, "/history/2/1", -300)),
+            "run result: history row 2 has iteration = 2 and evaluations = -300; both must be >= 0");
+  EXPECT_EQ(message(Edited(saved, "/history/1/0", -1)),
+            "run result: history row 1 has iteration = -1 and evaluations = 100; both must be >= 0");
+  run.max_evaluations = 10;  // less than one batch
+  const RunResult none = Minimize(f, Eigen::VectorXd::Ones(10), VanillaEsOptions{}, run);
+  ASSERT_EQ(none.iterations, 0);
+  EXPECT_EQ(RunResultFromJson(ToJson(none)).history.size(), 1u);
 }
 
 }  // namespace

@@ -101,7 +101,8 @@ struct RunResult {
 
 /// Writes a result (history included) as JSON, every double exact.
 nlohmann::json ToJson(const RunResult& result);
-/// Reads what ToJson wrote; throws std::invalid_argument naming a missing or malformed field.
+/// Reads what ToJson wrote; throws std::invalid_argument naming a missing or malformed field, or a negative
+/// count, a time or a best_x size that no run produces.
 RunResult RunResultFromJson(const nlohmann::json& doc);
 
 /// Thrown by Minimize when the objective throws; carries where it happened and the history so far.
