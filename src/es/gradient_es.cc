@@ -23,6 +23,10 @@ bool GradientEsOptions::IsValid(int n, std::string* why) const {
     return fail("num_elite (b) = " + Str(num_elite) +
                 " must be in [0, num_directions = " + Str(num_directions) + "]");
   }
+  if (normalization != Normalization::kGaussian && normalization != Normalization::kExactNorm) {
+    return fail("normalization = " + Str(static_cast<int>(normalization)) +
+                " is not a Normalization (gaussian or exact-norm)");
+  }
   if (noise_table_size < n) {
     return fail("noise_table_size = " + Str(noise_table_size) + " must be >= the dimension n = " + Str(n));
   }
@@ -245,12 +249,21 @@ void GradientEs::LoadStateUnchecked(const nlohmann::json& state) {
     throw std::invalid_argument("GradientEs: state has dimension " + Str(static_cast<int>(x.size())) +
                                 ", expected " + Str(dimension()));
   }
+  // x and the estimate are not checked: an overflowing run can leave either non-finite (and saves it).
+  const auto iteration = state.at("iteration").get<std::int64_t>();
+  if (iteration < 0)
+    throw std::invalid_argument("GradientEs: saved iteration = " + Str(iteration) + " must be >= 0");
+  const double fraction = state.at("subspace_fraction").get<double>();
+  if (!(fraction >= 0.0 && fraction <= 1.0)) {
+    throw std::invalid_argument("GradientEs: saved subspace_fraction = " + Str(fraction) +
+                                " must be in [0, 1]");
+  }
   sampler_->LoadState(state.at("sampler"));
   step_.LoadState(state.at("step"));
   x_ = Eigen::Map<const Eigen::VectorXd>(x.data(), dimension());
   estimate_ = Eigen::Map<const Eigen::VectorXd>(g.data(), dimension());
-  iteration_ = state.at("iteration").get<std::int64_t>();
-  subspace_fraction_ = state.at("subspace_fraction").get<double>();
+  iteration_ = iteration;
+  subspace_fraction_ = fraction;
   asked_ = false;
 }
 
