@@ -44,8 +44,9 @@ constexpr double kChunkSeconds = 0.5e-3;
 constexpr int kSlotHeader = 2;
 constexpr double kOk = -1.0;
 
-// The broadcast table ends with the rank whose replica diverged (-1: none) and the agreed stop request.
-constexpr int kTrailer = 2;
+// The broadcast table ends with the rank whose replica diverged (-1: none), the agreed stop request and
+// the seconds of the slowest candidate rank 0 has seen or been told of (for every rank's stop grace).
+constexpr int kTrailer = 3;
 
 using Clock = std::chrono::steady_clock;
 
@@ -177,6 +178,7 @@ void MpiEvaluator::EvaluateInto(Shared& s, int worker, int j, double* slot) {
   Eigen::VectorXd& point = points_[static_cast<size_t>(worker)];
   bool failed = true;
   std::string error = "unknown exception";
+  const auto start = Clock::now();
   try {
     if (s.fault) {
       throw std::runtime_error("injected fault (MpiEvaluatorOptions::fault_rank = " + std::to_string(rank_) +
@@ -191,6 +193,7 @@ void MpiEvaluator::EvaluateInto(Shared& s, int worker, int j, double* slot) {
     error = e.what();
   } catch (...) {
   }
+  NoteCandidateSeconds(std::chrono::duration<double>(Clock::now() - start).count());
   if (failed) {
     slot[0] = std::numeric_limits<double>::quiet_NaN();
     slot[1] = rank_;
@@ -199,6 +202,12 @@ void MpiEvaluator::EvaluateInto(Shared& s, int worker, int j, double* slot) {
     s.errors.emplace_back(j, std::move(error));
   }
   s.evaluated.fetch_add(1, std::memory_order_relaxed);
+}
+
+void MpiEvaluator::NoteCandidateSeconds(double seconds) {
+  double longest = longest_candidate_seconds_.load(std::memory_order_relaxed);
+  while (seconds > longest && !longest_candidate_seconds_.compare_exchange_weak(longest, seconds)) {
+  }
 }
 
 void MpiEvaluator::LocalWorker(Shared& s, int worker, int loop) {
@@ -212,6 +221,9 @@ void MpiEvaluator::Wait(const Shared& s, MPI_Request* request, MPI_Status* statu
   Backoff backoff;
   bool stopping = false;
   Clock::time_point since;
+  // A rank that is alive answers within about one candidate's time; one that stays silent much longer has
+  // died (and the launcher is tearing the job down), so that this rank can report where it stopped.
+  auto grace = [&] { return options_.stop_grace_seconds + 2.0 * longest_candidate_seconds_.load(); };
   for (int done = 0;;) {
     Check(MPI_Test(request, &done, status), "MPI_Test");
     if (done) return;
@@ -219,11 +231,11 @@ void MpiEvaluator::Wait(const Shared& s, MPI_Request* request, MPI_Status* statu
       if (!stopping) {
         stopping = true;
         since = Clock::now();
-      } else if (std::chrono::duration<double>(Clock::now() - since).count() > options_.stop_grace_seconds) {
+      } else if (const double limit = grace();
+                 std::chrono::duration<double>(Clock::now() - since).count() > limit) {
         throw std::runtime_error("stop requested on rank " + std::to_string(rank_) + " during iteration " +
                                  std::to_string(s.batch->iteration) + ", and " + whom +
-                                 " did not answer within " + Seconds(options_.stop_grace_seconds) +
-                                 " (did it die?)");
+                                 " did not answer within " + Seconds(limit) + " (did it die?)");
       }
     }
     backoff.Wait();
@@ -304,6 +316,7 @@ void MpiEvaluator::Dispatch(Shared& s) {
     if (fingerprint != s.fingerprint && s.diverged_rank < 0) s.diverged_rank = source;
     if (in[5] != 0.0) s.any_stop = true;
     if (kind != kRequest) {
+      NoteCandidateSeconds(in[6]);
       const int first = static_cast<int>(in[1]), results = static_cast<int>(in[2]);
       if (first < 0 || results < 1 || first + results > s.m || count != kHeader + results * s.stride) {
         throw std::runtime_error("MpiEvaluator: rank " + std::to_string(source) + " sent " +
@@ -384,6 +397,7 @@ void MpiEvaluator::Evaluate(const Objective& f, const CandidateBatch& batch, std
     if (dispatch_error) std::rethrow_exception(dispatch_error);
     table_[table_size] = s.diverged_rank;
     table_[table_size + 1] = s.any_stop || StopRequested() ? 1.0 : 0.0;
+    table_[table_size + 2] = longest_candidate_seconds_.load();
   } else {
     for (std::vector<double>& msg : messages_) {
       msg.assign(static_cast<size_t>(kHeader + MaxChunk(s) * s.stride), 0.0);
@@ -399,6 +413,7 @@ void MpiEvaluator::Evaluate(const Objective& f, const CandidateBatch& batch, std
     Wait(s, &request, &status, rank_ == 0 ? "some rank (broadcast)" : "rank 0 (broadcast)");
   }
   if (table_[table_size + 1] != 0.0) agreed_stop_.store(true);
+  NoteCandidateSeconds(table_[table_size + 2]);
   Finish(s, values);
 }
 

@@ -314,6 +314,37 @@ TEST(MpiEvaluator, StopRequestOfOneRankIsAgreedByEveryRankAfterTheSameBatch) {
   for (int j = 0; j < 6; ++j) EXPECT_EQ(values[j], 3.0 * j * j) << j;
 }
 
+// Takes 0.6 s for candidate 1 (the first candidate of rank 1), no time for the others.
+class SlowCandidateOne final : public Objective {
+ public:
+  int dimension() const override { return 3; }
+  double Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const EvalKey& key) const override {
+    if (key.candidate == 1) std::this_thread::sleep_for(std::chrono::milliseconds(600));
+    return x.squaredNorm();
+  }
+};
+
+TEST(MpiEvaluator, AfterAStopRequestARankAsBusyAsBeforeIsWaitedFor) {
+  if (WorldSize() < 2) GTEST_SKIP() << "needs 2 ranks";
+  std::atomic<bool> stop{false};
+  MpiEvaluator ev(MPI_COMM_WORLD, MpiEvaluatorOptions{.stop_grace_seconds = 0.1});
+  ev.set_stop_requested(&stop);
+  SlowCandidateOne f;
+  SphereBatch b(2 * WorldSize());
+  std::vector<double> values(b.batch.size());
+  ev.Evaluate(f, b.batch, values);  // every rank learns that a candidate may take 0.6 s
+  stop = true;                      // on every rank, as when the launcher forwards a SIGTERM
+  std::string message;
+  try {
+    ev.Evaluate(f, b.batch, values);  // rank 1 is silent for 0.6 s, far beyond the 0.1 s grace
+  } catch (const std::runtime_error& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(message, "") << "rank " << WorldRank();
+  EXPECT_TRUE(ev.agreed_stop()->load());
+  for (int j = 0; j < b.batch.size(); ++j) EXPECT_EQ(values[j], 3.0 * j * j) << j;
+}
+
 TEST(MpiEvaluator, AfterAStopRequestASilentRankIsNamedInsteadOfWaitedForForever) {
   if (WorldSize() < 2) GTEST_SKIP() << "needs 2 ranks";
   std::atomic<bool> stop{true};

@@ -19,7 +19,8 @@ namespace sges::mpi {
 struct MpiEvaluatorOptions {
   int threads = 1;                   ///< Evaluation threads per rank (>= 1).
   bool check_replicas = true;        ///< Compare every rank's batch with rank 0's (a 64-bit fingerprint).
-  double stop_grace_seconds = 0.5;   ///< After a stop request, how long to wait for a silent rank.
+  double stop_grace_seconds = 0.5;   ///< After a stop request, how long to wait for a silent rank ...
+                                     ///< ... plus twice the longest candidate seen (it may be busy).
   int fault_rank = -1;               ///< Testing aid: this rank's evaluations throw (-1: never) ...
   std::int64_t fault_iteration = 0;  ///< ... in batches of this iteration.
 
@@ -43,7 +44,7 @@ struct MpiEvaluatorOptions {
 ///
 /// Per batch of m candidates with s doubles of side data, each result travels twice: once to rank 0
 /// (2 + s doubles, plus a 7-double header per message) and once in the broadcast, which carries
-/// m (2 + s) + 2 doubles to every rank.
+/// m (2 + s) + 3 doubles to every rank.
 ///
 /// If the objective throws on some rank, the batch still completes; then every rank throws the same
 /// CandidateError for the lowest failing candidate, naming the rank and iteration. If check_replicas
@@ -53,8 +54,10 @@ struct MpiEvaluatorOptions {
 /// Stopping: each rank's stop request (set_stop_requested, e.g. a signal handler's flag) travels with
 /// the batch, and agreed_stop() becomes true on every rank after the same Evaluate call, so replicas that
 /// stop at an iteration boundary all stop at the same one. Once a rank's own stop request is set, a wait
-/// for a rank that stays silent longer than stop_grace_seconds (it died, and the launcher is tearing the
-/// job down) throws std::runtime_error naming the iteration and the ranks waited for.
+/// for a rank that stays silent longer than stop_grace_seconds plus twice the longest candidate seen so
+/// far on any rank (rank 0 learns them from the results and broadcasts the longest with every batch), i.e.
+/// longer than a rank still evaluating would be (it died, and the launcher is tearing the job down), throws
+/// std::runtime_error naming the iteration and the ranks waited for.
 class MpiEvaluator final : public Evaluator {
  public:
   /// Duplicates comm (collective over comm) and starts options.threads workers on this rank.
@@ -90,6 +93,7 @@ class MpiEvaluator final : public Evaluator {
   int MaxChunk(const Shared& s) const;
   void Wait(const Shared& s, MPI_Request* request, MPI_Status* status, const std::string& whom) const;
   bool StopRequested() const { return stop_requested_ && stop_requested_->load(); }
+  void NoteCandidateSeconds(double seconds);
   void Finish(Shared& s, std::span<double> values);
 
   MPI_Comm comm_ = MPI_COMM_NULL;
@@ -106,6 +110,7 @@ class MpiEvaluator final : public Evaluator {
   std::int64_t local_evaluations_ = 0;
   const std::atomic<bool>* stop_requested_ = nullptr;
   std::atomic<bool> agreed_stop_{false};
+  std::atomic<double> longest_candidate_seconds_{0.0};  // the slowest candidate seen, for the stop grace
 };
 
 }  // namespace sges::mpi
