@@ -16,6 +16,7 @@
 
 #include "sges/config.h"
 #include "sges/driver.h"
+#include "signals.h"
 #if SGES_HAS_MPI
 #include "sges/mpi/error.h"
 #include "sges/mpi/mpi_context.h"
@@ -172,6 +173,9 @@ ParallelScope::ParallelScope(int* argc, char*** argv) {
 
 ParallelScope::~ParallelScope() {
 #if SGES_HAS_MPI
+  // The command is over: a launcher that tears the job down now (another rank exited first with a non-zero
+  // status) gets this rank's own status, not OnTerminate's misleading "terminated ... another rank failed?".
+  if (ranks > 1) std::signal(SIGTERM, SIG_IGN);
   if (failure_comm != MPI_COMM_NULL) MPI_Comm_free(&failure_comm);
   context.reset();
 #endif
@@ -217,6 +221,59 @@ std::uint64_t FromOutputRank(std::uint64_t value) {
 }
 
 bool FromOutputRank(bool value) { return FromOutputRank(static_cast<std::uint64_t>(value ? 1 : 0)) != 0; }
+
+void OnOutputRank(const std::function<void()>& write) {
+  if (ranks <= 1) {
+    write();
+    return;
+  }
+#if SGES_HAS_MPI
+  enum Kind : std::uint64_t { kOk = 0, kUsage = 1, kInvalid = 2, kFailure = 3 };
+  std::uint64_t kind = kOk;
+  std::string message;
+  std::exception_ptr error;
+  if (rank == 0) {
+    try {
+      write();
+    } catch (const UsageError& e) {
+      kind = kUsage;
+      message = e.what();
+      error = std::current_exception();
+    } catch (const std::invalid_argument& e) {
+      kind = kInvalid;
+      message = e.what();
+      error = std::current_exception();
+    } catch (const std::exception& e) {
+      kind = kFailure;
+      message = e.what();
+      error = std::current_exception();
+    } catch (...) {
+      kind = kFailure;
+      message = "unknown exception";
+      error = std::current_exception();
+    }
+  }
+  kind = FromOutputRank(kind);
+  if (kind == kOk) return;
+  message.resize(FromOutputRank(static_cast<std::uint64_t>(message.size())));
+  mpi::Check(MPI_Bcast(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, MPI_COMM_WORLD),
+             "MPI_Bcast");
+  if (error) std::rethrow_exception(error);
+  if (kind == kUsage) throw UsageError(message);
+  if (kind == kInvalid) throw std::invalid_argument(message);
+  throw std::runtime_error(message);
+#endif
+}
+
+int AgreedStopSignal() {
+  int signal = StopSignal();
+#if SGES_HAS_MPI
+  if (ranks > 1) {
+    mpi::Check(MPI_Allreduce(MPI_IN_PLACE, &signal, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD), "MPI_Allreduce");
+  }
+#endif
+  return signal;
+}
 
 int RunCommand(const CommandAction& action) {
   if (ranks <= 1) return action();

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 #include "commands.h"
@@ -46,6 +47,13 @@ const std::atomic<bool>* AgreedStop(const std::atomic<bool>* local);
 std::uint64_t FromOutputRank(std::uint64_t value);
 /// Returns rank 0's value on every rank (collective with several ranks).
 bool FromOutputRank(bool value);
+/// Runs write on the output rank only; with several ranks every rank then throws what it threw (as a
+/// UsageError, std::invalid_argument or std::runtime_error with the same message), so that a file rank 0
+/// cannot write ends the command on every rank instead of leaving the others waiting (collective).
+void OnOutputRank(const std::function<void()>& write);
+/// Returns the signal that stopped the run on some rank (the highest of every rank's StopSignal(), 0 if
+/// none; collective with several ranks): a stop agreed after a signal to one rank reports it everywhere.
+int AgreedStopSignal();
 /// Runs action and returns its exit status. With several ranks, an exception becomes a report: if every
 /// rank failed, rank 0 prints its message (and any other rank's that differs) and all return the
 /// status; if only some failed, each prints its message with its rank and the job is aborted.

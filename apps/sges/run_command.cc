@@ -197,25 +197,30 @@ int Run(const RunFlags& flags) {
       return true;
     };
   }
-  if (!out.empty() && IsOutputRank()) {
-    if (!paths.directory.empty()) std::filesystem::create_directories(paths.directory);
-    const nlohmann::json doc = {{"command", "run"},
-                                {"version", SGES_VERSION},
-                                {"commit", SGES_GIT_COMMIT},
-                                {"seed", seed},
-                                {"options", options}};
-    // A resume with a new budget records it, so that the next --resume without flags keeps it.
-    if (!resume || !SameBudget(checkpoint.at("options"), options))
-      WriteFileAtomically(paths.config, doc.dump(2) + "\n");
+  if (!out.empty()) {
+    // Rank 0 writes; every rank learns whether it could, and fails with it if not.
+    OnOutputRank([&] {
+      if (!paths.directory.empty()) std::filesystem::create_directories(paths.directory);
+      const nlohmann::json doc = {{"command", "run"},
+                                  {"version", SGES_VERSION},
+                                  {"commit", SGES_GIT_COMMIT},
+                                  {"seed", seed},
+                                  {"options", options}};
+      // A resume with a new budget records it, so that the next --resume without flags keeps it.
+      if (!resume || !SameBudget(checkpoint.at("options"), options))
+        WriteFileAtomically(paths.config, doc.dump(2) + "\n");
+    });
     run.on_checkpoint = [&](const RunResult& so_far, const Strategy& s) {
-      nlohmann::json state;
-      s.SaveState(&state);
-      WriteHistoryCsvFile(paths.history, so_far.history);
-      WriteCheckpoint(paths.checkpoint, {{"format", "sges-checkpoint"},
-                                         {"kind", "run"},
-                                         {"options", options},
-                                         {"strategy", state},
-                                         {"result", ToJson(so_far)}});
+      OnOutputRank([&] {
+        nlohmann::json state;
+        s.SaveState(&state);
+        WriteHistoryCsvFile(paths.history, so_far.history);
+        WriteCheckpoint(paths.checkpoint, {{"format", "sges-checkpoint"},
+                                           {"kind", "run"},
+                                           {"options", options},
+                                           {"strategy", state},
+                                           {"result", ToJson(so_far)}});
+      });
     };
   }
   const RunResult result = Minimize(*strategy, *f, *evaluator, run, previous ? &*previous : nullptr);
@@ -226,10 +231,12 @@ int Run(const RunFlags& flags) {
       config.algo.c_str(), flags.func.c_str(), flags.dim, static_cast<unsigned long long>(seed),
       static_cast<long long>(result.iterations), static_cast<long long>(result.evaluations),
       result.final_loss, result.best_value, result.seconds, ToString(result.termination));
-  if (result.termination == Termination::kUserStopped && StopSignal() != 0) {
-    std::fprintf(stderr, "sges: interrupted by signal %d%s\n", StopSignal(),
+  // Every rank stopped after the same iteration, but the signal may have reached only one of them.
+  const int signal = result.termination == Termination::kUserStopped ? AgreedStopSignal() : 0;
+  if (signal != 0) {
+    std::fprintf(stderr, "sges: interrupted by signal %d%s\n", signal,
                  out.empty() ? "" : ("; checkpoint written, continue with --resume " + out).c_str());
-    return StopExitStatus();
+    return 128 + signal;
   }
   if (IsFailure(result.termination)) {
     std::fprintf(stderr, "sges: run failed: %s\n", result.message.c_str());

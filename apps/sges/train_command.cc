@@ -221,10 +221,10 @@ int Train(const TrainFlags& f) {
   const std::string env_name = env->name();
   rl::Trainer trainer(std::move(env), std::move(strategy), t, evaluator.get());
   // Only now that every option has been accepted, so that a refused one leaves no empty directory behind.
-  if (IsOutputRank()) {
+  OnOutputRank([&] {
     std::filesystem::create_directories(dir);
     if (!lock) busy = lock.emplace(dir).busy();
-  }
+  });
   if (FromOutputRank(busy)) throw UsageError(DirectoryInUse("--out", dir));
 
   nlohmann::json options = {{"env", env_name},
@@ -312,30 +312,32 @@ int Train(const TrainFlags& f) {
   // A resume with a new budget records it, so that the next --resume without flags keeps it.
   const bool write_config = !resume || !SameBudget(checkpoint.at("options"), options);
   std::ofstream progress;  // stays closed on ranks other than 0: only rank 0 writes files
-  if (IsOutputRank()) {
+  // Rank 0 writes the files; every rank learns whether it could (OnOutputRank), and fails with it if not.
+  OnOutputRank([&] {
     if (write_config) WriteFileAtomically((dir / "config.json").string(), config.dump(2) + "\n");
     // On resume the rows after the checkpoint (if the run was killed) are dropped: the file restarts from it.
     progress.open(dir / "progress.csv", std::ios::trunc);
     if (!progress) throw std::runtime_error("cannot write '" + (dir / "progress.csv").string() + "'");
     WriteProgressHeader(progress);
     for (const rl::TrainRecord& r : rows) WriteProgressRow(progress, r);
-  }
+  });
   const nlohmann::json meta = {{"algo", c.algo}, {"seed", seed}};
   auto save_policy = [&] {
-    if (IsOutputRank())
-      WriteFileAtomically((dir / "policy.json").string(), trainer.PolicyJson(meta).dump() + "\n");
+    OnOutputRank(
+        [&] { WriteFileAtomically((dir / "policy.json").string(), trainer.PolicyJson(meta).dump() + "\n"); });
   };
 
   auto save_checkpoint = [&] {
-    if (!IsOutputRank()) return;
-    nlohmann::json state, progress_rows = nlohmann::json::array();
-    trainer.SaveState(&state);
-    for (const rl::TrainRecord& r : rows) progress_rows.push_back(RowToJson(r));
-    WriteCheckpoint(checkpoint_path, {{"format", "sges-checkpoint"},
-                                      {"kind", "train"},
-                                      {"options", options},
-                                      {"trainer", state},
-                                      {"progress", progress_rows}});
+    OnOutputRank([&] {
+      nlohmann::json state, progress_rows = nlohmann::json::array();
+      trainer.SaveState(&state);
+      for (const rl::TrainRecord& r : rows) progress_rows.push_back(RowToJson(r));
+      WriteCheckpoint(checkpoint_path, {{"format", "sges-checkpoint"},
+                                        {"kind", "train"},
+                                        {"options", options},
+                                        {"trainer", state},
+                                        {"progress", progress_rows}});
+    });
   };
   double last_eval = std::numeric_limits<double>::quiet_NaN();
   for (const rl::TrainRecord& r : rows) {
@@ -366,9 +368,11 @@ int Train(const TrainFlags& f) {
   if (stop->load()) {
     save_checkpoint();
     save_policy();
+    // Every rank stopped after the same iteration, but the signal may have reached only one of them.
+    const int signal = AgreedStopSignal();
     std::fprintf(stderr, "sges: interrupted by signal %d; checkpoint written, continue with --resume %s\n",
-                 StopSignal(), dir.string().c_str());
-    return StopExitStatus();
+                 signal, dir.string().c_str());
+    return 128 + signal;
   }
   std::printf("sges train: env=%s algo=%s seed=%llu iterations=%lld timesteps=%lld eval_return=%.2f out=%s\n",
               env_name.c_str(), c.algo.c_str(), static_cast<unsigned long long>(seed),

@@ -21,7 +21,7 @@ set_tests_properties(mpi.evaluator.np1 mpi.evaluator.np2 PROPERTIES LABELS mpi T
 # The command line under mpirun: same output as one process, and failures that name the rank.
 if(TARGET sges_cli)
   set(SGES_MPI_CLI_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli_mpi_test.sh)
-  set(SGES_MPI_CLI_CASES run-same throws dies usage)
+  set(SGES_MPI_CLI_CASES run-same throws dies usage unwritable stop-one-rank)
   if(TARGET sges_mujoco)
     list(APPEND SGES_MPI_CLI_CASES train-same stop-resume)
   else()

@@ -10,6 +10,10 @@
 #   stop-resume SIGTERM to mpirun during sges train, then --resume on 2 ranks: the same result as one
 #               uninterrupted process
 #   usage       a bad flag on every rank: exit status 2, the message printed once, no abort
+#   unwritable  an --out that rank 0 cannot create, or a checkpoint it cannot replace mid-run: exit status
+#               1 on every rank, the message printed once, no abort
+#   stop-one-rank SIGINT to rank 1 alone during sges run: every rank stops, exit status 130 naming signal
+#               2, and --resume on 3 ranks ends as one uninterrupted process
 set -uo pipefail
 
 case_name=$1
@@ -23,6 +27,16 @@ cd "$work" || exit 1
 fail() {
   echo "FAIL ($case_name): $*" >&2
   exit 1
+}
+
+# Prints the pid of the given rank among the processes whose command line matches the pattern.
+rank_pid() {
+  local pid
+  for pid in $(pgrep -f -- "$2"); do
+    if tr '\0' '\n' < "/proc/$pid/environ" 2>/dev/null | grep -Eqx "(OMPI_COMM_WORLD_RANK|PMI_RANK|PMIX_RANK)=$1"; then
+      echo "$pid"
+    fi
+  done
 }
 
 # Prints a CSV without the given (1-based, comma-separated) columns.
@@ -111,6 +125,40 @@ case "$case_name" in
     [[ $status == 2 ]] || fail "exit status $status, expected 2: $(cat u.log)"
     [[ $(grep -c -- "--budget: 1.5" u.log) == 1 ]] || fail "the message is not printed exactly once: $(cat u.log)"
     if grep -q MPI_ABORT u.log; then fail "aborted instead of a clean exit: $(cat u.log)"; fi
+    ;;
+  unwritable)
+    touch file
+    "${mpirun[@]}" -np 2 "$sges" "${run_flags[@]}" --out file/r.csv > w.log 2>&1
+    status=$?
+    [[ $status == 1 ]] || fail "--out under a file: exit status $status, expected 1: $(cat w.log)"
+    [[ $(grep -c "cannot write 'file/r.config.json'" w.log) == 1 ]] ||
+      fail "--out under a file: the message is not printed exactly once: $(cat w.log)"
+    if grep -Eq "MPI_ABORT|aborting the job" w.log; then fail "--out under a file: aborted: $(cat w.log)"; fi
+    # A directory where the checkpoint goes: the config is written, the first checkpoint cannot be.
+    mkdir -p c.ckpt/keep
+    "${mpirun[@]}" -np 2 "$sges" "${run_flags[@]}" --out c.csv --checkpoint-every 2 > c.log 2>&1
+    status=$?
+    [[ $status == 1 ]] || fail "checkpoint: exit status $status, expected 1: $(cat c.log)"
+    [[ $(grep -c "cannot rename onto 'c.ckpt'" c.log) == 1 ]] ||
+      fail "checkpoint: the message is not printed exactly once: $(cat c.log)"
+    if grep -Eq "MPI_ABORT|aborting the job" c.log; then fail "checkpoint: aborted: $(cat c.log)"; fi
+    ;;
+  stop-one-rank)
+    stop_flags=(run --func sphere --dim 1000 --budget 1e8 --max-iterations 15000 --seed 3 --k 5)
+    "$sges" "${stop_flags[@]}" --out one.csv > one.log 2>&1 || fail "1 process: $(cat one.log)"
+    "${mpirun[@]}" -np 2 "$sges" "${stop_flags[@]}" --checkpoint-every 50 --out s.csv > s.log 2>&1 &
+    launcher=$!
+    for _ in $(seq 1 400); do [[ -s s.csv ]] && break; sleep 0.02; done
+    victim=$(rank_pid 1 "--out s.csv")
+    [[ -n $victim ]] || { kill "$launcher"; fail "rank 1 not found"; }
+    kill -INT "$victim"
+    wait "$launcher"
+    status=$?
+    [[ $status == 130 ]] || fail "exit status $status, expected 130: $(cat s.log)"
+    grep -q "interrupted by signal 2; checkpoint written" s.log || fail "not interrupted: $(cat s.log)"
+    [[ $(tail -n 1 s.csv | cut -d, -f1) -lt 15000 ]] || fail "the run ended before the signal"
+    "${mpirun[@]}" -np 3 "$sges" run --resume s.csv > resume.log 2>&1 || fail "resume: $(cat resume.log)"
+    diff <(drop_columns one.csv 8) <(drop_columns s.csv 8) > /dev/null || fail "history differs from 1 process"
     ;;
   *)
     fail "unknown case"
