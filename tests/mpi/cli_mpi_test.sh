@@ -144,7 +144,7 @@ case "$case_name" in
     if grep -Eq "MPI_ABORT|aborting the job" c.log; then fail "checkpoint: aborted: $(cat c.log)"; fi
     ;;
   stop-one-rank)
-    stop_flags=(run --func sphere --dim 1000 --budget 1e8 --max-iterations 15000 --seed 3 --k 5)
+    stop_flags=(run --func sphere --dim 300 --budget 1e8 --max-iterations 6000 --seed 3 --k 5)
     "$sges" "${stop_flags[@]}" --out one.csv > one.log 2>&1 || fail "1 process: $(cat one.log)"
     "${mpirun[@]}" -np 2 "$sges" "${stop_flags[@]}" --checkpoint-every 50 --out s.csv > s.log 2>&1 &
     launcher=$!
@@ -156,7 +156,7 @@ case "$case_name" in
     status=$?
     [[ $status == 130 ]] || fail "exit status $status, expected 130: $(cat s.log)"
     grep -q "interrupted by signal 2; checkpoint written" s.log || fail "not interrupted: $(cat s.log)"
-    [[ $(tail -n 1 s.csv | cut -d, -f1) -lt 15000 ]] || fail "the run ended before the signal"
+    [[ $(tail -n 1 s.csv | cut -d, -f1) -lt 6000 ]] || fail "the run ended before the signal"
     "${mpirun[@]}" -np 3 "$sges" run --resume s.csv > resume.log 2>&1 || fail "resume: $(cat resume.log)"
     diff <(drop_columns one.csv 8) <(drop_columns s.csv 8) > /dev/null || fail "history differs from 1 process"
     ;;
