@@ -258,6 +258,7 @@ int Compare(const CompareFlags& flags) {
   const std::string invoked = InvokedCommandLine();
   const std::string load_start = LoadAverage();
   std::optional<OutputLock> lock;
+  bool created = false;  // whether this command made the --out directory
   if (resume) {
     if (fs::is_directory(out) && lock.emplace(out).busy()) throw UsageError(DirectoryInUse("--resume", out));
     const nlohmann::json before = CheckResumable(out, ConfigJson(s, threads, "running").at("options"));
@@ -275,6 +276,7 @@ int Compare(const CompareFlags& flags) {
     }
   } else {
     CheckOutput(out, flags.force);
+    created = !fs::exists(out);
     fs::create_directories(out);
     if (lock.emplace(out).busy()) throw UsageError(DirectoryInUse("--out", out));
   }
@@ -286,7 +288,15 @@ int Compare(const CompareFlags& flags) {
   if (needs_tables) {
     for (auto seed : s.seeds) tables[seed] = NoiseTable::Shared(seed, s.noise_table, threads);
   }
-  Preflight(s, tables);
+  try {
+    Preflight(s, tables);
+  } catch (const UsageError&) {
+    // A refused option leaves no trace: the directory made for it goes again (it is still empty).
+    lock.reset();
+    std::error_code ignored;
+    if (created) fs::remove(out, ignored);
+    throw;
+  }
   if (!resume) ClearOutput(out);
   RemoveStaleOutputTemporaries(out);
   WriteFileAtomically((out / "compare.json").string(), ConfigJson(s, threads, "running").dump(2) + "\n");

@@ -249,8 +249,8 @@ TEST(Compare, UsageErrorsExitTwoNamingTheProblem) {
     const Outcome o = Sges(base + c.args);
     EXPECT_EQ(o.status, 2) << c.args << "\n" << o.output;
     EXPECT_NE(o.output.find(c.expected), std::string::npos) << c.args << "\n" << o.output;
+    EXPECT_FALSE(fs::exists(out)) << c.args;  // nothing written, not even an empty --out directory
   }
-  EXPECT_FALSE(fs::exists(out / "summary.csv"));
   const Outcome o = Sges("compare --dim 20");
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.output.find("--out"), std::string::npos) << o.output;
