@@ -131,6 +131,13 @@ void WriteProgressRow(std::ofstream& out, const rl::TrainRecord& r) {
   out.flush();
 }
 
+// Throws if a write to progress.csv failed (a full disk, a file size limit): its rows would be lost silently.
+void CheckProgressWritten(const std::ofstream& progress, const std::filesystem::path& dir) {
+  if (!progress) {
+    throw std::runtime_error("cannot write '" + (dir / "progress.csv").string() + "'");
+  }
+}
+
 int Train(const TrainFlags& f) {
   CheckThreadsFlag(f.threads);
   if (f.save_every < 1) throw UsageError("--save-every: " + Str(f.save_every) + " must be >= 1");
@@ -324,6 +331,7 @@ int Train(const TrainFlags& f) {
     if (!progress) throw std::runtime_error("cannot write '" + (dir / "progress.csv").string() + "'");
     WriteProgressHeader(progress);
     for (const rl::TrainRecord& r : rows) WriteProgressRow(progress, r);
+    CheckProgressWritten(progress, dir);
   });
   const nlohmann::json meta = {{"algo", c.algo}, {"seed", seed}};
   auto save_policy = [&] {
@@ -351,7 +359,10 @@ int Train(const TrainFlags& f) {
   while (!trainer.Done() && !stop->load()) {
     const rl::TrainRecord row = trainer.Step();
     rows.push_back(row);
-    WriteProgressRow(progress, row);
+    OnOutputRank([&] {
+      WriteProgressRow(progress, row);
+      CheckProgressWritten(progress, dir);
+    });
     if (row.eval.episodes > 0) last_eval = row.eval.mean;
     if (row.iteration % f.save_every == 0 || trainer.Done()) save_policy();
     if ((f.checkpoint_every > 0 && row.iteration % f.checkpoint_every == 0) || trainer.Done())

@@ -33,9 +33,10 @@ inline std::string ReadFile(const std::filesystem::path& path) {
   return content.str();
 }
 
-/// Runs `sges args` through the shell and captures its output.
-inline Outcome Sges(const std::string& args) {
-  const std::string cmd = std::string(SGES_CLI_PATH) + " " + args + " 2>&1";
+/// Runs `sges args` through the shell (after prelude, shell commands such as a ulimit) and captures its
+/// output.
+inline Outcome Sges(const std::string& args, const std::string& prelude = "") {
+  const std::string cmd = prelude + " " + std::string(SGES_CLI_PATH) + " " + args + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];

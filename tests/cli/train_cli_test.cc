@@ -191,10 +191,10 @@ TEST_F(TrainCli, BadInputExitsTwo) {
   EXPECT_EQ(Wait(Spawn({"eval", "--policy", (models / "nope.json").string()})), 2);
 }
 
-// sges run through the shell, with the model directory of the sources.
-sges_test::Outcome Sges(const std::string& args) {
+// sges run through the shell, with the model directory of the sources; prelude runs in that shell first.
+sges_test::Outcome Sges(const std::string& args, const std::string& prelude = "") {
   setenv("SGES_MODEL_DIR", SGES_MODEL_DIR_SOURCE, 1);
-  return sges_test::Sges(args);
+  return sges_test::Sges(args, prelude);
 }
 
 TEST_F(TrainCli, BadBudgetsAndFlagsExitTwoNamingThem) {
@@ -282,6 +282,23 @@ TEST_F(TrainCli, ProgressHeaderIsWrittenBeforeTheFirstIteration) {
   const std::string text = sges_test::ReadFile(csv);
   EXPECT_EQ(text.substr(0, 30), "iteration,timesteps,episodes,t") << text;
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;  // the header, and no row yet
+}
+
+// A write to progress.csv that fails (here past a file size limit of 4 KiB: 8 blocks of 512 bytes in
+// /bin/sh's ulimit, as on a full disk) ends the run with status 1 naming the file; it went on with the rows
+// lost, and failed only at its final checkpoint.
+TEST_F(TrainCli, AFailedProgressWriteEndsTheRunNamingTheFile) {
+  const fs::path dir = Dir("file_size_limit");
+  // 150 rows of about 85 bytes pass 4 KiB (and the 8 KiB of a bash /bin/sh, which counts 1 KiB blocks);
+  // config.json (under 1 KiB) and the header fit, and no checkpoint or policy is due before the end.
+  const sges_test::Outcome o = Sges(
+      "train --env Swimmer-v2 --seed 1 --iterations 150 --episode-steps 50 --save-every 1000 "
+      "--checkpoint-every 0 --eval-episodes 0 --threads 1 --quiet --out " +
+          dir.string(),
+      "ulimit -f 8; trap '' XFSZ;");
+  EXPECT_EQ(o.status, 1) << o.output;
+  EXPECT_NE(o.output.find("cannot write '" + (dir / "progress.csv").string() + "'"), std::string::npos)
+      << o.output;
 }
 
 // A policy file that is well-formed JSON but not a usable policy is named, with the field at fault; a filter
