@@ -131,7 +131,8 @@ void WriteProgressRow(std::ofstream& out, const rl::TrainRecord& r) {
   out.flush();
 }
 
-// Throws if a write to progress.csv failed (a full disk, a file size limit): its rows would be lost silently.
+// Throws if progress.csv could not be opened or written (a full disk, a file size limit): its rows would be
+// lost silently.
 void CheckProgressWritten(const std::ofstream& progress, const std::filesystem::path& dir) {
   if (!progress) {
     throw std::runtime_error("cannot write '" + (dir / "progress.csv").string() + "'");
@@ -328,7 +329,7 @@ int Train(const TrainFlags& f) {
     if (write_config) WriteFileAtomically((dir / "config.json").string(), config.dump(2) + "\n");
     // On resume the rows after the checkpoint (if the run was killed) are dropped: the file restarts from it.
     progress.open(dir / "progress.csv", std::ios::trunc);
-    if (!progress) throw std::runtime_error("cannot write '" + (dir / "progress.csv").string() + "'");
+    CheckProgressWritten(progress, dir);
     WriteProgressHeader(progress);
     for (const rl::TrainRecord& r : rows) WriteProgressRow(progress, r);
     CheckProgressWritten(progress, dir);
