@@ -3,12 +3,34 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace sges {
+namespace {
+
+// Stands for the exponent of a zero column, which takes no part in choosing the scale.
+constexpr int kZeroColumn = std::numeric_limits<int>::min();
+// Binary exponents of doubles lie in [-1073, 1024]: a saved exponent outside is no run's.
+constexpr int kMinExponent = -1074;
+constexpr int kMaxExponent = 1024;
+
+// Returns e with the largest |entry| of v in [2^(e-1), 2^e), kZeroColumn for a zero v, and 0 for a v with
+// non-finite entries (left unscaled: its Gram entries are not finite whatever the scale).
+int ExponentOf(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  if (!v.allFinite()) return 0;
+  const double top = v.cwiseAbs().maxCoeff();
+  if (top == 0.0) return kZeroColumn;
+  int e = 0;
+  std::frexp(top, &e);
+  return e;
+}
+
+}  // namespace
 
 GradientArchive::GradientArchive(int n, int capacity)
     : g_(Eigen::MatrixXd::Zero(n, capacity)), gram_(Eigen::MatrixXd::Zero(capacity, capacity)), coef_(0, 0) {
@@ -16,6 +38,7 @@ GradientArchive::GradientArchive(int n, int capacity)
   if (capacity < 1) {
     throw std::invalid_argument("GradientArchive: capacity (" + std::to_string(capacity) + ") must be >= 1");
   }
+  col_exp_.assign(static_cast<size_t>(capacity), kZeroColumn);
 }
 
 void GradientArchive::Push(const Eigen::Ref<const Eigen::VectorXd>& g) {
@@ -24,14 +47,35 @@ void GradientArchive::Push(const Eigen::Ref<const Eigen::VectorXd>& g) {
                                 ", expected " + std::to_string(g_.rows()));
   }
   const int s = next_;
-  g_.col(s) = g;
+  col_exp_[static_cast<size_t>(s)] = ExponentOf(g);
   if (size_ < capacity()) ++size_;
   next_ = (next_ + 1) % capacity();
+  Rescale();
+  if (exponent_ == 0) {
+    g_.col(s) = g;
+  } else {
+    const int e = exponent_;
+    g_.col(s) = g.unaryExpr([e](double x) { return std::ldexp(x, -e); });
+  }
   // Only row and column s of the Gram matrix change.
   Eigen::VectorXd dots = g_.leftCols(size_).transpose() * g_.col(s);
   gram_.row(s).head(size_) = dots.transpose();
   gram_.col(s).head(size_) = dots;
   RefreshBasis();
+}
+
+void GradientArchive::Rescale() {
+  int top = kZeroColumn;
+  for (int i = 0; i < size_; ++i) top = std::max(top, col_exp_[static_cast<size_t>(i)]);
+  const int want = (top == kZeroColumn || std::abs(top) <= kExponentRange) ? 0 : top;
+  if (want == exponent_) return;
+  // Powers of two scale exactly; entries pushed below the smallest double are negligible next to the top.
+  // The Gram matrix is recomputed rather than scaled: entries that underflowed at the old scale are lost.
+  const int shift = exponent_ - want;
+  auto g = g_.leftCols(size_);
+  g = g.unaryExpr([shift](double x) { return std::ldexp(x, shift); });
+  gram_.topLeftCorner(size_, size_).noalias() = g.transpose() * g;
+  exponent_ = want;
 }
 
 void GradientArchive::RefreshBasis() {
@@ -89,6 +133,8 @@ void GradientArchive::SaveState(nlohmann::json* state) const {
   std::vector<double> gram(gram_.data(), gram_.data() + gram_.size());
   *state = {{"n", g_.rows()}, {"capacity", g_.cols()}, {"size", size_},
             {"next", next_},  {"columns", data},       {"gram", gram}};
+  // Written only when the estimates are scaled, so that ordinary states are as before.
+  if (exponent_ != 0) (*state)["exponent"] = exponent_;
 }
 
 void GradientArchive::LoadState(const nlohmann::json& state) {
@@ -103,6 +149,12 @@ void GradientArchive::LoadState(const nlohmann::json& state) {
   const auto gram = state.at("gram").get<std::vector<double>>();
   const int size = state.at("size").get<int>();
   const int next = state.at("next").get<int>();
+  const int exponent = state.contains("exponent") ? state.at("exponent").get<int>() : 0;
+  if (exponent < kMinExponent || exponent > kMaxExponent) {
+    throw std::invalid_argument("GradientArchive: saved exponent = " + std::to_string(exponent) +
+                                " is outside [" + std::to_string(kMinExponent) + ", " +
+                                std::to_string(kMaxExponent) + "]");
+  }
   if (static_cast<Eigen::Index>(data.size()) != n * k || static_cast<Eigen::Index>(gram.size()) != k * k ||
       size < 0 || size > k || next < 0 || next >= k) {
     throw std::invalid_argument("GradientArchive: saved archive is inconsistent");
@@ -116,6 +168,11 @@ void GradientArchive::LoadState(const nlohmann::json& state) {
   size_ = size;
   next_ = next;
   gram_ = Eigen::Map<const Eigen::MatrixXd>(gram.data(), k, k);
+  exponent_ = exponent;
+  for (int i = 0; i < k; ++i) {
+    const int e = i < size ? ExponentOf(g_.col(i)) : kZeroColumn;
+    col_exp_[static_cast<size_t>(i)] = (e == kZeroColumn || !g_.col(i).allFinite()) ? e : e + exponent;
+  }
   RefreshBasis();
 }
 

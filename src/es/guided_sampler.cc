@@ -63,17 +63,22 @@ void GuidedSampler::SetSurrogates(const Eigen::Ref<const Eigen::MatrixXd>& g) {
   if (!g.allFinite())
     throw std::invalid_argument("GuidedSampler::SetSurrogates: surrogates have non-finite entries");
   // Only the span matters: normalise each column so that the archive's relative rank tolerance compares
-  // directions, not lengths. Zero columns carry no direction and are left out.
+  // directions, not lengths. Zero columns carry no direction and are left out. The plain norm of a column
+  // of ~1e-200 is 0 (it would be left out) and of ~1e200 is inf (pushed as zero): those take stableNorm.
   std::vector<int> used;
+  std::vector<double> norms(static_cast<size_t>(g.cols()));
   for (int j = 0; j < g.cols(); ++j) {
-    if (g.col(j).norm() > 0.0) used.push_back(j);
+    double norm = g.col(j).norm();
+    if (!(norm > 1e-150 && norm < 1e150)) norm = g.col(j).stableNorm();
+    norms[static_cast<size_t>(j)] = norm;
+    if (norm > 0.0) used.push_back(j);
   }
   if (used.empty()) {
     surrogates_.reset();
     return;
   }
   auto archive = std::make_unique<GradientArchive>(n_, static_cast<int>(used.size()));
-  for (int j : used) archive->Push(g.col(j) / g.col(j).norm());
+  for (int j : used) archive->Push(g.col(j) / norms[static_cast<size_t>(j)]);
   surrogates_ = std::move(archive);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/QR>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "edited_state.h"
@@ -106,6 +107,61 @@ TEST(GradientArchive, LoadStateRefusesARingPositionNoPushesProduce) {
   EXPECT_EQ(saved.at("next"), 1);
   b.LoadState(saved);
   EXPECT_EQ(b.columns(), a.columns());
+}
+
+// Estimates of norm ~1e200 or ~1e-200 have a Gram matrix outside double's range; stored scaled by a
+// power of two they give exactly the basis of the same estimates at an ordinary scale.
+TEST(GradientArchive, ExtremeScalesGiveTheSameBasisBitForBit) {
+  const int n = 30, k = 4;
+  for (const int e : {700, -700}) {
+    GradientArchive plain(n, k), scaled(n, k);
+    for (int i = 0; i < 6; ++i) {
+      const Eigen::VectorXd g = InitialPoint(20 + i, n);
+      plain.Push(g);
+      scaled.Push(g.unaryExpr([e](double x) { return std::ldexp(x, e); }));
+    }
+    EXPECT_EQ(plain.exponent(), 0);
+    EXPECT_NE(scaled.exponent(), 0) << e;
+    ASSERT_EQ(scaled.rank(), k) << e;  // unscaled, the Gram matrix is inf (e = 700) or 0 (e = -700)
+    EXPECT_EQ(scaled.Basis(), plain.Basis()) << e;
+    const Eigen::VectorXd v = InitialPoint(99, n);
+    Eigen::VectorXd a(k), b(k);
+    plain.ProjectCoordinates(v, a);
+    scaled.ProjectCoordinates(v, b);
+    EXPECT_EQ(a, b) << e;
+  }
+}
+
+// Once the extreme estimates have left the ring, the scale returns to 1 and the columns are the estimates.
+TEST(GradientArchive, ScaleFollowsTheStoredEstimatesAndRoundTrips) {
+  using testing::Edited;
+  using testing::ExpectRefusedAndKept;
+  const int n = 10, k = 2;
+  GradientArchive a(n, k), b(n, k);
+  a.Push(1e250 * InitialPoint(1, n));
+  a.Push(1e250 * InitialPoint(2, n));
+  EXPECT_GT(a.exponent(), 800);
+  ASSERT_EQ(a.rank(), 2);
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  EXPECT_EQ(saved.at("exponent"), a.exponent());
+  b.LoadState(nlohmann::json::parse(saved.dump()));
+  EXPECT_EQ(b.exponent(), a.exponent());
+  EXPECT_EQ(b.Basis(), a.Basis());
+  for (GradientArchive* x : {&a, &b}) {
+    x->Push(InitialPoint(3, n));
+    EXPECT_GT(x->exponent(), 800);
+    x->Push(InitialPoint(4, n));  // both 1e250 ones evicted
+    EXPECT_EQ(x->exponent(), 0);
+    EXPECT_EQ(x->columns().col(0), InitialPoint(3, n));
+    EXPECT_EQ(x->columns().col(1), InitialPoint(4, n));
+    EXPECT_EQ(x->rank(), 2);
+  }
+  EXPECT_EQ(b.Basis(), a.Basis());
+  a.SaveState(&saved);
+  EXPECT_FALSE(saved.contains("exponent"));
+  ExpectRefusedAndKept(b, Edited(saved, "/exponent", 5000),
+                       "GradientArchive: saved exponent = 5000 is outside [-1074, 1024]");
 }
 
 TEST(GradientArchive, RejectsBadSizes) {

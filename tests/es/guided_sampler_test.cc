@@ -192,6 +192,22 @@ TEST(GuidedSampler, SurrogateGradientsReplaceTheArchiveWhenGiven) {
   EXPECT_GT(residual_outside(Draw(s, Table(), Normalization::kGaussian, 1), span), 0.1);
 }
 
+// Only the surrogates' directions matter: scaled to 1e-200 or 1e200 they guide exactly as at norm ~1 (the
+// plain norm underflowed to 0 and dropped them, or overflowed to inf and pushed zeros).
+TEST(GuidedSampler, SurrogatesOfExtremeNormGuideAsAtAnOrdinaryOne) {
+  Eigen::MatrixXd surrogates(kN, 2);
+  surrogates << InitialPoint(1, kN), InitialPoint(2, kN);
+  GuidedSampler plain(kN, Options(0.5));
+  plain.SetSurrogates(surrogates);
+  ASSERT_EQ(plain.subspace_rank(), 2);
+  for (const double scale : {1e-200, 1e200}) {
+    GuidedSampler s(kN, Options(0.5));
+    s.SetSurrogates(scale * surrogates);
+    EXPECT_EQ(s.subspace_rank(), 2) << scale;
+    EXPECT_LT((s.Basis() - plain.Basis()).cwiseAbs().maxCoeff(), 1e-12) << scale;
+  }
+}
+
 TEST(GuidedSampler, SurrogateCallbackIsAskedAtEveryIteration) {
   GuidedOptions o = Options(0.0);
   std::vector<std::int64_t> asked;
