@@ -83,7 +83,10 @@ std::string SeedsText(const std::vector<std::uint64_t>& seeds) {
 template <typename T>
 std::string JoinNumbers(const std::vector<T>& values) {
   std::string text;
-  for (const auto& v : values) text += (text.empty() ? "" : ",") + Str(v);
+  for (const auto& v : values) {
+    if (!text.empty()) text += ',';
+    text += Str(v);
+  }
   return text;
 }
 

@@ -106,9 +106,21 @@ void ProgressMeter::PrintLocked() {
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
   const int total = static_cast<int>(keys_.size());
   const double left = SecondsLeftLocked();
-  std::string line = "[" + std::to_string(num_done_) + "/" + std::to_string(total) + " done] elapsed " +
-                     FormatDuration(elapsed) + ", " +
-                     (left < 0 ? std::string("time left ?") : "~" + FormatDuration(left) + " left");
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "literal" + std::string&&.
+  std::string line = "[";
+  line += std::to_string(num_done_);
+  line += '/';
+  line += std::to_string(total);
+  line += " done] elapsed ";
+  line += FormatDuration(elapsed);
+  line += ", ";
+  if (left < 0) {
+    line += "time left ?";
+  } else {
+    line += '~';
+    line += FormatDuration(left);
+    line += " left";
+  }
   if (!running_.empty()) {
     line += " | running: ";
     bool first = true;

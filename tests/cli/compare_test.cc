@@ -176,7 +176,9 @@ TEST_F(CompareTest, FiguresAreDrawnWhenGnuplotIsInstalled) {
     for (const char* ext : {".png", ".svg"}) {
       const fs::path image = *one_ / "figures" / (std::string(name) + ext);
       EXPECT_TRUE(fs::exists(image)) << image;
-      if (fs::exists(image)) EXPECT_GT(fs::file_size(image), 1000u) << image;
+      if (fs::exists(image)) {
+        EXPECT_GT(fs::file_size(image), 1000u) << image;
+      }
     }
   }
 }

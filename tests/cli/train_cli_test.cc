@@ -161,7 +161,9 @@ TEST_F(TrainCli, ResumedWithALargerBudgetTrainsOnAsIfGivenItFromTheStart) {
   // Evaluations: the same at iterations 4 and 8; the extended run also evaluated at its first end (5).
   std::istringstream a(Progress(extended)), b(Progress(full));
   for (std::string la, lb; std::getline(a, la) && std::getline(b, lb);) {
-    if (la.rfind("5,", 0) != 0) EXPECT_EQ(la, lb);
+    if (la.rfind("5,", 0) != 0) {
+      EXPECT_EQ(la, lb);
+    }
   }
   // The new budget is the run's: a plain --resume finds it complete.
   EXPECT_NE(sges_test::ReadFile(extended / "config.json").find("\"timesteps\": 64000"), std::string::npos);

@@ -88,7 +88,9 @@ TEST(RemoveStaleTemporaries, RemovesOnlyTheTemporariesOfDeadProcesses) {
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(removed, expected);
   for (const auto& name : kept) {
-    if (name != "other.csv.tmp." + dead) EXPECT_TRUE(fs::exists(dir / name)) << name;
+    if (name != "other.csv.tmp." + dead) {
+      EXPECT_TRUE(fs::exists(dir / name)) << name;
+    }
   }
   EXPECT_TRUE(fs::is_directory(dir / ("h.csv.tmp.1" + dead)));
   EXPECT_TRUE(fs::is_symlink(dir / ("h.csv.tmp.2" + dead)));

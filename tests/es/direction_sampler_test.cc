@@ -29,7 +29,9 @@ TEST(TableSlices, ConsecutiveIndicesTakeConsecutiveDisjointSlices) {
     ASSERT_GE(a, 0);
     ASSERT_LT(a, span);
     // Either the next slice starts where this one ends, or the run wrapped around the table's end.
-    if (b != a + n) EXPECT_EQ(b, (a + n) % span) << "index " << i;
+    if (b != a + n) {
+      EXPECT_EQ(b, (a + n) % span) << "index " << i;
+    }
   }
 }
 

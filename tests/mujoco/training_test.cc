@@ -58,7 +58,9 @@ TEST(MujocoTraining, SameRunForOneAndTwoThreads) {
       EXPECT_EQ(a[i].timesteps, b[i].timesteps) << env;
       EXPECT_EQ(a[i].train_return_mean, b[i].train_return_mean) << env;
       EXPECT_EQ(a[i].eval.episodes, b[i].eval.episodes) << env;
-      if (a[i].eval.episodes > 0) EXPECT_EQ(a[i].eval.mean, b[i].eval.mean) << env;
+      if (a[i].eval.episodes > 0) {
+        EXPECT_EQ(a[i].eval.mean, b[i].eval.mean) << env;
+      }
     }
     EXPECT_EQ(w1, w2) << env;
   }
@@ -76,8 +78,8 @@ TEST(MujocoTraining, ShortSwimmerTrainingImprovesItsReturn) {
   Eigen::VectorXd w;
   const auto rows = Train("Swimmer-v2", 2, t, &w);
   ASSERT_EQ(rows.size(), 40u);
-  std::cout << "Swimmer evaluation return: " << rows[4].eval.mean << " at iteration 5, " << rows.back().eval.mean
-            << " at iteration 40\n";
+  std::cout << "Swimmer evaluation return: " << rows[4].eval.mean << " at iteration 5, "
+            << rows.back().eval.mean << " at iteration 40\n";
   EXPECT_EQ(rows.back().timesteps, 80000);
   EXPECT_GT(rows.back().eval.mean, rows[4].eval.mean + 20.0)
       << "from " << rows[4].eval.mean << " to " << rows.back().eval.mean;

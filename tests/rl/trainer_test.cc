@@ -57,7 +57,9 @@ void ExpectSameRows(const std::vector<TrainRecord>& a, const std::vector<TrainRe
     EXPECT_EQ(a[i].timesteps, b[i].timesteps) << i;
     EXPECT_EQ(a[i].train_return_mean, b[i].train_return_mean) << i;
     EXPECT_EQ(a[i].eval.episodes, b[i].eval.episodes) << i;
-    if (a[i].eval.episodes > 0) EXPECT_EQ(a[i].eval.mean, b[i].eval.mean) << i;
+    if (a[i].eval.episodes > 0) {
+      EXPECT_EQ(a[i].eval.mean, b[i].eval.mean) << i;
+    }
     EXPECT_EQ(a[i].alpha, b[i].alpha) << i;
   }
 }
