@@ -9,7 +9,7 @@
 
 namespace sges {
 
-const char* ToString(Termination termination) {
+std::string ToString(Termination termination) {
   switch (termination) {
     case Termination::kNotRun:
       return "not_run";
@@ -26,7 +26,7 @@ const char* ToString(Termination termination) {
     case Termination::kUserStopped:
       return "user_stopped";
   }
-  return "unknown";
+  return InvalidEnumName("Termination", static_cast<int>(termination));
 }
 
 bool IsFailure(Termination termination) { return termination == Termination::kNonFiniteValue; }

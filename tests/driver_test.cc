@@ -365,5 +365,20 @@ TEST(RunResultJson, RefusesValuesNoRunProduces) {
   EXPECT_EQ(RunResultFromJson(ToJson(none)).history.size(), 1u);
 }
 
+// A termination cast in from an integer is named as invalid (it was "unknown"), and matches none of the
+// names that the CLI compares a saved result's termination with.
+TEST(Termination, ToStringNamesAValueOutsideTheEnumAsInvalid) {
+  EXPECT_EQ(ToString(static_cast<Termination>(9)), "invalid Termination (9)");
+  for (Termination t : {Termination::kNotRun, Termination::kBudgetExhausted, Termination::kMaxIterations,
+                        Termination::kTargetReached, Termination::kTimeLimit, Termination::kNonFiniteValue,
+                        Termination::kUserStopped}) {
+    EXPECT_NE(ToString(t), ToString(static_cast<Termination>(9)));
+    EXPECT_EQ(ToString(t).find("invalid"), std::string::npos) << ToString(t);
+  }
+  RunResult r;
+  r.termination = static_cast<Termination>(9);
+  EXPECT_EQ(ToJson(r).at("termination"), "invalid Termination (9)");
+}
+
 }  // namespace
 }  // namespace sges

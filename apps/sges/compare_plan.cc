@@ -67,7 +67,7 @@ std::string FuncTitle(const std::string& func) {
   return title;
 }
 
-const char* ToString(RunKind kind) {
+std::string ToString(RunKind kind) {
   switch (kind) {
     case RunKind::kLrTrial:
       return "lr-trial";
@@ -78,7 +78,7 @@ const char* ToString(RunKind kind) {
     case RunKind::kSubspace:
       return "k";
   }
-  return "?";
+  return InvalidEnumName("RunKind", static_cast<int>(kind));
 }
 
 std::string RunSpec::CsvPath() const {

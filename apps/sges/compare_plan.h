@@ -44,8 +44,8 @@ enum class RunKind {
   kSubspace,  ///< SGES on Sphere with another k (Fig. 2c).
 };
 
-/// Returns "lr-trial", "grid", "variance" or "k".
-const char* ToString(RunKind kind);
+/// Returns "lr-trial", "grid", "variance" or "k"; "invalid RunKind (n)" for n outside them.
+std::string ToString(RunKind kind);
 
 /// One run of one strategy on one function.
 struct RunSpec {

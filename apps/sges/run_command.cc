@@ -235,7 +235,7 @@ int Run(const RunFlags& flags) {
       "best=%.6g seconds=%.3f termination=%s\n",
       config.algo.c_str(), flags.func.c_str(), flags.dim, static_cast<unsigned long long>(seed),
       static_cast<long long>(result.iterations), static_cast<long long>(result.evaluations),
-      result.final_loss, result.best_value, result.seconds, ToString(result.termination));
+      result.final_loss, result.best_value, result.seconds, ToString(result.termination).c_str());
   // Every rank stopped after the same iteration, but the signal may have reached only one of them.
   const int signal = result.termination == Termination::kUserStopped ? AgreedStopSignal() : 0;
   if (signal != 0) {

@@ -31,8 +31,9 @@ enum class Termination {
   kUserStopped,      ///< The iteration callback asked to stop.
 };
 
-/// Returns the snake_case name of a termination ("budget_exhausted", ...).
-const char* ToString(Termination termination);
+/// Returns the snake_case name of a termination ("budget_exhausted", ...), "invalid Termination (n)" for n
+/// outside the enumerators.
+std::string ToString(Termination termination);
 /// Returns true if the termination means the run failed (only kNonFiniteValue).
 bool IsFailure(Termination termination);
 

@@ -11,8 +11,14 @@
 
 namespace sges {
 
-const char* ToString(AseboRatio ratio) {
-  return ratio == AseboRatio::kInOverOut ? "in-over-out" : "out-over-in";
+std::string ToString(AseboRatio ratio) {
+  switch (ratio) {
+    case AseboRatio::kInOverOut:
+      return "in-over-out";
+    case AseboRatio::kOutOverIn:
+      return "out-over-in";
+  }
+  return InvalidEnumName("AseboRatio", static_cast<int>(ratio));
 }
 
 AseboRatio AseboRatioFromString(const std::string& text) {
@@ -22,8 +28,14 @@ AseboRatio AseboRatioFromString(const std::string& text) {
                               "' (expected in-over-out or out-over-in)");
 }
 
-const char* ToString(AseboComplement complement) {
-  return complement == AseboComplement::kFullSpace ? "full" : "history";
+std::string ToString(AseboComplement complement) {
+  switch (complement) {
+    case AseboComplement::kFullSpace:
+      return "full";
+    case AseboComplement::kHistory:
+      return "history";
+  }
+  return InvalidEnumName("AseboComplement", static_cast<int>(complement));
 }
 
 AseboComplement AseboComplementFromString(const std::string& text) {

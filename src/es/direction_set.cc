@@ -2,9 +2,11 @@
 
 #include <stdexcept>
 
+#include "sges/core/format.h"
+
 namespace sges {
 
-const char* ToString(Origin origin) {
+std::string ToString(Origin origin) {
   switch (origin) {
     case Origin::kFull:
       return "full";
@@ -13,17 +15,24 @@ const char* ToString(Origin origin) {
     case Origin::kComplement:
       return "complement";
   }
-  return "unknown";
+  return InvalidEnumName("Origin", static_cast<int>(origin));
 }
 
-const char* ToString(Normalization normalization) {
-  return normalization == Normalization::kGaussian ? "gaussian" : "exact-norm";
+std::string ToString(Normalization normalization) {
+  switch (normalization) {
+    case Normalization::kGaussian:
+      return "gaussian";
+    case Normalization::kExactNorm:
+      return "exact-norm";
+  }
+  return InvalidEnumName("Normalization", static_cast<int>(normalization));
 }
 
 Normalization NormalizationFromString(const std::string& text) {
   if (text == "gaussian") return Normalization::kGaussian;
   if (text == "exact-norm") return Normalization::kExactNorm;
-  throw std::invalid_argument("normalization: unknown value '" + text + "' (expected gaussian or exact-norm)");
+  throw std::invalid_argument("normalization: unknown value '" + text +
+                              "' (expected gaussian or exact-norm)");
 }
 
 }  // namespace sges

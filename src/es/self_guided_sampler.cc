@@ -11,8 +11,14 @@
 
 namespace sges {
 
-const char* ToString(Exploration exploration) {
-  return exploration == Exploration::kFullSpace ? "full" : "complement";
+std::string ToString(Exploration exploration) {
+  switch (exploration) {
+    case Exploration::kFullSpace:
+      return "full";
+    case Exploration::kComplement:
+      return "complement";
+  }
+  return InvalidEnumName("Exploration", static_cast<int>(exploration));
 }
 
 Exploration ExplorationFromString(const std::string& text) {

@@ -9,7 +9,7 @@
 
 namespace sges {
 
-const char* ToString(StepKind kind) {
+std::string ToString(StepKind kind) {
   switch (kind) {
     case StepKind::kSgd:
       return "sgd";
@@ -18,7 +18,7 @@ const char* ToString(StepKind kind) {
     case StepKind::kAdam:
       return "adam";
   }
-  return "unknown";
+  return InvalidEnumName("StepKind", static_cast<int>(kind));
 }
 
 StepKind StepKindFromString(const std::string& text) {

@@ -398,5 +398,20 @@ TEST(Asebo, ConvergesOnSphere) {
   EXPECT_LT(r.final_loss, 0.40) << r.BriefReport();
 }
 
+// A ratio or complement cast in from an integer was named out-over-in or history, which parse as valid
+// values; it is now named as invalid.
+TEST(AseboSampler, ToStringNamesAValueOutsideTheEnumAsInvalid) {
+  EXPECT_EQ(ToString(static_cast<AseboRatio>(2)), "invalid AseboRatio (2)");
+  EXPECT_EQ(ToString(static_cast<AseboComplement>(5)), "invalid AseboComplement (5)");
+  EXPECT_THROW(AseboRatioFromString(ToString(static_cast<AseboRatio>(2))), std::invalid_argument);
+  EXPECT_THROW(AseboComplementFromString(ToString(static_cast<AseboComplement>(5))), std::invalid_argument);
+  for (AseboRatio r : {AseboRatio::kInOverOut, AseboRatio::kOutOverIn}) {
+    EXPECT_EQ(AseboRatioFromString(ToString(r)), r);
+  }
+  for (AseboComplement c : {AseboComplement::kFullSpace, AseboComplement::kHistory}) {
+    EXPECT_EQ(AseboComplementFromString(ToString(c)), c);
+  }
+}
+
 }  // namespace
 }  // namespace sges

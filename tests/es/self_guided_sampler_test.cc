@@ -205,5 +205,15 @@ TEST(SelfGuidedSampler, ExplorationOutsideTheEnumIsRefusedNamingTheValue) {
   EXPECT_TRUE(o.IsValid(100, &why));
 }
 
+// An exploration cast in from an integer was named complement, which parses as valid; it is now named as
+// invalid.
+TEST(SelfGuidedSampler, ToStringNamesAnExplorationOutsideTheEnumAsInvalid) {
+  EXPECT_EQ(ToString(static_cast<Exploration>(2)), "invalid Exploration (2)");
+  EXPECT_THROW(ExplorationFromString(ToString(static_cast<Exploration>(2))), std::invalid_argument);
+  for (Exploration e : {Exploration::kFullSpace, Exploration::kComplement}) {
+    EXPECT_EQ(ExplorationFromString(ToString(e)), e);
+  }
+}
+
 }  // namespace
 }  // namespace sges

@@ -113,5 +113,16 @@ TEST(StepRule, KindOutsideTheEnumIsRefusedNamingTheValue) {
   }
 }
 
+// A kind cast in from an integer is named as invalid, never as one of the kinds (a config written with that
+// name would be read back as a valid kind), and the name does not parse.
+TEST(StepRule, ToStringNamesAKindOutsideTheEnumAsInvalid) {
+  EXPECT_EQ(ToString(static_cast<StepKind>(7)), "invalid StepKind (7)");
+  EXPECT_EQ(ToString(static_cast<StepKind>(-1)), "invalid StepKind (-1)");
+  EXPECT_THROW(StepKindFromString(ToString(static_cast<StepKind>(7))), std::invalid_argument);
+  for (StepKind kind : {StepKind::kSgd, StepKind::kMomentum, StepKind::kAdam}) {
+    EXPECT_EQ(StepKindFromString(ToString(kind)), kind);
+  }
+}
+
 }  // namespace
 }  // namespace sges

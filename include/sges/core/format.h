@@ -12,5 +12,10 @@ std::string Str(double value);
 inline std::string Str(int value) { return std::to_string(value); }
 /// Formats a 64-bit integer.
 inline std::string Str(std::int64_t value) { return std::to_string(value); }
+/// Returns "invalid <type> (<value>)": what ToString names an enum value outside its enumerators, so that
+/// no such value is ever written or shown as one of them.
+inline std::string InvalidEnumName(const char* type, int value) {
+  return std::string("invalid ") + type + " (" + std::to_string(value) + ")";
+}
 
 }  // namespace sges

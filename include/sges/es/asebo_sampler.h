@@ -16,8 +16,8 @@ enum class AseboRatio {
   kOutOverIn,  ///< a = |(I - U U^T) g| / |U U^T g|: the ASEBO paper's rule.
 };
 
-/// Returns "in-over-out" or "out-over-in".
-const char* ToString(AseboRatio ratio);
+/// Returns "in-over-out" or "out-over-in"; "invalid AseboRatio (n)" for n outside them.
+std::string ToString(AseboRatio ratio);
 /// Parses "in-over-out" or "out-over-in"; throws std::invalid_argument naming the value otherwise.
 AseboRatio AseboRatioFromString(const std::string& text);
 
@@ -27,8 +27,8 @@ enum class AseboComplement {
   kHistory,  ///< g along the covariance's other kept eigenvectors, as the ASEBO code's PCA of past estimates.
 };
 
-/// Returns "full" or "history".
-const char* ToString(AseboComplement complement);
+/// Returns "full" or "history"; "invalid AseboComplement (n)" for n outside them.
+std::string ToString(AseboComplement complement);
 /// Parses "full" or "history"; throws std::invalid_argument naming the value otherwise.
 AseboComplement AseboComplementFromString(const std::string& text);
 

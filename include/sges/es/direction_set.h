@@ -2,7 +2,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <string>
 #include <vector>
 
@@ -15,8 +14,8 @@ enum class Origin {
   kComplement,  ///< The orthogonal complement of span(U).
 };
 
-/// Returns "full", "subspace" or "complement".
-const char* ToString(Origin origin);
+/// Returns "full", "subspace" or "complement"; "invalid Origin (n)" for n outside them.
+std::string ToString(Origin origin);
 
 /// Direction i is scale[i] * raw[i], where raw[i] points at n contiguous doubles.
 ///
@@ -31,7 +30,9 @@ struct DirectionSet {
   /// Returns the number of directions.
   int size() const { return static_cast<int>(raw.size()); }
   /// Returns direction i as a map of its raw vector (without the scale).
-  Eigen::Map<const Eigen::VectorXd> Raw(int i, int n) const { return Eigen::Map<const Eigen::VectorXd>(raw[i], n); }
+  Eigen::Map<const Eigen::VectorXd> Raw(int i, int n) const {
+    return Eigen::Map<const Eigen::VectorXd>(raw[i], n);
+  }
   /// Empties the set, keeping the buffer.
   void Clear() {
     raw.clear();
@@ -46,8 +47,8 @@ enum class Normalization {
   kExactNorm,  ///< |eps| = sqrt(n) exactly for every direction (authors' RL code).
 };
 
-/// Returns "gaussian" or "exact-norm".
-const char* ToString(Normalization normalization);
+/// Returns "gaussian" or "exact-norm"; "invalid Normalization (n)" for n outside them.
+std::string ToString(Normalization normalization);
 /// Parses "gaussian" or "exact-norm"; throws std::invalid_argument naming the value otherwise.
 Normalization NormalizationFromString(const std::string& text);
 

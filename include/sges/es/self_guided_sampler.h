@@ -15,8 +15,8 @@ enum class Exploration {
   kComplement,  ///< N(0, I - U U^T), scaled to E|eps|^2 = n, as the paper's Eq. 2 states.
 };
 
-/// Returns "full" or "complement".
-const char* ToString(Exploration exploration);
+/// Returns "full" or "complement"; "invalid Exploration (n)" for n outside them.
+std::string ToString(Exploration exploration);
 /// Parses "full" or "complement"; throws std::invalid_argument naming the value otherwise.
 Exploration ExplorationFromString(const std::string& text);
 

@@ -15,8 +15,8 @@ enum class StepKind {
   kAdam,      ///< Kingma & Ba (2015) with bias correction.
 };
 
-/// Returns "sgd", "momentum" or "adam".
-const char* ToString(StepKind kind);
+/// Returns "sgd", "momentum" or "adam"; "invalid StepKind (n)" for n outside them.
+std::string ToString(StepKind kind);
 /// Parses "sgd", "momentum" or "adam"; throws std::invalid_argument naming the value otherwise.
 StepKind StepKindFromString(const std::string& text);
 
