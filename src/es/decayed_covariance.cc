@@ -199,38 +199,62 @@ void DecayedCovariance::SaveState(nlohmann::json* state) const {
 }
 
 void DecayedCovariance::LoadState(const nlohmann::json& state) {
-  const int n = state.at("n").get<int>();
-  const double decay = state.at("decay").get<double>();
-  const double truncation = state.at("truncation").get<double>();
-  const int min_rank = state.at("min_rank").get<int>();
+  // Everything is read and checked into locals first: a state that does not fit leaves the object as it was.
+  int n = 0, min_rank = 0, m0 = 0, m = 0;
+  double decay = 0.0, truncation = 0.0, trace = 0.0, dropped = 0.0;
+  std::vector<double> basis, rotation, values;
+  std::int64_t pushes = 0;
+  bool healthy = true;
+  try {
+    n = state.at("n").get<int>();
+    decay = state.at("decay").get<double>();
+    truncation = state.at("truncation").get<double>();
+    min_rank = state.at("min_rank").get<int>();
+    m0 = state.at("stored_columns").get<int>();
+    m = state.at("rank").get<int>();
+    basis = state.at("basis").get<std::vector<double>>();
+    rotation = state.at("rotation").get<std::vector<double>>();
+    values = state.at("eigenvalues").get<std::vector<double>>();
+    trace = state.at("trace").get<double>();
+    dropped = state.at("dropped").get<double>();
+    pushes = state.at("pushes").get<std::int64_t>();
+    healthy = state.at("healthy").get<bool>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("DecayedCovariance: malformed state (") + e.what() + ")");
+  }
   if (n != n_ || decay != decay_ || truncation != truncation_ || min_rank != min_rank_) {
     throw std::invalid_argument("DecayedCovariance: saved state has n = " + Str(n) +
                                 ", decay = " + Str(decay) + ", truncation = " + Str(truncation) +
                                 ", min_rank = " + Str(min_rank) + "; expected " + Str(n_) + ", " +
                                 Str(decay_) + ", " + Str(truncation_) + ", " + Str(min_rank_));
   }
-  const int m0 = state.at("stored_columns").get<int>();
-  const int m = state.at("rank").get<int>();
-  const auto basis = state.at("basis").get<std::vector<double>>();
-  const auto rotation = state.at("rotation").get<std::vector<double>>();
-  const auto values = state.at("eigenvalues").get<std::vector<double>>();
   if (m0 < 0 || m < 0 || m > m0 || basis.size() != static_cast<size_t>(n) * static_cast<size_t>(m0) ||
       rotation.size() != static_cast<size_t>(m0) * static_cast<size_t>(m) ||
       values.size() != static_cast<size_t>(m)) {
     throw std::invalid_argument("DecayedCovariance: saved state is inconsistent");
   }
-  const auto pushes = state.at("pushes").get<std::int64_t>();
   if (pushes < 0)
     throw std::invalid_argument("DecayedCovariance: saved pushes = " + Str(pushes) + " must be >= 0");
+  // A push adds at most one column to B (a failed one adds none, and is not counted).
+  if (m0 > pushes) {
+    throw std::invalid_argument("DecayedCovariance: saved stored_columns = " + Str(m0) +
+                                " must be <= pushes = " + Str(pushes));
+  }
+  // Both are decayed sums of squares and of dropped eigenvalues clamped at 0: never below 0 (NaN is left
+  // alone: 0 * inf, after a squared norm that overflowed, makes the trace NaN when decay = 0).
+  if (trace < 0.0)
+    throw std::invalid_argument("DecayedCovariance: saved trace = " + Str(trace) + " must be >= 0");
+  if (dropped < 0.0)
+    throw std::invalid_argument("DecayedCovariance: saved dropped = " + Str(dropped) + " must be >= 0");
   b_.resize(n_, std::max(8, m0));
   if (m0 > 0) b_.leftCols(m0) = Eigen::Map<const Eigen::MatrixXd>(basis.data(), n_, m0);
   m0_ = m0;
   r_ = Eigen::Map<const Eigen::VectorXd>(rotation.data(), static_cast<Eigen::Index>(rotation.size()));
   d_ = Eigen::Map<const Eigen::VectorXd>(values.data(), m);
-  trace_ = state.at("trace").get<double>();
-  dropped_ = state.at("dropped").get<double>();
+  trace_ = trace;
+  dropped_ = dropped;
   pushes_ = pushes;
-  healthy_ = state.at("healthy").get<bool>();
+  healthy_ = healthy;
 }
 
 }  // namespace sges

@@ -93,6 +93,51 @@ TEST(DecayedCovariance, LoadStateRefusesANegativePushCount) {
                                 "DecayedCovariance: saved pushes = -1 must be >= 0");
 }
 
+// Sums of squares and of dropped eigenvalues are never negative, and a push adds at most one column to B:
+// a state edited otherwise is refused naming the field, the covariance left as it was. A state saved before
+// the first push still loads.
+TEST(DecayedCovariance, LoadStateRefusesSumsAndColumnCountsNoRunProduces) {
+  const int n = 10;
+  DecayedCovariance a(n, 0.9, 1e-3), b(n, 0.9, 1e-3);
+  for (int t = 0; t < 5; ++t) a.Push(Estimate(n, t));
+  b.Push(Estimate(n, 9));
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  ASSERT_EQ(a.stored_columns(), 5);
+  testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/pushes", 4),
+                                "DecayedCovariance: saved stored_columns = 5 must be <= pushes = 4");
+  testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/trace", -1.0),
+                                "DecayedCovariance: saved trace = -1 must be >= 0");
+  testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/dropped", -0.5),
+                                "DecayedCovariance: saved dropped = -0.5 must be >= 0");
+  b.LoadState(testing::Edited(saved, "/pushes", 5000));  // more pushes than columns: zero estimates
+  EXPECT_EQ(b.pushes(), 5000);
+  DecayedCovariance fresh(n, 0.9, 1e-3);
+  nlohmann::json start;
+  fresh.SaveState(&start);
+  b.LoadState(start);
+  EXPECT_EQ(b.rank(), 0);
+}
+
+// A field that fails to parse after the factors were read (the old code had already assigned them) leaves
+// the covariance as it was, and comes out as an invalid_argument, not a json exception, also when the
+// covariance is loaded on its own (not through GradientEs::LoadState, which restores on failure).
+TEST(DecayedCovariance, LoadStateIsAllOrNothing) {
+  const int n = 10;
+  DecayedCovariance a(n, 0.9, 1e-3), b(n, 0.9, 1e-3);
+  for (int t = 0; t < 6; ++t) a.Push(Estimate(n, t));
+  b.Push(Estimate(n, 9));
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/healthy", "yes"),
+                                "DecayedCovariance: malformed state");
+  testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/trace", "big"),
+                                "DecayedCovariance: malformed state");
+  nlohmann::json no_dropped = saved;
+  no_dropped.erase("dropped");
+  testing::ExpectRefusedAndKept(b, no_dropped, "DecayedCovariance: malformed state");
+}
+
 TEST(DecayedCovariance, ChecksItsInput) {
   EXPECT_THROW(DecayedCovariance(0, 0.9, 0.0), std::invalid_argument);
   EXPECT_THROW(DecayedCovariance(3, 1.0, 0.0), std::invalid_argument);

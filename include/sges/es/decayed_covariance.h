@@ -64,7 +64,8 @@ class DecayedCovariance {
 
   /// Writes the state (factors, traces, counters).
   void SaveState(nlohmann::json* state) const;
-  /// Restores what SaveState wrote; throws std::invalid_argument if the sizes or settings differ.
+  /// Restores what SaveState wrote, all or nothing; throws std::invalid_argument (the covariance left as it
+  /// was) if the document is malformed, the sizes or settings differ, or a count or sum is one no run makes.
   void LoadState(const nlohmann::json& state);
 
  private:
