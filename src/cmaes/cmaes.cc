@@ -121,8 +121,12 @@ void Cmaes::SaveModel(nlohmann::json* model) const {
   }
 }
 
-void Cmaes::LoadModel(const nlohmann::json& model) {
+void Cmaes::LoadModel(const nlohmann::json& model, std::int64_t iteration) {
   const int n = dimension();
+  // C is stored as its lower triangle, the only part any update writes or any read uses: symmetric by
+  // construction. Its entries are not checked: with the negative (active) weights scaled by a B and D up to
+  // eigen_gap iterations old, a run can make C indefinite (a negative diagonal entry after 160 iterations of
+  // f = |x_0| in dimension 3, seed 1) and, later, infinite; Decompose then keeps the last B and D.
   Eigen::MatrixXd c = Eigen::MatrixXd::Identity(n, n);
   cmaes_internal::LowerFromJson(model, "c_lower", who(), &c);
   Eigen::VectorXd d = cmaes_internal::VectorFromJson(model, "d", n, who());
@@ -136,6 +140,24 @@ void Cmaes::LoadModel(const nlohmann::json& model) {
                                   " must be a finite number >= 0");
     }
   }
+  // B holds the eigenvectors of such a decomposition: finite, with columns of norm 1 to rounding (Eigen's
+  // are orthonormal to a few ulps times n; the bound leaves room for any n whose C fits in memory).
+  constexpr double kUnitNormTolerance = 1e-6;
+  if (!identity) {
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        if (!std::isfinite(b(i, j))) {
+          throw std::invalid_argument(who() + ": saved b(" + Str(i) + ", " + Str(j) + ") = " + Str(b(i, j)) +
+                                      " must be finite (an eigenvector entry)");
+        }
+      }
+      const double norm = b.col(j).norm();
+      if (!(std::abs(norm - 1.0) <= kUnitNormTolerance)) {
+        throw std::invalid_argument(who() + ": saved b column " + Str(j) + " has norm " + Str(norm) +
+                                    ", an eigenvector's is 1");
+      }
+    }
+  }
   const auto eigen_iteration = model.at("eigen_iteration").get<std::int64_t>();
   const auto eigen_count = model.at("eigen_count").get<std::int64_t>();
   if (eigen_iteration < 0) {
@@ -144,6 +166,28 @@ void Cmaes::LoadModel(const nlohmann::json& model) {
   }
   if (eigen_count < 0) {
     throw std::invalid_argument(who() + ": saved eigen_count = " + Str(eigen_count) + " must be >= 0");
+  }
+  // A decomposition is tried at the end of an iteration, at most once per iteration, and eigen_iteration is
+  // the last iteration count one was tried at; B and D are replaced, and counted, only together.
+  if (eigen_iteration > iteration) {
+    throw std::invalid_argument(who() + ": saved eigen_iteration = " + Str(eigen_iteration) +
+                                " must be <= iteration = " + Str(iteration));
+  }
+  if (eigen_count > eigen_iteration) {
+    throw std::invalid_argument(who() + ": saved eigen_count = " + Str(eigen_count) +
+                                " must be <= eigen_iteration = " + Str(eigen_iteration) +
+                                " (one decomposition per iteration at most)");
+  }
+  if (identity != (eigen_count == 0)) {
+    throw std::invalid_argument(who() + ": saved b_is_identity = " + (identity ? "true" : "false") +
+                                " with eigen_count = " + Str(eigen_count) +
+                                ": B is the identity exactly until the first decomposition");
+  }
+  for (int i = 0; identity && i < n; ++i) {
+    if (d[i] != 1.0) {
+      throw std::invalid_argument(who() + ": saved d[" + Str(i) + "] = " + Str(d[i]) +
+                                  " must be 1 before the first decomposition (b_is_identity = true)");
+    }
   }
   c_ = std::move(c);
   b_ = std::move(b);
@@ -157,5 +201,8 @@ void Cmaes::LoadModel(const nlohmann::json& model) {
   eigen_iteration_ = eigen_iteration;
   eigen_count_ = eigen_count;
 }
+
+// y = B D z with B and D from a decomposition whose eigenvalues were finite: every entry is finite.
+bool Cmaes::SampledFinitely(int) const { return true; }
 
 }  // namespace sges

@@ -175,7 +175,23 @@ void CmaesBase::LoadStateUnchecked(const nlohmann::json& state) {
   const double sigma = state.at("sigma").get<double>();
   if (!(sigma > 0.0)) throw std::invalid_argument(who_ + ": saved sigma = " + Str(sigma) + " must be > 0");
   const bool h_sigma = state.at("h_sigma").get<bool>();
-  LoadModel(state.at("model"));
+  // The mean is not checked: sigma or C overflowing makes it infinite or NaN, and a run saves it so.
+  // p_sigma is a decayed sum of whitened samples, B z or z, with |B| <= 1 and |z| < 15 (the ziggurat's
+  // tail): always finite. p_c is a decayed sum of samples y: finite while y was.
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(p_sigma[i])) {
+      throw std::invalid_argument(who_ + ": saved p_sigma[" + Str(i) + "] = " + Str(p_sigma[i]) +
+                                  " must be finite (a decayed sum of finite whitened samples)");
+    }
+  }
+  LoadModel(state.at("model"), iteration);
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(p_c[i]) && SampledFinitely(i)) {
+      throw std::invalid_argument(who_ + ": saved p_c[" + Str(i) + "] = " + Str(p_c[i]) +
+                                  " must be finite (a decayed sum of samples whose entry " + Str(i) +
+                                  " was finite)");
+    }
+  }
   mean_ = std::move(mean);
   p_sigma_ = std::move(p_sigma);
   p_c_ = std::move(p_c);

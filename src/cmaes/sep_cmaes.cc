@@ -1,7 +1,10 @@
 #include "sges/cmaes/sep_cmaes.h"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
+#include "sges/core/format.h"
 #include "state_json.h"
 
 namespace sges {
@@ -35,9 +38,23 @@ void SepCmaes::UpdateCovariance(const CovarianceUpdate& u) {
 
 void SepCmaes::SaveModel(nlohmann::json* model) const { *model = {{"c_diag", cmaes_internal::ToJson(c_)}}; }
 
-void SepCmaes::LoadModel(const nlohmann::json& model) {
-  c_ = cmaes_internal::VectorFromJson(model, "c_diag", dimension(), who());
+void SepCmaes::LoadModel(const nlohmann::json& model, std::int64_t) {
+  Eigen::VectorXd c = cmaes_internal::VectorFromJson(model, "c_diag", dimension(), who());
+  // c' = decay c + c1 p_c^2 + sum_r w_r c z_r^2 with the negative w_r scaled by n / |z_r|^2 is at least
+  // c_mu |sum of negative weights| c >= 0 (the tutorial's alpha_posdef bound, exact here as C is diagonal).
+  // A variance can underflow to 0 (a flat objective drives it there), and it can overflow to +inf, after
+  // which -inf and NaN follow (inf - inf): only a finite negative one is out of reach.
+  for (int i = 0; i < dimension(); ++i) {
+    if (c[i] < 0.0 && std::isfinite(c[i])) {
+      throw std::invalid_argument(who() + ": saved c_diag[" + Str(i) + "] = " + Str(c[i]) +
+                                  " must be >= 0 (a finite variance is never negative)");
+    }
+  }
+  c_ = std::move(c);
   d_ = c_.cwiseSqrt();
 }
+
+// y_i = sqrt(c_i) z_i: finite while c_i is, and a non-finite c_i never turns finite again.
+bool SepCmaes::SampledFinitely(int i) const { return std::isfinite(c_[i]); }
 
 }  // namespace sges

@@ -10,10 +10,12 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cmaes_test_util.h"
 #include "edited_state.h"
+#include "sges/core/format.h"
 #include "sges/problems/functions.h"
 
 namespace sges {
@@ -396,6 +398,100 @@ TEST(Cmaes, LoadStateRefusesValuesNoRunProduces) {
   fresh.SaveState(&start);
   b.LoadState(start);  // iteration 0, C = I
   EXPECT_EQ(b.iteration(), 0);
+}
+
+// The paths, B and the eigendecomposition counters edited to values no run produces are refused naming the
+// field and value, the strategy left as it was. C's entries and the mean are not checked (a run reaches a
+// negative diagonal, infinite entries and a NaN mean), nor their sizes beyond what the format fixes.
+TEST(Cmaes, LoadStateRefusesModelValuesNoRunProduces) {
+  using testing::Edited;
+  using testing::ExpectRefusedAndKept;
+  const Sphere f(5);
+  Cmaes a(InitialPoint(3, 5), Options(1, 0.5));
+  for (int t = 0; t < 30; ++t) a.Tell(Values(a.Ask(), f));
+  ASSERT_GT(a.eigen_count(), 1);
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  Cmaes b(Eigen::VectorXd::Zero(5), Options(1, 0.5));
+  for (int t = 0; t < 2; ++t) b.Tell(Values(b.Ask(), f));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  ExpectRefusedAndKept(
+      b, Edited(saved, "/p_sigma/2", nan),
+      "Cmaes: saved p_sigma[2] = nan must be finite (a decayed sum of finite whitened samples)");
+  ExpectRefusedAndKept(b, Edited(saved, "/p_sigma/0", -inf), "Cmaes: saved p_sigma[0] = -inf must be finite");
+  ExpectRefusedAndKept(b, Edited(saved, "/p_c/1", nan), "Cmaes: saved p_c[1] = nan must be finite");
+  ExpectRefusedAndKept(b, Edited(saved, "/p_c/4", inf), "Cmaes: saved p_c[4] = inf must be finite");
+  ExpectRefusedAndKept(b, Edited(saved, "/model/b/7", nan), "Cmaes: saved b(2, 1) = nan must be finite");
+  ExpectRefusedAndKept(b, Edited(saved, "/model/b/0", 3.0), "Cmaes: saved b column 0 has norm");
+  ExpectRefusedAndKept(b, Edited(saved, "/model/c_lower", std::vector<double>(14, 1.0)),
+                       "Cmaes: state field 'c_lower' has 14 entries, expected 15");
+  ExpectRefusedAndKept(b, Edited(saved, "/model/b", std::vector<double>(20, 0.0)),
+                       "Cmaes: state field 'b' has 20 entries, expected 25");
+  ExpectRefusedAndKept(b, Edited(saved, "/model/eigen_iteration", 31),
+                       "Cmaes: saved eigen_iteration = 31 must be <= iteration = 30");
+  const std::int64_t last = a.eigen_iteration();
+  ExpectRefusedAndKept(
+      b, Edited(saved, "/model/eigen_count", last + 1),
+      "Cmaes: saved eigen_count = " + Str(last + 1) + " must be <= eigen_iteration = " + Str(last));
+  ExpectRefusedAndKept(b, Edited(saved, "/model/b_is_identity", true),
+                       "Cmaes: saved b_is_identity = true with eigen_count = " + Str(a.eigen_count()));
+  Cmaes fresh(Eigen::VectorXd::Zero(5), Options(1, 0.5));
+  nlohmann::json start;
+  fresh.SaveState(&start);
+  std::vector<double> identity(25, 0.0);
+  for (int i = 0; i < 5; ++i) identity[6 * i] = 1.0;
+  ExpectRefusedAndKept(b, Edited(Edited(start, "/model/b_is_identity", false), "/model/b", identity),
+                       "Cmaes: saved b_is_identity = false with eigen_count = 0");
+  ExpectRefusedAndKept(b, Edited(start, "/model/d/3", 0.5),
+                       "Cmaes: saved d[3] = 0.5 must be 1 before the first decomposition");
+
+  // Reachable, so loaded: a negative or infinite entry of C, NaN in C after inf - inf, a NaN or infinite
+  // mean.
+  for (const auto& [pointer, value] : std::vector<std::pair<std::string, double>>{{"/model/c_lower/0", -1.0},
+                                                                                  {"/model/c_lower/3", inf},
+                                                                                  {"/model/c_lower/7", nan},
+                                                                                  {"/mean/1", nan},
+                                                                                  {"/mean/2", -inf}}) {
+    b.LoadState(Edited(saved, pointer, value));
+    nlohmann::json back;
+    b.SaveState(&back);
+    EXPECT_EQ(nlohmann::json::to_cbor(back), nlohmann::json::to_cbor(Edited(saved, pointer, value)))
+        << pointer;
+  }
+}
+
+// Active CMA-ES scales its negative weights by a B and D up to eigen_gap iterations old, and on f = |x_0| in
+// dimension 3 (two flat directions) that makes C indefinite within 200 iterations; C then grows until it
+// overflows (after about 53000 iterations, 0.3 s). Such states are saved as they are and must load again, and
+// continue bit for bit.
+TEST(Cmaes, CovarianceTurnsIndefiniteThenInfiniteOnAPlainObjectiveAndTheStateLoads) {
+  const FunctionObjective f(3, [](const Eigen::Ref<const Eigen::VectorXd>& x) { return std::abs(x[0]); });
+  Cmaes a(Eigen::VectorXd::Zero(3), Options(1, 1.0));
+  auto expect_loads_and_continues = [&] {
+    nlohmann::json state;
+    a.SaveState(&state);
+    Cmaes b(Eigen::VectorXd::Zero(3), Options(1, 1.0));
+    b.LoadState(nlohmann::json::from_cbor(nlohmann::json::to_cbor(state)));
+    for (int t = 0; t < 20; ++t) {
+      const CandidateBatch& ca = a.Ask();
+      const CandidateBatch& cb = b.Ask();
+      ASSERT_TRUE(SameCandidates(ca, cb));
+      a.Tell(Values(ca, f));
+      b.Tell(Values(cb, f));
+    }
+    ExpectSameBaseState(a, b);
+  };
+  while (a.iteration() < 1000 && !(a.covariance().diagonal().minCoeff() < 0.0)) a.Tell(Values(a.Ask(), f));
+  ASSERT_LT(a.covariance().diagonal().minCoeff(), 0.0);
+  std::printf("f = |x_0|, n = 3: C has a negative diagonal entry after %lld iterations\n",
+              static_cast<long long>(a.iteration()));
+  expect_loads_and_continues();
+  while (a.iteration() < 100000 && a.covariance().allFinite()) a.Tell(Values(a.Ask(), f));
+  ASSERT_FALSE(a.covariance().allFinite());
+  std::printf("f = |x_0|, n = 3: C has an infinite entry after %lld iterations\n",
+              static_cast<long long>(a.iteration()));
+  expect_loads_and_continues();
 }
 
 // An objective unbounded below drives sigma to +inf within a few thousand iterations; the state is saved

@@ -183,6 +183,57 @@ TEST(SepCmaes, LoadStateRefusesAStepSizeOrIterationNoRunProduces) {
                        "SepCmaes: state field 'c_diag' has 5 entries, expected 6");
 }
 
+// A finite negative variance, and a non-finite path where every sample was finite, are refused naming the
+// field and value, the strategy left as it was. What an underflow or an overflow leaves loads: a variance
+// of 0, +-inf or NaN, and then a non-finite p_c entry beside it.
+TEST(SepCmaes, LoadStateRefusesVariancesAndPathsNoRunProduces) {
+  using testing::Edited;
+  using testing::ExpectRefusedAndKept;
+  const Sphere f(6);
+  SepCmaes a(InitialPoint(3, 6), Options(1, 0.5));
+  for (int t = 0; t < 10; ++t) a.Tell(Values(a.Ask(), f));
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  SepCmaes b(Eigen::VectorXd::Zero(6), Options(1, 0.5));
+  b.Tell(Values(b.Ask(), f));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  ExpectRefusedAndKept(b, Edited(saved, "/model/c_diag/2", -0.5),
+                       "SepCmaes: saved c_diag[2] = -0.5 must be >= 0 (a finite variance is never negative)");
+  ExpectRefusedAndKept(b, Edited(saved, "/p_sigma/5", nan),
+                       "SepCmaes: saved p_sigma[5] = nan must be finite");
+  ExpectRefusedAndKept(
+      b, Edited(saved, "/p_c/1", nan),
+      "SepCmaes: saved p_c[1] = nan must be finite (a decayed sum of samples whose entry 1 was "
+      "finite)");
+  ExpectRefusedAndKept(b, Edited(saved, "/p_c/0", -inf), "SepCmaes: saved p_c[0] = -inf must be finite");
+  for (const nlohmann::json& edited :
+       {Edited(saved, "/model/c_diag/1", 0.0), Edited(Edited(saved, "/model/c_diag/1", inf), "/p_c/1", nan),
+        Edited(Edited(saved, "/model/c_diag/1", -inf), "/p_c/1", -inf),
+        Edited(Edited(saved, "/model/c_diag/1", nan), "/p_c/1", nan)}) {
+    b.LoadState(edited);
+    nlohmann::json back;
+    b.SaveState(&back);
+    EXPECT_EQ(nlohmann::json::to_cbor(back), nlohmann::json::to_cbor(edited)) << edited["model"].dump();
+  }
+}
+
+// On a flat objective (every value ties, so selection is by index) the variances drift down until one
+// underflows to 0 after about 20000 iterations in dimension 3; the state is saved so and must load again.
+TEST(SepCmaes, VarianceUnderflowsToZeroOnAFlatObjectiveAndTheStateLoads) {
+  const FunctionObjective flat(3, [](const Eigen::Ref<const Eigen::VectorXd>&) { return 1.0; });
+  SepCmaes a(Eigen::VectorXd::Zero(3), Options(1, 1.0));
+  while (a.iteration() < 40000 && !(a.variances().minCoeff() == 0.0)) a.Tell(Values(a.Ask(), flat));
+  ASSERT_EQ(a.variances().minCoeff(), 0.0);
+  std::printf("flat objective, n = 3: a variance is 0 after %lld iterations\n",
+              static_cast<long long>(a.iteration()));
+  nlohmann::json state;
+  a.SaveState(&state);
+  SepCmaes b(Eigen::VectorXd::Zero(3), Options(1, 1.0));
+  b.LoadState(nlohmann::json::from_cbor(nlohmann::json::to_cbor(state)));
+  EXPECT_TRUE(b.variances() == a.variances());
+}
+
 TEST(SepCmaes, SaveAndLoadMidRunContinuesBitIdentically) {
   const int n = 9;
   Rosenbrock f(n);

@@ -49,7 +49,8 @@ class Cmaes final : public CmaesBase {
   void UpdateCovariance(const CovarianceUpdate& update) override;
   void EndIteration(std::int64_t completed) override;
   void SaveModel(nlohmann::json* model) const override;
-  void LoadModel(const nlohmann::json& model) override;
+  void LoadModel(const nlohmann::json& model, std::int64_t iteration) override;
+  bool SampledFinitely(int i) const override;
 
  private:
   // Recomputes B, D and B D from the lower triangle of C.

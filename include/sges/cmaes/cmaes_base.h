@@ -71,8 +71,11 @@ class CmaesBase : public Strategy {
   virtual void EndIteration(std::int64_t completed) {}
   /// Writes the model's part of the state.
   virtual void SaveModel(nlohmann::json* model) const = 0;
-  /// Restores what SaveModel wrote; throws std::invalid_argument on a mismatch.
-  virtual void LoadModel(const nlohmann::json& model) = 0;
+  /// Restores what SaveModel wrote for a state after the given number of iterations; throws
+  /// std::invalid_argument on a mismatch or a value no run produces.
+  virtual void LoadModel(const nlohmann::json& model, std::int64_t iteration) = 0;
+  /// Returns true if coordinate i of every sample y drawn so far was finite (then p_c[i] is finite too).
+  virtual bool SampledFinitely(int i) const = 0;
 
   /// Returns the class name given at construction.
   const std::string& who() const { return who_; }

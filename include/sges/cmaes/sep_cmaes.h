@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 
 #include "sges/cmaes/cmaes_base.h"
@@ -31,7 +32,8 @@ class SepCmaes final : public CmaesBase {
   void Whiten(const Eigen::VectorXd& z, Eigen::VectorXd* out) const override;
   void UpdateCovariance(const CovarianceUpdate& update) override;
   void SaveModel(nlohmann::json* model) const override;
-  void LoadModel(const nlohmann::json& model) override;
+  void LoadModel(const nlohmann::json& model, std::int64_t iteration) override;
+  bool SampledFinitely(int i) const override;
 
  private:
   Eigen::VectorXd c_;  // n, diagonal of C
