@@ -231,7 +231,14 @@ void AseboSampler::LoadState(const nlohmann::json& state) {
     throw std::invalid_argument("AseboSampler: saved fallbacks = " + Str(fallbacks) +
                                 " must be in [0, observed = " + Str(observed) + "]");
   }
-  cov_.LoadState(state.at("covariance"));
+  DecayedCovariance cov = cov_;  // loaded into a copy: a state that does not fit changes nothing
+  cov.LoadState(state.at("covariance"));
+  // Every observed estimate is pushed once; a push whose eigen-update fails is not counted.
+  if (cov.pushes() > observed) {
+    throw std::invalid_argument("AseboSampler: saved covariance pushes = " + Str(cov.pushes()) +
+                                " must be <= observed = " + Str(observed));
+  }
+  cov_ = std::move(cov);
   a_ = a;
   observed_ = observed;
   fallbacks_ = fallbacks;

@@ -119,4 +119,16 @@ void GradientArchive::LoadState(const nlohmann::json& state) {
   RefreshBasis();
 }
 
+void CheckArchiveMatchesObserved(const std::string& who, const GradientArchive& archive,
+                                 std::int64_t observed) {
+  const std::int64_t k = archive.capacity();
+  if (archive.size() != std::min(observed, k) || archive.next() != observed % k) {
+    throw std::invalid_argument(
+        who + ": saved archive has size " + std::to_string(archive.size()) + " and next slot " +
+        std::to_string(archive.next()) + " after observed = " + std::to_string(observed) +
+        " estimates, expected size " + std::to_string(std::min(observed, k)) + " and next slot " +
+        std::to_string(observed % k) + " (one push per observed estimate)");
+  }
+}
+
 }  // namespace sges

@@ -260,6 +260,13 @@ void GradientEs::LoadStateUnchecked(const nlohmann::json& state) {
   }
   sampler_->LoadState(state.at("sampler"));
   step_.LoadState(state.at("step"));
+  // Tell applies exactly one step per iteration, and nothing else moves either count (the step rule is the
+  // strategy's own). The sampler's count is not compared: a sampler can observe estimates before it is
+  // handed to the strategy.
+  if (step_.steps() != iteration) {
+    throw std::invalid_argument("GradientEs: saved step count = " + Str(step_.steps()) +
+                                " must equal iteration = " + Str(iteration) + " (one step per iteration)");
+  }
   x_ = Eigen::Map<const Eigen::VectorXd>(x.data(), dimension());
   estimate_ = Eigen::Map<const Eigen::VectorXd>(g.data(), dimension());
   iteration_ = iteration;

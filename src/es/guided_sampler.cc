@@ -169,16 +169,19 @@ void GuidedSampler::LoadState(const nlohmann::json& state) {
   if (observed < 0) {
     throw std::invalid_argument("GuidedSampler: saved observed = " + Str(observed) + " must be >= 0");
   }
-  archive_.LoadState(state.at("archive"));
-  observed_ = observed;
+  // Loaded into copies first: a state that does not fit leaves the sampler as it was.
+  GradientArchive archive = archive_;
+  archive.LoadState(state.at("archive"));
+  CheckArchiveMatchesObserved("GuidedSampler", archive, observed);
+  std::unique_ptr<GradientArchive> surrogates;
   if (state.contains("surrogates")) {
     const auto& s = state.at("surrogates");
-    auto archive = std::make_unique<GradientArchive>(n_, s.at("capacity").get<int>());
-    archive->LoadState(s);
-    surrogates_ = std::move(archive);
-  } else {
-    surrogates_.reset();
+    surrogates = std::make_unique<GradientArchive>(n_, s.at("capacity").get<int>());
+    surrogates->LoadState(s);
   }
+  archive_ = std::move(archive);
+  observed_ = observed;
+  surrogates_ = std::move(surrogates);
 }
 
 }  // namespace sges

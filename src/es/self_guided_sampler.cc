@@ -200,7 +200,10 @@ void SelfGuidedSampler::LoadState(const nlohmann::json& state) {
   if (observed < 0) {
     throw std::invalid_argument("SelfGuidedSampler: saved observed = " + Str(observed) + " must be >= 0");
   }
-  archive_.LoadState(state.at("archive"));
+  GradientArchive archive = archive_;  // loaded into a copy: a state that does not fit changes nothing
+  archive.LoadState(state.at("archive"));
+  CheckArchiveMatchesObserved("SelfGuidedSampler", archive, observed);
+  archive_ = std::move(archive);
   alpha_ = alpha;
   observed_ = observed;
 }

@@ -296,6 +296,10 @@ TEST(Asebo, LoadStateRefusesCountsNoRunProduces) {
   ExpectRefusedAndKept(*b, Edited(saved, "/sampler/covariance/pushes", -7),
                        "DecayedCovariance: saved pushes = -7 must be >= 0");
   ExpectRefusedAndKept(*b, Edited(saved, "/iteration", -1), "GradientEs: saved iteration = -1 must be >= 0");
+  // One push per observed estimate (fewer if an eigen-update failed), never more.
+  ExpectRefusedAndKept(*b, Edited(saved, "/sampler/covariance/pushes", 26),
+                       "AseboSampler: saved covariance pushes = 26 must be <= observed = 25");
+  b->LoadState(Edited(saved, "/sampler/covariance/pushes", 24));
   b->LoadState(Edited(saved, "/sampler/a", "inf"));
   EXPECT_EQ(b->sampler().alpha(), 0.0);  // isotropic fallback
 }

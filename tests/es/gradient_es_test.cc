@@ -253,6 +253,38 @@ TEST(GradientEs, LoadStateRefusesValuesNoRunProduces) {
   EXPECT_EQ(b->current(), fresh->current());
 }
 
+// Every Tell applies one step and pushes one estimate into the sampler's archive: a state whose step count
+// differs from its iteration, or whose archive does not hold what its sampler observed, is refused, the
+// strategy left as it was.
+TEST(GradientEs, LoadStateRefusesCountsThatDisagree) {
+  using testing::Edited;
+  using testing::ExpectRefusedAndKept;
+  const Sphere f(kN);
+  SgesOptions o = SmallSges(Exploration::kFullSpace, false, 0.5);
+  o.step.kind = StepKind::kMomentum;
+  auto a = MakeSges(InitialPoint(1, kN), o, Table());
+  WarmUp(*a, f, 7);
+  nlohmann::json saved;
+  a->SaveState(&saved);
+  auto b = MakeSges(InitialPoint(2, kN), o, Table());
+  WarmUp(*b, f, 2);
+  ExpectRefusedAndKept(*b, Edited(saved, "/step/steps", 6),
+                       "GradientEs: saved step count = 6 must equal iteration = 7 (one step per iteration)");
+  ExpectRefusedAndKept(*b, Edited(saved, "/iteration", 8),
+                       "GradientEs: saved step count = 7 must equal iteration = 8");
+  // 7 pushes into an archive of 4: full, the next slot 7 mod 4 = 3.
+  ExpectRefusedAndKept(
+      *b, Edited(saved, "/sampler/observed", 6),
+      "SelfGuidedSampler: saved archive has size 4 and next slot 3 after observed = 6 estimates, "
+      "expected size 4 and next slot 2");
+  ExpectRefusedAndKept(
+      *b, Edited(saved, "/sampler/observed", 3),
+      "SelfGuidedSampler: saved archive has size 4 and next slot 3 after observed = 3 estimates, "
+      "expected size 3 and next slot 3");
+  b->LoadState(Edited(saved, "/sampler/observed", 11));  // as many as 7: a sampler may observe before use
+  EXPECT_EQ(b->iteration(), 7);
+}
+
 // Finite values 1e308 and -1e308 give an infinite estimate: Tell throws and leaves everything as it was,
 // still waiting for the values of the same Ask.
 TEST(GradientEs, OverflowingTellChangesNothing) {

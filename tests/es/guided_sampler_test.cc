@@ -267,6 +267,33 @@ TEST(GuidedSampler, LoadStateRefusesANegativeCountOrARingOutOfPlace) {
   EXPECT_EQ(b.archive().size(), 0);
 }
 
+// One estimate is pushed per observed iteration: an archive that does not hold what the count says is
+// refused, and a malformed surrogate archive (read after the main one) leaves the sampler as it was.
+TEST(GuidedSampler, LoadStateRefusesAnArchiveThatDisagreesWithTheCount) {
+  using testing::Edited;
+  using testing::ExpectRefusedAndKept;
+  GuidedSampler a = ReadySampler(0.5);
+  ASSERT_EQ(a.archive().size(), kK);
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  GuidedSampler b(kN, Options(0.5));
+  Feed(b, InitialPoint(900, kN), 0);
+  ExpectRefusedAndKept(
+      b, Edited(saved, "/observed", kK - 1),
+      "GuidedSampler: saved archive has size 2 and next slot 0 after observed = 1 estimates, "
+      "expected size 1 and next slot 1");
+  ExpectRefusedAndKept(b, Edited(saved, "/observed", kK + 1), "expected size 2 and next slot 1");
+  // A surrogate archive without its capacity: a json exception here (GradientEs::LoadState turns it into an
+  // invalid_argument), thrown before anything is assigned.
+  nlohmann::json before, after;
+  b.SaveState(&before);
+  EXPECT_ANY_THROW(b.LoadState(Edited(saved, "/surrogates", nlohmann::json::object())));
+  b.SaveState(&after);
+  EXPECT_EQ(nlohmann::json::to_cbor(after), nlohmann::json::to_cbor(before));
+  b.LoadState(Edited(saved, "/observed", 2 * kK));  // full twice over: the next slot is 0 again
+  EXPECT_EQ(b.archive().size(), kK);
+}
+
 TEST(GuidedSampler, InvalidOptionsThrowNamingFieldAndValue) {
   auto message = [](GuidedOptions o, int n = kN) {
     try {

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <nlohmann/json_fwd.hpp>
+#include <string>
 #include <vector>
 
 namespace sges {
@@ -25,6 +27,8 @@ class GradientArchive {
   int size() const { return size_; }
   /// Returns the capacity k.
   int capacity() const { return static_cast<int>(g_.cols()); }
+  /// Returns the slot the next push writes: size() until the archive is full, then the oldest column's.
+  int next() const { return next_; }
   /// Returns true once capacity estimates have been pushed.
   bool full() const { return size_ == capacity(); }
   /// Returns the stored estimates, one per column (only the first size() columns are used).
@@ -59,5 +63,11 @@ class GradientArchive {
   int size_ = 0;
   int next_ = 0;  // slot the next push writes
 };
+
+/// Throws std::invalid_argument naming who unless archive holds what observed pushes into an empty one
+/// leave: min(observed, capacity) columns, the next slot at observed mod capacity (the guided samplers push
+/// exactly one estimate per observed iteration into their archive).
+void CheckArchiveMatchesObserved(const std::string& who, const GradientArchive& archive,
+                                 std::int64_t observed);
 
 }  // namespace sges

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
@@ -42,6 +43,8 @@ class StepRule {
   void Apply(const Eigen::Ref<const Eigen::VectorXd>& g, Eigen::Ref<Eigen::VectorXd> x);
   /// Returns the options.
   const StepOptions& options() const { return options_; }
+  /// Returns the number of steps applied (GradientEs applies one per iteration).
+  std::int64_t steps() const { return steps_; }
   /// Writes the moments and step count.
   void SaveState(nlohmann::json* state) const;
   /// Restores what SaveState wrote; throws std::invalid_argument if the sizes differ, steps < 0, an m entry
