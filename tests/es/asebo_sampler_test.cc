@@ -296,6 +296,10 @@ TEST(Asebo, LoadStateRefusesCountsNoRunProduces) {
   ExpectRefusedAndKept(*b, Edited(saved, "/sampler/covariance/pushes", -7),
                        "DecayedCovariance: saved pushes = -7 must be >= 0");
   ExpectRefusedAndKept(*b, Edited(saved, "/iteration", -1), "GradientEs: saved iteration = -1 must be >= 0");
+  // One push per observed estimate (fewer if an eigen-update failed), never more.
+  ExpectRefusedAndKept(*b, Edited(saved, "/sampler/covariance/pushes", 26),
+                       "AseboSampler: saved covariance pushes = 26 must be <= observed = 25");
+  b->LoadState(Edited(saved, "/sampler/covariance/pushes", 24));
   b->LoadState(Edited(saved, "/sampler/a", "inf"));
   EXPECT_EQ(b->sampler().alpha(), 0.0);  // isotropic fallback
 }
@@ -396,6 +400,21 @@ TEST(Asebo, ConvergesOnSphere) {
   const RunResult r = Minimize(f, InitialPoint(2016, n), SmallAsebo(2016), run);
   EXPECT_GT(r.history.front().loss, 50.0);
   EXPECT_LT(r.final_loss, 0.40) << r.BriefReport();
+}
+
+// A ratio or complement cast in from an integer was named out-over-in or history, which parse as valid
+// values; it is now named as invalid.
+TEST(AseboSampler, ToStringNamesAValueOutsideTheEnumAsInvalid) {
+  EXPECT_EQ(ToString(static_cast<AseboRatio>(2)), "invalid AseboRatio (2)");
+  EXPECT_EQ(ToString(static_cast<AseboComplement>(5)), "invalid AseboComplement (5)");
+  EXPECT_THROW(AseboRatioFromString(ToString(static_cast<AseboRatio>(2))), std::invalid_argument);
+  EXPECT_THROW(AseboComplementFromString(ToString(static_cast<AseboComplement>(5))), std::invalid_argument);
+  for (AseboRatio r : {AseboRatio::kInOverOut, AseboRatio::kOutOverIn}) {
+    EXPECT_EQ(AseboRatioFromString(ToString(r)), r);
+  }
+  for (AseboComplement c : {AseboComplement::kFullSpace, AseboComplement::kHistory}) {
+    EXPECT_EQ(AseboComplementFromString(ToString(c)), c);
+  }
 }
 
 }  // namespace
