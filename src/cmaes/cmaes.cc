@@ -18,7 +18,11 @@ Cmaes::Cmaes(Eigen::VectorXd x0, const CmaesOptions& options)
     : CmaesBase("Cmaes", std::move(x0), options, FullScale) {
   const int n = dimension();
   const CmaesParameters& p = parameters();
-  eigen_gap_ = options.eigen_gap > 0.0 ? options.eigen_gap : p.lambda / (p.c1 + p.c_mu) / n / 10.0;
+  // lambda / (c1 + c_mu) / n / 10, at most 1 / (c1 + c_mu) / 10: C changes by about gap (c1 + c_mu), and more
+  // than ~10% between decompositions makes the negative weights' whitening by the old B and D wrong enough
+  // to turn C indefinite (n = 3, lambda = 20 on |x_0|: after 6 iterations at condition number 68).
+  eigen_gap_ =
+      options.eigen_gap > 0.0 ? options.eigen_gap : std::min(p.lambda, n) / (p.c1 + p.c_mu) / n / 10.0;
   c_ = Eigen::MatrixXd::Identity(n, n);
   b_ = Eigen::MatrixXd::Identity(n, n);
   d_ = Eigen::VectorXd::Ones(n);

@@ -71,6 +71,11 @@ TEST(Cmaes, EigendecompositionGapIsLambdaOverLearningRatesOverTenN) {
   const CmaesParameters& p = cma.parameters();
   EXPECT_DOUBLE_EQ(cma.eigen_gap(), 100.0 / (p.c1 + p.c_mu) / 1000.0 / 10.0);
   EXPECT_NEAR(cma.eigen_gap(), 193.04, 0.01);
+  // With lambda > n the gap is capped at 1 / (c1 + c_mu) / 10: C changes by at most ~10% in between.
+  o.population = 20;
+  Cmaes small(Eigen::VectorXd::Zero(3), o);
+  EXPECT_DOUBLE_EQ(small.eigen_gap(), 1.0 / (small.parameters().c1 + small.parameters().c_mu) / 10.0);
+  EXPECT_LT(small.eigen_gap(), 1.0);
   o.eigen_gap = 7.0;
   EXPECT_EQ(Cmaes(Eigen::VectorXd::Zero(50), o).eigen_gap(), 7.0);
 }
@@ -134,6 +139,29 @@ TEST(Cmaes, CovarianceStaysSymmetricPositiveDefinite) {
   }
   std::printf("rosenbrock n=10, 400 iterations: smallest eigenvalue ratio of C %.3g\n", min_ratio);
   EXPECT_LT(min_ratio, 1e-2);  // C did learn an elongated shape on the way
+}
+
+// With lambda = 20 at n = 3 the uncapped gap (1.9 iterations) let C change by ~2/3 between decompositions;
+// the negative weights, whitened by the stale B and D, then made C indefinite at iteration 6 (condition
+// number 68) on |x_0|. Rounding alone makes C indefinite only near condition number 1e16, so the check
+// stops at 1e12: up to there the smallest eigenvalue must stay positive.
+TEST(Cmaes, DefaultEigenGapKeepsTheCovariancePositiveDefiniteWhenLambdaExceedsN) {
+  const FunctionObjective f(3, [](const Eigen::Ref<const Eigen::VectorXd>& x) { return std::abs(x[0]); });
+  CmaesOptions o = Options(1, 1.0);
+  o.population = 20;
+  Cmaes cma(Eigen::VectorXd::Zero(3), o);
+  double condition = 1.0;
+  int t = 0;
+  for (; t < 1000 && condition < 1e12; ++t) {
+    cma.Tell(Values(cma.Ask(), f));
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(cma.covariance(), Eigen::EigenvaluesOnly);
+    ASSERT_GT(es.eigenvalues().minCoeff(), 0.0)
+        << "iteration " << t + 1 << ", condition before " << condition;
+    condition = es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff();
+  }
+  EXPECT_GE(condition, 1e12) << "the run should have reached a condition number of 1e12 (" << t << ")";
+  std::printf("|x_0|, n = 3, lambda = 20: condition number %.3g after %d iterations, C positive definite\n",
+              condition, t);
 }
 
 TEST(Cmaes, StepSizeGrowsOnALinearFunction) {
@@ -326,7 +354,8 @@ TEST(Cmaes, SaveAndLoadMidRunContinuesBitIdentically) {
   const CmaesOptions o = Options(77, 0.4);
   Cmaes straight(InitialPoint(77, n), o);
   Cmaes first(InitialPoint(77, n), o);
-  for (int t = 0; t < 14; ++t) {
+  // At least 14 iterations, stopping between two decompositions.
+  while (first.iteration() < 14 || first.eigen_iteration() == first.iteration()) {
     straight.Tell(Values(straight.Ask(), f));
     first.Tell(Values(first.Ask(), f));
   }

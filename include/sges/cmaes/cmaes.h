@@ -18,8 +18,8 @@ namespace sges {
 /// The model keeps C (lower triangle), and B, D with C = B D^2 B^T from the last eigendecomposition. Samples
 /// are y = B D z (one n x n by n x lambda product per iteration). C is updated every iteration by one
 /// symmetric rank-(lambda + 1) update of its lower triangle (p_c and the weighted y's); B and D are
-/// recomputed only when eigen_gap iterations have passed since the last decomposition (default lambda / (c1 +
-/// c_mu) / n / 10), and reused otherwise. Memory is three n x n matrices; use SepCmaes for large n.
+/// recomputed only when eigen_gap iterations have passed since the last decomposition (default min(lambda, n)
+/// / (c1 + c_mu) / n / 10), and reused otherwise. Memory is three n x n matrices; use SepCmaes for large n.
 ///
 ///   @article{hansen2016cma, title={The {CMA} Evolution Strategy: A Tutorial}, author={Hansen, Nikolaus},
 ///            journal={arXiv:1604.00772}, year={2016}}

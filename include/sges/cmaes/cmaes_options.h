@@ -12,8 +12,9 @@ struct CmaesOptions {
   int population = 0;      ///< lambda: candidates per iteration, >= 2; 0 means 4 + floor(3 ln n).
   double sigma0 = 0.0;     ///< Initial step size sigma0 > 0; 0 means the paper's 0.01 / sqrt(n).
   bool active = true;  ///< Negative weights for the lambda - mu worst (the tutorial's and pycma's default).
-  double eigen_gap = 0.0;  ///< Generations between eigendecompositions (Cmaes); 0 means lambda/(c1+cmu)/n/10.
-  int threads = 1;         ///< Threads for Cmaes's n x n matrix products, >= 1; results do not depend on it.
+  double eigen_gap =
+      0.0;          ///< Generations between eigendecompositions (Cmaes); 0: min(lambda,n)/(c1+cmu)/n/10.
+  int threads = 1;  ///< Threads for Cmaes's n x n matrix products, >= 1; results do not depend on it.
 
   /// Returns true if usable; otherwise writes the offending field and its value to why.
   bool IsValid(std::string* why) const;
