@@ -105,6 +105,7 @@ void AseboSampler::Refresh() {
 }
 
 void AseboSampler::Sample(const SampleRequest& request, DirectionSet* out) {
+  CheckSampleRequest(request, n_);
   SampleRequest req = request;
   if (options_.fixed_norm) req.normalization = Normalization::kExactNorm;
   const TableSlices slices(req, n_);

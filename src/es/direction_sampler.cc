@@ -5,7 +5,52 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "sges/core/format.h"
+
 namespace sges {
+namespace {
+
+// The table of request, once it is known to hold slices of n entries.
+const NoiseTable* SlicedTable(const SampleRequest& request, int n) {
+  if (request.table == nullptr) throw std::invalid_argument("TableSlices: the request's table is null");
+  if (n < 1 || n > request.table->size()) {
+    throw std::invalid_argument("TableSlices: slices of n = " + Str(n) + " entries do not fit a table of " +
+                                Str(request.table->size()));
+  }
+  return request.table;
+}
+
+// Whether request asks for exact-norm directions; throws for a normalization that names no enumerator.
+bool ExactNorm(const SampleRequest& request) {
+  if (request.normalization == Normalization::kExactNorm) return true;
+  if (request.normalization == Normalization::kGaussian) return false;
+  CheckSampleRequest(request, 1);  // names the value
+  return false;
+}
+
+}  // namespace
+
+bool SampleRequest::IsValid(int n, std::string* why) const {
+  auto fail = [&](const std::string& msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  if (normalization != Normalization::kGaussian && normalization != Normalization::kExactNorm) {
+    return fail("normalization = " + Str(static_cast<int>(normalization)) +
+                " is not a Normalization (gaussian or exact-norm)");
+  }
+  if (count < 0) return fail("count = " + Str(count) + " must be >= 0");
+  if (table == nullptr) return fail("table is null");
+  if (table->size() < n) {
+    return fail("table has " + Str(table->size()) + " entries, fewer than the dimension n = " + Str(n));
+  }
+  return true;
+}
+
+void CheckSampleRequest(const SampleRequest& request, int n) {
+  std::string why;
+  if (!request.IsValid(n, &why)) throw std::invalid_argument("SampleRequest: " + why);
+}
 
 void DirectionSampler::SaveState(nlohmann::json* state) const { *state = nlohmann::json::object(); }
 
@@ -14,7 +59,7 @@ void DirectionSampler::LoadState(const nlohmann::json& state) {
 }
 
 TableSlices::TableSlices(const SampleRequest& request, int n, int run)
-    : table_(request.table),
+    : table_(SlicedTable(request, n)),
       base_(0),
       span_(static_cast<std::uint64_t>(request.table->size() - n + 1)),
       n_(static_cast<std::uint64_t>(n)) {
@@ -32,7 +77,7 @@ std::int64_t DistinctSlices(std::int64_t size, int n) {
 
 void AppendFullSpaceDirection(const double* raw, const SampleRequest& request, int n, DirectionSet* out) {
   double scale = 1.0;
-  if (request.normalization == Normalization::kExactNorm) {
+  if (ExactNorm(request)) {
     scale = std::sqrt(static_cast<double>(n)) / Eigen::Map<const Eigen::VectorXd>(raw, n).norm();
   }
   out->raw.push_back(raw);

@@ -1,6 +1,9 @@
 #include "sges/es/direction_set.h"
 
+#include <cmath>
 #include <stdexcept>
+
+#include "sges/core/format.h"
 
 namespace sges {
 
@@ -14,6 +17,29 @@ const char* ToString(Origin origin) {
       return "complement";
   }
   return "unknown";
+}
+
+bool DirectionSet::IsValid(int count, std::string* why) const {
+  auto fail = [&](const std::string& msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  const auto entries = [](const auto& field) { return Str(static_cast<std::int64_t>(field.size())); };
+  if (static_cast<std::int64_t>(raw.size()) != count)
+    return fail("raw has " + entries(raw) + " entries for the " + Str(count) + " directions asked for");
+  if (scale.size() != raw.size())
+    return fail("scale has " + entries(scale) + " entries for " + Str(count) + " directions");
+  if (origin.size() != raw.size())
+    return fail("origin has " + entries(origin) + " entries for " + Str(count) + " directions");
+  for (int i = 0; i < count; ++i) {
+    if (raw[i] == nullptr) return fail("raw[" + Str(i) + "] is null");
+    if (!std::isfinite(scale[i])) return fail("scale[" + Str(i) + "] = " + Str(scale[i]) + " must be finite");
+    if (origin[i] != Origin::kFull && origin[i] != Origin::kSubspace && origin[i] != Origin::kComplement) {
+      return fail("origin[" + Str(i) + "] = " + Str(static_cast<int>(origin[i])) +
+                  " is not an Origin (full, subspace or complement)");
+    }
+  }
+  return true;
 }
 
 const char* ToString(Normalization normalization) {

@@ -80,6 +80,7 @@ void GuidedSampler::SetSurrogates(const Eigen::Ref<const Eigen::MatrixXd>& g) {
 void GuidedSampler::ClearSurrogates() { surrogates_.reset(); }
 
 void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
+  CheckSampleRequest(request, n_);
   if (options_.surrogates && request.domain == RngDomain::kDirection) {
     const Eigen::MatrixXd g = options_.surrogates(static_cast<std::int64_t>(request.stream));
     if (g.cols() > 0) {

@@ -3,6 +3,7 @@
 namespace sges {
 
 void IsotropicSampler::Sample(const SampleRequest& request, DirectionSet* out) {
+  CheckSampleRequest(request, n_);
   AppendFullSpaceDirections(request, TableSlices(request, n_), n_, out);
 }
 

@@ -59,6 +59,7 @@ bool SelfGuidedSampler::subspace_active() const {
 }
 
 void SelfGuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
+  CheckSampleRequest(request, n_);
   const TableSlices slices(request, n_);
   if (!subspace_active()) {
     AppendFullSpaceDirections(request, slices, n_, out);

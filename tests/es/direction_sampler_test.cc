@@ -3,8 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
+#include <memory>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <vector>
+
+#include "sges/es/asebo_sampler.h"
+#include "sges/es/guided_sampler.h"
+#include "sges/es/isotropic_sampler.h"
+#include "sges/es/self_guided_sampler.h"
 
 namespace sges {
 namespace {
@@ -74,6 +83,81 @@ TEST(TableSlices, AWholeTableLongRunWrapsInRange) {
     EXPECT_GE(slices.offset(i), 0);
     EXPECT_LE(slices.offset(i) + n, table.size());
   }
+}
+
+// Expects f to throw std::invalid_argument with exactly the message expected.
+void ExpectRefused(const std::function<void()>& f, const std::string& expected) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception, expected '" << expected << "'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), expected);
+  }
+}
+
+TEST(SampleRequest, IsValidNamesTheFieldAndValue) {
+  const NoiseTable table(7, NoiseTable::kBlockSize);
+  const int size = static_cast<int>(table.size());
+  SampleRequest r = Request(table, 0);
+  std::string why;
+  EXPECT_TRUE(r.IsValid(size, &why));
+  EXPECT_FALSE(r.IsValid(size + 1, &why));
+  EXPECT_EQ(why, "table has 65536 entries, fewer than the dimension n = 65537");
+  r.count = -1;
+  EXPECT_FALSE(r.IsValid(10, &why));
+  EXPECT_EQ(why, "count = -1 must be >= 0");
+  r.count = 0;
+  r.normalization = static_cast<Normalization>(7);
+  EXPECT_FALSE(r.IsValid(10, &why));
+  EXPECT_EQ(why, "normalization = 7 is not a Normalization (gaussian or exact-norm)");
+  r.normalization = Normalization::kExactNorm;
+  r.table = nullptr;
+  EXPECT_FALSE(r.IsValid(10, &why));
+  EXPECT_EQ(why, "table is null");
+}
+
+// A sampler of the user's may pass a request of its own to the library's samplers and helpers (as ASEBO's
+// fixed norm does): a normalization cast in from an integer was scaled as a Gaussian one without a word.
+TEST(SampleRequest, EveryLibrarySamplerAndHelperRefusesANormalizationOutsideTheEnum) {
+  const int n = 30;  // above the default subspace_dim of 20
+  const NoiseTable table(7, 1 << 16);
+  SampleRequest r = Request(table, 0);
+  r.count = 4;
+  r.normalization = static_cast<Normalization>(7);
+  const std::string expected =
+      "SampleRequest: normalization = 7 is not a Normalization (gaussian or exact-norm)";
+  DirectionSet set;
+  ExpectRefused([&] { AppendFullSpaceDirection(table.data(), r, n, &set); }, expected);
+  ExpectRefused([&] { AppendFullSpaceDirections(r, TableSlices(r, n), n, &set); }, expected);
+  EXPECT_EQ(set.size(), 0);
+  std::vector<std::unique_ptr<DirectionSampler>> samplers;
+  samplers.push_back(std::make_unique<IsotropicSampler>(n));
+  samplers.push_back(std::make_unique<SelfGuidedSampler>(n, SelfGuidedOptions{}));
+  samplers.push_back(std::make_unique<GuidedSampler>(n, GuidedOptions{}));
+  samplers.push_back(std::make_unique<AseboSampler>(n, AseboSamplerOptions{}));
+  for (const auto& sampler : samplers) {
+    SCOPED_TRACE(sampler->name());
+    ExpectRefused([&] { sampler->Sample(r, &set); }, expected);
+    EXPECT_EQ(set.size(), 0);
+    SampleRequest negative = Request(table, 0);
+    negative.count = -2;
+    ExpectRefused([&] { sampler->Sample(negative, &set); }, "SampleRequest: count = -2 must be >= 0");
+    SampleRequest no_table = Request(table, 0);
+    no_table.table = nullptr;
+    ExpectRefused([&] { sampler->Sample(no_table, &set); }, "SampleRequest: table is null");
+  }
+}
+
+TEST(TableSlices, RefusesSlicesTheTableCannotHold) {
+  const NoiseTable table(7, NoiseTable::kBlockSize);
+  SampleRequest r = Request(table, 0);
+  ExpectRefused([&] { TableSlices(r, 65537); },
+                "TableSlices: slices of n = 65537 entries do not fit a table of 65536");
+  ExpectRefused([&] { TableSlices(r, 0); },
+                "TableSlices: slices of n = 0 entries do not fit a table of 65536");
+  EXPECT_NO_THROW(TableSlices(r, 65536));
+  r.table = nullptr;
+  ExpectRefused([&] { TableSlices(r, 10); }, "TableSlices: the request's table is null");
 }
 
 }  // namespace

@@ -25,7 +25,16 @@ struct SampleRequest {
   int count = 0;                                           ///< Number of directions to append.
   const NoiseTable* table = nullptr;                       ///< Shared table full-space draws are sliced from.
   Normalization normalization = Normalization::kGaussian;  ///< How directions are scaled.
+
+  /// Returns true if a sampler of dimension n can serve the request (a Normalization, a count of 0 or more,
+  /// a table of at least n entries); otherwise writes the offending field and value to why.
+  bool IsValid(int n, std::string* why) const;
 };
+
+/// Throws std::invalid_argument naming the field and value ("SampleRequest: normalization = 7 ...") unless
+/// request.IsValid(n); the library's samplers check the request they are given (a sampler of the user's may
+/// pass them one of its own).
+void CheckSampleRequest(const SampleRequest& request, int n);
 
 /// What a sampler learns from after each iteration.
 struct SamplerFeedback {
@@ -66,6 +75,7 @@ class DirectionSampler {
 class TableSlices {
  public:
   /// Draws the base of request's run of slices of length n; run numbers independent runs of one request.
+  /// Throws std::invalid_argument unless request has a table and 1 <= n <= its size.
   TableSlices(const SampleRequest& request, int n, int run = 0);
   /// Returns the offset of direction index's slice.
   std::int64_t offset(std::uint64_t index) const {

@@ -38,6 +38,9 @@ struct DirectionSet {
     scale.clear();
     origin.clear();
   }
+  /// Returns true if the set holds count directions, each with a raw vector, a finite scale and an Origin;
+  /// otherwise writes the offending field and value to why. The raw vectors' entries are not read.
+  bool IsValid(int count, std::string* why) const;
 };
 
 /// How directions are scaled (paper section 4.3 and the authors' code).
