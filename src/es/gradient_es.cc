@@ -10,6 +10,17 @@
 #include "sges/core/load_or_keep.h"
 
 namespace sges {
+namespace {
+
+// Returns the index of the first non-finite entry of v[0, n), or -1 if every entry is finite.
+int FirstNonFinite(const double* v, int n) {
+  for (int j = 0; j < n; ++j) {
+    if (!std::isfinite(v[j])) return j;
+  }
+  return -1;
+}
+
+}  // namespace
 
 bool GradientEsOptions::IsValid(int n, std::string* why) const {
   auto fail = [&](const std::string& msg) {
@@ -53,7 +64,12 @@ GradientEs::GradientEs(Eigen::VectorXd x0, const GradientEsOptions& options,
                                 " entries, fewer than n = " + Str(n));
   }
   const int per_iteration = sampler_->NumDirections(options.num_directions);
-  if (DistinctSlices(table_->size(), n) < per_iteration) {
+  if (per_iteration < 1) {
+    throw std::invalid_argument("DirectionSampler: NumDirections(" + Str(options.num_directions) +
+                                ") = " + Str(per_iteration) + " must be >= 1, from sampler '" + name() + "'");
+  }
+  distinct_directions_ = DistinctSlices(table_->size(), n);
+  if (distinct_directions_ < per_iteration) {
     throw std::invalid_argument(
         "GradientEsOptions: noise_table_size = " + Str(options.noise_table_size) + " (" +
         Str(table_->size()) + " entries in whole blocks) gives only " +
@@ -64,9 +80,22 @@ GradientEs::GradientEs(Eigen::VectorXd x0, const GradientEsOptions& options,
   estimate_ = Eigen::VectorXd::Zero(n);
 }
 
+int GradientEs::DirectionCount() const {
+  const int count = sampler_->NumDirections(options_.num_directions);
+  if (count < 1 || count > distinct_directions_) {
+    throw std::invalid_argument(
+        "DirectionSampler: NumDirections(" + Str(options_.num_directions) + ") = " + Str(count) +
+        (count < 1
+             ? " must be >= 1"
+             : " is more than the " + Str(distinct_directions_) + " distinct directions of the noise table") +
+        ", from sampler '" + name() + "' at iteration " + Str(iteration_));
+  }
+  return count;
+}
+
 void GradientEs::Build(RngDomain domain, std::uint64_t first_index, int count, DirectionSet* dirs,
                        CandidateBatch* batch) {
-  dirs->Clear();
+  drawn_.Clear();
   SampleRequest request;
   request.seed = options_.seed;
   request.domain = domain;
@@ -75,7 +104,14 @@ void GradientEs::Build(RngDomain domain, std::uint64_t first_index, int count, D
   request.count = count;
   request.table = table_.get();
   request.normalization = options_.normalization;
-  sampler_->Sample(request, dirs);
+  sampler_->Sample(request, &drawn_);
+  std::string why;
+  if (!drawn_.IsValid(count, &why)) {
+    throw std::invalid_argument("DirectionSet: " + why + ", from sampler '" + name() + "' at iteration " +
+                                Str(iteration_));
+  }
+  // A swap, not a copy: the buffers only change hands (and each keeps its size, so nothing is reallocated).
+  std::swap(drawn_, *dirs);
   batch->Clear();
   batch->center = &x_;
   batch->iteration = static_cast<std::uint64_t>(iteration_);
@@ -91,7 +127,7 @@ void GradientEs::Build(RngDomain domain, std::uint64_t first_index, int count, D
 }
 
 const CandidateBatch& GradientEs::Ask() {
-  Build(RngDomain::kDirection, 0, sampler_->NumDirections(options_.num_directions), &dirs_, &batch_);
+  Build(RngDomain::kDirection, 0, DirectionCount(), &dirs_, &batch_);
   asked_ = true;
   return batch_;
 }
@@ -158,12 +194,17 @@ void GradientEs::Tell(std::span<const double> values) {
     throw std::invalid_argument("GradientEs::Tell: got " + Str(static_cast<int>(values.size())) +
                                 " values for " + Str(batch_.size()) + " candidates");
   }
-  // A weight that overflows is caught before the estimate is touched; a sum of finite weights that
-  // overflows (|w| near 1e307) leaves the estimate non-finite, but the rest of the state as it was.
-  if (!Estimate(dirs_, values, &estimate_, &best_) || !estimate_.allFinite()) {
+  CheckSkippedDirections(dirs_, values);
+  // The estimate is made aside and kept only if it is finite: a weight that overflows, or a sum of finite
+  // weights that does (|w| near 1e307), leaves the whole state as it was.
+  const bool finite_weights = Estimate(dirs_, values, &next_estimate_, &best_);
+  const bool finite = finite_weights && next_estimate_.allFinite();
+  if (finite_weights && !finite) ExplainNonFiniteEstimate(dirs_);
+  if (!finite) {
     throw NonFiniteUpdate(name() + ": the gradient estimate of iteration " + Str(iteration_) +
                           " is not finite: the values are finite but differ by more than a double holds");
   }
+  estimate_.swap(next_estimate_);
   int sub = 0;
   for (Origin o : dirs_.origin) sub += o == Origin::kSubspace;
   subspace_fraction_ = dirs_.size() > 0 ? static_cast<double>(sub) / dirs_.size() : 0.0;
@@ -178,8 +219,27 @@ void GradientEs::Tell(std::span<const double> values) {
   asked_ = false;
 }
 
+void GradientEs::CheckSkippedDirections(const DirectionSet& dirs, std::span<const double> values) const {
+  for (int i = 0; i < dirs.size(); ++i) {
+    if (!std::isfinite(values[2 * i]) || !std::isfinite(values[2 * i + 1])) CheckEntriesFinite(dirs, i);
+  }
+}
+
+void GradientEs::CheckEntriesFinite(const DirectionSet& dirs, int i) const {
+  const int j = FirstNonFinite(dirs.raw[i], dimension());
+  if (j >= 0) {
+    throw std::invalid_argument("DirectionSet: raw[" + Str(i) + "][" + Str(j) + "] = " + Str(dirs.raw[i][j]) +
+                                " must be finite, from sampler '" + name() + "' at iteration " +
+                                Str(iteration_));
+  }
+}
+
+void GradientEs::ExplainNonFiniteEstimate(const DirectionSet& dirs) const {
+  for (int i : order_) CheckEntriesFinite(dirs, i);
+}
+
 const CandidateBatch& GradientEs::AskProbe(int repeat) {
-  const int count = sampler_->NumDirections(options_.num_directions);
+  const int count = DirectionCount();
   Build(RngDomain::kVariance, static_cast<std::uint64_t>(repeat) * static_cast<std::uint64_t>(count), count,
         &probe_dirs_, &probe_batch_);
   return probe_batch_;
@@ -189,11 +249,15 @@ Eigen::VectorXd GradientEs::ProbeEstimate(std::span<const double> values) {
   if (static_cast<int>(values.size()) != probe_batch_.size()) {
     throw std::invalid_argument("GradientEs::ProbeEstimate: wrong number of values");
   }
+  CheckSkippedDirections(probe_dirs_, values);
   Eigen::VectorXd g;
   std::vector<double> best;
   // An overflowing probe is a non-finite estimate (so is its variance), not a missing one.
-  if (!Estimate(probe_dirs_, values, &g, &best))
+  if (!Estimate(probe_dirs_, values, &g, &best)) {
     g.setConstant(dimension(), std::numeric_limits<double>::infinity());
+  } else if (!g.allFinite()) {
+    ExplainNonFiniteEstimate(probe_dirs_);
+  }
   return g;
 }
 

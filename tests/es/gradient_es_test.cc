@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -355,6 +358,189 @@ TEST(GradientEs, NormalizationOutsideTheEnumIsRefusedNamingTheValue) {
                std::invalid_argument);
   o.normalization = Normalization::kExactNorm;
   EXPECT_TRUE(o.IsValid(kN, &why));
+}
+
+// What a user's sampler gets wrong while it is armed.
+enum class Fault {
+  kNone,
+  kNormalization,     // passes on a request whose normalization names no enumerator
+  kOrigin,            // origin[2] names no enumerator
+  kScale,             // scale[1] is NaN
+  kNullRaw,           // raw[3] is null
+  kTooFew,            // one direction fewer than asked for
+  kShortScale,        // scale one entry shorter than raw
+  kNoDirections,      // NumDirections says 0
+  kNonFiniteEntry,    // entry 3 of direction 1 is NaN
+  kNonFiniteInverse,  // Sigma^-1 v is NaN
+};
+
+// A sampler with a bug: it draws as IsotropicSampler does (copied into the set's buffer, as a sampler that
+// computes its directions would), then gets *fault wrong.
+class FaultySampler final : public DirectionSampler {
+ public:
+  FaultySampler(int n, const Fault* fault) : n_(n), fault_(fault) {}
+  std::string name() const override { return "faulty"; }
+  int NumDirections(int requested) const override { return *fault_ == Fault::kNoDirections ? 0 : requested; }
+  void Sample(const SampleRequest& request, DirectionSet* out) override {
+    SampleRequest own = request;
+    if (*fault_ == Fault::kNormalization) own.normalization = static_cast<Normalization>(7);
+    IsotropicSampler(n_).Sample(own, out);
+    out->buffer.resize(n_, out->size());
+    for (int i = 0; i < out->size(); ++i) {
+      out->buffer.col(i) = out->Raw(i, n_);
+      out->raw[i] = out->buffer.col(i).data();
+    }
+    if (*fault_ == Fault::kOrigin) out->origin[2] = static_cast<Origin>(7);
+    if (*fault_ == Fault::kScale) out->scale[1] = std::numeric_limits<double>::quiet_NaN();
+    if (*fault_ == Fault::kNullRaw) out->raw[3] = nullptr;
+    if (*fault_ == Fault::kTooFew) {
+      out->raw.pop_back();
+      out->scale.pop_back();
+      out->origin.pop_back();
+    }
+    if (*fault_ == Fault::kShortScale) out->scale.pop_back();
+    if (*fault_ == Fault::kNonFiniteEntry) out->buffer(3, 1) = std::numeric_limits<double>::quiet_NaN();
+  }
+  void ApplyInverseCovariance(Origin, Eigen::Ref<Eigen::VectorXd> v) const override {
+    if (*fault_ == Fault::kNonFiniteInverse) v.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+
+ private:
+  int n_;
+  const Fault* fault_;
+};
+
+std::unique_ptr<GradientEs> FaultyEs(const Fault* fault, bool inverse_covariance = false) {
+  GradientEsOptions o;
+  o.seed = 6;
+  o.num_directions = 5;
+  o.sigma = 0.1;
+  o.inverse_covariance = inverse_covariance;
+  StepOptions step;
+  step.learning_rate = 1e-2;
+  return std::make_unique<GradientEs>(InitialPoint(3, kN), o, std::make_unique<FaultySampler>(kN, fault),
+                                      step, Table());
+}
+
+// Expects f to throw std::invalid_argument with exactly the message expected.
+void ExpectRefused(const std::function<void()>& f, const std::string& expected) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception, expected '" << expected << "'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), expected);
+  }
+}
+
+// The state s saves, as CBOR (which keeps NaN and infinities apart).
+std::vector<std::uint8_t> Saved(const Strategy& s) {
+  nlohmann::json state;
+  s.SaveState(&state);
+  return nlohmann::json::to_cbor(state);
+}
+
+// What a user's sampler writes is checked before the strategy uses it: a bad set is refused naming the field
+// and value, and Ask (or AskProbe) leaves everything as it was, the directions of the Ask before it included,
+// so that its values can still be told. Before, the set was used as it came: an origin or normalization cast
+// in from an integer counted as neither subspace nor exact-norm, a NaN scale surfaced as an overflow of the
+// values, and a null or missing direction was read anyway.
+TEST(GradientEs, BadSamplerOutputIsRefusedAndChangesNothing) {
+  const Sphere f(kN);
+  const std::string from = ", from sampler 'faulty' at iteration 2";
+  struct Case {
+    Fault fault;
+    std::string expected;
+  };
+  for (const Case& c : std::vector<Case>{
+           {Fault::kNormalization,
+            "SampleRequest: normalization = 7 is not a Normalization (gaussian or exact-norm)"},
+           {Fault::kOrigin,
+            "DirectionSet: origin[2] = 7 is not an Origin (full, subspace or complement)" + from},
+           {Fault::kScale, "DirectionSet: scale[1] = nan must be finite" + from},
+           {Fault::kNullRaw, "DirectionSet: raw[3] is null" + from},
+           {Fault::kTooFew, "DirectionSet: raw has 4 entries for the 5 directions asked for" + from},
+           {Fault::kShortScale, "DirectionSet: scale has 4 entries for 5 directions" + from},
+           {Fault::kNoDirections, "DirectionSampler: NumDirections(5) = 0 must be >= 1" + from}}) {
+    SCOPED_TRACE(c.expected);
+    Fault fault = Fault::kNone, never = Fault::kNone;
+    auto es = FaultyEs(&fault), twin = FaultyEs(&never);
+    WarmUp(*es, f, 2);
+    WarmUp(*twin, f, 2);
+    const std::vector<double> values = Values(f, es->Ask());
+    twin->Ask();
+    const std::vector<std::uint8_t> before = Saved(*es);
+    const std::vector<const double*> asked = es->directions().raw;
+    const Eigen::MatrixXd buffer = es->directions().buffer;
+    fault = c.fault;
+    ExpectRefused([&] { es->Ask(); }, c.expected);
+    ExpectRefused([&] { es->AskProbe(1); }, c.expected);
+    EXPECT_EQ(Saved(*es), before);
+    EXPECT_EQ(es->directions().raw, asked);
+    EXPECT_EQ(es->directions().buffer, buffer);
+    EXPECT_EQ(es->info().num_directions, 5);
+    // The Ask before the refused one is answered as if nothing had happened in between.
+    es->Tell(values);
+    twin->Tell(values);
+    EXPECT_EQ(Saved(*es), Saved(*twin));
+    fault = Fault::kNone;
+    WarmUp(*es, f, 1);
+    WarmUp(*twin, f, 1);
+    EXPECT_EQ(Saved(*es), Saved(*twin));
+  }
+  Fault none = Fault::kNoDirections;
+  ExpectRefused([&] { FaultyEs(&none); },
+                "DirectionSampler: NumDirections(5) = 0 must be >= 1, from sampler 'faulty'");
+}
+
+// The entries of the directions are not read at Ask (a pass over all of them would cost as much as the
+// estimate): a non-finite entry is found at Tell, where a pair of non-finite values was left out without a
+// word, and a kept one made the estimate NaN, reported as values that overflow (NonFiniteUpdate).
+TEST(GradientEs, NonFiniteDirectionEntriesAreRefusedAtTellAndChangeNothing) {
+  const Sphere f(kN);
+  const std::string expected =
+      "DirectionSet: raw[1][3] = nan must be finite, from sampler 'faulty' at iteration 2";
+  Fault fault = Fault::kNone;
+  auto es = FaultyEs(&fault);
+  WarmUp(*es, f, 2);
+  fault = Fault::kNonFiniteEntry;
+  std::vector<double> values = Values(f, es->Ask());
+  ASSERT_TRUE(std::isnan(values[2]) && std::isnan(values[3]));  // the objective's NaN: the pair is skipped
+  const std::vector<std::uint8_t> before = Saved(*es);
+  ExpectRefused([&] { es->Tell(values); }, expected);
+  EXPECT_EQ(Saved(*es), before);
+  values[2] = 1.0;  // an objective that answers a NaN point with a number: the pair is kept
+  values[3] = 2.0;
+  ExpectRefused([&] { es->Tell(values); }, expected);
+  EXPECT_EQ(Saved(*es), before);
+  std::vector<double> probe = Values(f, es->AskProbe(0));
+  ExpectRefused([&] { es->ProbeEstimate(probe); }, expected);
+  probe[2] = 1.0;
+  probe[3] = 2.0;
+  ExpectRefused([&] { es->ProbeEstimate(probe); }, expected);
+  // Still waiting for the values of the same Ask: finite directions from here on.
+  fault = Fault::kNone;
+  values = Values(f, es->Ask());
+  es->Tell(values);
+  EXPECT_EQ(es->iteration(), 3);
+  EXPECT_TRUE(es->current().allFinite());
+}
+
+// A non-finite Sigma^-1 v is not refused as the sampler's: the library's samplers make one from finite
+// directions when their weights are extreme (Guided ES's 1 / a for an a near 0), and Tell's NonFiniteUpdate,
+// which Minimize ends the run with, says what happened; the state is left as it was.
+TEST(GradientEs, NonFiniteInverseCovarianceIsANonFiniteUpdate) {
+  const Sphere f(kN);
+  Fault fault = Fault::kNone;
+  auto es = FaultyEs(&fault, /*inverse_covariance=*/true);
+  WarmUp(*es, f, 2);
+  fault = Fault::kNonFiniteInverse;
+  const std::vector<double> values = Values(f, es->Ask());
+  const std::vector<std::uint8_t> before = Saved(*es);
+  EXPECT_THROW(es->Tell(values), NonFiniteUpdate);
+  EXPECT_EQ(Saved(*es), before);
+  fault = Fault::kNone;
+  es->Tell(values);
+  EXPECT_EQ(es->iteration(), 3);
 }
 
 }  // namespace

@@ -31,6 +31,11 @@ struct GradientEsOptions {
 /// The antithetic ES loop: Ask draws P directions from the sampler and asks for x +/- sigma eps; Tell
 /// estimates g = 1/(2 sigma m) sum (f+ - f-) eps over the m kept pairs, lets the sampler learn, and
 /// applies the step rule. Only the DirectionSampler differs between the ES-family algorithms.
+///
+/// What the sampler gives is checked before it is used, and refused with std::invalid_argument naming the
+/// field and value, the strategy left as it was (the last Ask's batch included): at Ask (and AskProbe) its
+/// number of directions and its DirectionSet (DirectionSet::IsValid); at Tell (and ProbeEstimate), a
+/// non-finite entry of a direction whose pair is left out or that made the estimate non-finite.
 class GradientEs final : public Strategy {
  public:
   /// Builds the strategy; table may be null (a shared table is then taken for options.seed).
@@ -62,8 +67,21 @@ class GradientEs final : public Strategy {
   const NoiseTable& noise_table() const { return *table_; }
 
  private:
+  // Returns the sampler's number of directions for this iteration; throws std::invalid_argument unless it is
+  // from 1 to the number of distinct directions the table gives.
+  int DirectionCount() const;
+  // Draws count directions into dirs and their candidates into batch; if the sampler throws or writes a set
+  // that DirectionSet::IsValid refuses (std::invalid_argument), dirs and batch are left as they were.
   void Build(RngDomain domain, std::uint64_t first_index, int count, DirectionSet* dirs,
              CandidateBatch* batch);
+  // Throws std::invalid_argument if the direction of a pair whose values are not finite has non-finite
+  // entries: the pair would be left out of the estimate without a word.
+  void CheckSkippedDirections(const DirectionSet& dirs, std::span<const double> values) const;
+  // Throws std::invalid_argument naming the entry if direction i of dirs has a non-finite one.
+  void CheckEntriesFinite(const DirectionSet& dirs, int i) const;
+  // Called when Estimate gave a non-finite g from finite weights: throws std::invalid_argument if a kept
+  // direction has non-finite entries; returns if none has (the sum overflowed, or Sigma^-1 did).
+  void ExplainNonFiniteEstimate(const DirectionSet& dirs) const;
   // Writes the estimate of dirs/values into g and min(f+, f-) per direction into best; returns false,
   // leaving g as it was, if a direction's weight is not finite (finite values whose difference overflows).
   bool Estimate(const DirectionSet& dirs, std::span<const double> values, Eigen::VectorXd* g,
@@ -77,11 +95,14 @@ class GradientEs final : public Strategy {
   StepRule step_;
   std::shared_ptr<const NoiseTable> table_;
   std::int64_t iteration_ = 0;
+  std::int64_t distinct_directions_ = 0;  // DistinctSlices of the table for n
   DirectionSet dirs_;
+  DirectionSet drawn_;  // what the sampler writes, moved into dirs_ or probe_dirs_ once checked
   CandidateBatch batch_;
   DirectionSet probe_dirs_;
   CandidateBatch probe_batch_;
   Eigen::VectorXd estimate_;
+  Eigen::VectorXd next_estimate_;  // Tell's estimate, swapped into estimate_ once it is known to be finite
   std::vector<double> weights_;  // Estimate's weight per kept direction
   std::vector<double> best_;
   std::vector<int> order_;
