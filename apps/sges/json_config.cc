@@ -88,17 +88,30 @@ std::string JsonConfig::file(const CLI::App& app) const {
   return at >= 0 ? given[static_cast<std::size_t>(at)] : "";
 }
 
-std::string JsonConfig::FileOfFlagIn(const std::string& message) const {
-  // The first word that starts with "--", up to the end of the flag's name.
+std::string JsonConfig::FileOfFlagIn(const std::string& message,
+                                     const std::vector<std::string>& field_flags) const {
+  // The words that start with "--", each up to the end of the flag's name, then the fields' flags.
+  std::vector<std::string> flags;
   for (std::size_t at = message.find("--"); at != std::string::npos; at = message.find("--", at + 2)) {
     if (at > 0 && message[at - 1] != ' ') continue;
     std::size_t end = at + 2;
     while (end < message.size() &&
            (std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '-'))
       ++end;
-    if (end == at + 2) continue;
-    const auto found = sources_.find(message.substr(at, end - at));
-    return found == sources_.end() ? "" : found->second;
+    if (end > at + 2) flags.push_back(message.substr(at, end - at));
+  }
+  flags.insert(flags.end(), field_flags.begin(), field_flags.end());
+  // The first of them given a value decides, whether a file or the command line gave it.
+  const CLI::App* sub = nullptr;
+  try {
+    if (!last_command_.empty()) sub = app_->get_subcommand(last_command_);
+  } catch (const CLI::OptionNotFound&) {  // not a command: no option has a value from a file
+  }
+  for (const std::string& flag : flags) {
+    const auto found = sources_.find(flag);
+    if (found != sources_.end()) return found->second;
+    const CLI::Option* option = sub == nullptr ? nullptr : sub->get_option_no_throw(flag);
+    if (option != nullptr && option->count() > 0) return "";
   }
   return "";
 }

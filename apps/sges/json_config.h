@@ -37,9 +37,12 @@ class JsonConfig : public CLI::Config {
   /// valid JSON (...)", "'c.json' has an unknown option 'foo' for sges run".
   std::string Describe(const CLI::App& app, const CLI::ConfigError& error) const;
   /// Returns the file that gave its value to the flag an error message names first ("--dim: -3 must be >= 1",
-  /// "Could not convert: --dim = abc"), as given to app's config option; "" if the message names no flag or
-  /// the flag's value did not come from a file (the command line gives precedence over it).
-  std::string FileOfFlagIn(const std::string& message) const;
+  /// "Could not convert: --dim = abc"), as given to app's config option; "" if the command line gave it
+  /// (it takes precedence over the files). Flags no one gave a value are passed over, then field_flags are
+  /// looked at: the flags that set the library fields the message names (FlagsOfFieldsIn), for a refusal of
+  /// the library's ("GradientEsOptions: sigma = nan ..."). "" if none of them was given a value.
+  std::string FileOfFlagIn(const std::string& message,
+                           const std::vector<std::string>& field_flags = {}) const;
 
  private:
   const CLI::App* app_;

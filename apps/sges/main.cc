@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "json_config.h"
+#include "library_fields.h"
 #include "parallel.h"
 #include "run_paths.h"
 #include "sges/config.h"
@@ -58,9 +59,10 @@ int main(int argc, char** argv) {
       config_from_resume = true;
     }
   }
-  // Names the config file that gave the value a message refuses ("--config: 'c.json': "), if one did.
+  // Names the config file that gave the value a message refuses ("--config: 'c.json': "), if one did; a
+  // refusal of the library's names its fields, traced to the flags that set them.
   const auto from_file = [&config, &config_from_resume](const std::string& message) {
-    const std::string file = config->FileOfFlagIn(message);
+    const std::string file = config->FileOfFlagIn(message, sges::cli::FlagsOfFieldsIn(message));
     if (file.empty()) return std::string();
     return std::string(config_from_resume ? "--resume: '" : "--config: '") + file + "': ";
   };

@@ -6,7 +6,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli/cli_support.h"
@@ -267,6 +269,105 @@ TEST(Cli, BadValueInAConfigExitsTwoNamingTheFile) {
   o = Sges("compare --config " + (dir / "compare.json").string() + " --out " + (dir / "cmp").string());
   EXPECT_EQ(o.status, 2) << o.output;
   EXPECT_NE(o.output.find("sges: --config: '" + (dir / "compare.json").string() + "': --pop: 0 must be >= 1"),
+            std::string::npos)
+      << o.output;
+  std::filesystem::remove_all(dir);
+}
+
+// A config value that only the library refuses (a field the command line passes on without a check of its
+// own, so that the message names the field, not a flag) names the file too: the field is traced to the flag
+// that set it. Such messages named no file; those of values given on the command line still name none.
+TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
+  const auto dir = TempDir();
+  struct Case {
+    std::string options;
+    std::string expected;
+  };
+  int i = 0;
+  for (const Case& c : std::vector<Case>{
+           {R"("sigma": "nan")", "GradientEsOptions: sigma = nan must be a finite number > 0"},
+           {R"("pop": 0)", "GradientEsOptions: num_directions (P) = 0 must be >= 1"},
+           {R"("elite": 60)", "GradientEsOptions: num_elite (b) = 60 must be in [0, num_directions = 50]"},
+           {R"("noise-table": -5)", "NoiseTable: size (-5) must be >= 1"},
+           {R"("noise-table": 5)",
+            "GradientEsOptions: noise_table_size = 5 must be >= the dimension n = 1000"},
+           {R"("normalization": "bogus")", "normalization: unknown value 'bogus'"},
+           {R"("lr": -0.5)", "StepOptions: learning_rate = -0.5 must be a finite number > 0"},
+           {R"("step": "momentum", "momentum": 1.5)", "StepOptions: momentum = 1.5 must be in [0, 1)"},
+           {R"("step": "bogus")", "step: unknown value 'bogus'"},
+           {R"("k": 0)", "SelfGuidedOptions: subspace_dim (k) = 0 must be >= 1"},
+           {R"("dim": 10)", "SelfGuidedOptions: subspace_dim (k) = 20 must be < the dimension n = 10"},
+           {R"("alpha-min": 0.9, "alpha-max": 0.8)",
+            "SelfGuidedOptions: alpha_min (0.9) must be <= alpha_max (0.8)"},
+           {R"("delta": 0.5)", "SelfGuidedOptions: delta = 0.5 must be > 1"},
+           {R"("exploration": "bogus")", "exploration: unknown value 'bogus'"},
+           {R"("algo": "bogus")", "algo: unknown value 'bogus'"},
+           {R"("func": "ackley")", "function: unknown value 'ackley'"},
+           {R"("algo": "ges", "ges-alpha": 2)", "GuidedOptions: alpha (a) = 2 must be in [0, 1]"},
+           {R"("algo": "asebo", "asebo-threshold": 1.5)",
+            "AseboSamplerOptions: threshold = 1.5 must be in (0, 1]"},
+           {R"("algo": "asebo", "asebo-min-components": 0)",
+            "AseboSamplerOptions: min_components = 0 must be >= 1"},
+           {R"("algo": "asebo", "asebo-alpha0": 0)", "AseboSamplerOptions: alpha0 = 0 must be in (0, 1]"},
+           {R"("algo": "asebo", "asebo-truncation": 1)",
+            "AseboSamplerOptions: truncation = 1 must be in [0, 1)"},
+           {R"("algo": "asebo", "asebo-ratio": "bogus")", "asebo ratio: unknown value 'bogus'"},
+           {R"("algo": "asebo", "asebo-complement": "bogus")", "asebo complement: unknown value 'bogus'"},
+           {R"("algo": "asebo", "warmup": 0)", "AseboSamplerOptions: warmup = 0 must be >= 1"},
+           {R"("algo": "cmaes", "sigma": -1)", "CmaesOptions: sigma0 = -1 must be a finite number > 0"},
+           {R"("algo": "cmaes", "eigen-gap": -1)",
+            "CmaesOptions: eigen_gap = -1 must be a finite number >= 0"},
+           {R"("algo": "sep-cmaes", "cmaes-threads": 0)",
+            "CmaesOptions: threads = 0 must be between 1 and 4096"}}) {
+    SCOPED_TRACE(c.options);
+    const std::string file = (dir / ("lib" + std::to_string(i++) + ".json")).string();
+    std::ofstream(file) << R"({"command": "run", "options": {"seed": 1, "budget": 100, )" << c.options
+                        << "}}";
+    const Outcome o = Sges("run --config " + file);
+    EXPECT_EQ(o.status, 2) << o.output;
+    EXPECT_NE(o.output.find("sges: --config: '" + file + "': invalid option: " + c.expected),
+              std::string::npos)
+        << o.output;
+  }
+  // The command line's value overrides the file's, and its message names no file; so does one of a field
+  // set by the command line that the message names before the file's (warmup, then k).
+  const std::string file = (dir / "sigma.json").string();
+  std::ofstream(file) << R"({"command": "run", "options": {"seed": 1, "budget": 100, "sigma": -1, "k": 5}})";
+  for (const auto& [flags, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"--sigma -2", "sges: invalid option: GradientEsOptions: sigma = -2 must be a finite number > 0"},
+           {"--sigma 0.1 --warmup 3",
+            "sges: invalid option: SelfGuidedOptions: warmup (Tw) = 3 must be >= subspace_dim (k) = 5"},
+           {"--sigma 0.1 --dim 4", "sges: --config: '" + file +
+                                       "': invalid option: SelfGuidedOptions: subspace_dim (k) = 5 must be < "
+                                       "the dimension n = 4"}}) {
+    SCOPED_TRACE(flags);
+    const Outcome o = Sges("run --config " + file + " " + flags);
+    EXPECT_EQ(o.status, 2) << o.output;
+    EXPECT_NE(o.output.find(expected), std::string::npos) << o.output;
+    if (expected.find(file) == std::string::npos)
+      EXPECT_EQ(o.output.find(file), std::string::npos) << o.output;
+  }
+  // The config.json that --resume reads, after a run whose config was then edited.
+  const auto run = dir / "resumed";
+  Outcome o = Sges("run --seed 1 --dim 10 --k 3 --budget 100 --out " + run.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  nlohmann::json config = nlohmann::json::parse(sges_test::ReadFile(run / "config.json"));
+  config["options"]["lr"] = -0.5;
+  std::ofstream(run / "config.json") << config.dump(2);
+  o = Sges("run --resume " + run.string());
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("sges: --resume: '" + (run / "config.json").string() +
+                          "': invalid option: StepOptions: learning_rate = -0.5 must be a finite number > 0"),
+            std::string::npos)
+      << o.output;
+  // sges compare: its preflight names --algos and --k, which no one gave here.
+  std::ofstream(dir / "compare.json")
+      << R"({"command": "compare", "options": {"dim": 50, "noise-table": 5}})";
+  o = Sges("compare --config " + (dir / "compare.json").string() + " --out " + (dir / "cmp").string());
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("sges: --config: '" + (dir / "compare.json").string() +
+                          "': --algos es with --k 20: GradientEsOptions: noise_table_size = 5 must be >= the "
+                          "dimension n = 50"),
             std::string::npos)
       << o.output;
   std::filesystem::remove_all(dir);

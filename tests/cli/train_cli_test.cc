@@ -242,6 +242,66 @@ TEST_F(TrainCli, BadBudgetsAndFlagsExitTwoNamingThem) {
       << help.output;
 }
 
+// A config value that only the library refuses (a field sges train passes on without a check of its own)
+// names the file too, as one its own checks refuse does; the same value on the command line names none.
+TEST_F(TrainCli, LibraryRefusalOfAConfigValueNamesTheFile) {
+  const fs::path dir = Dir("library");
+  fs::create_directories(dir);
+  const fs::path out = dir / "out";
+  struct Case {
+    std::string options;
+    std::string expected;
+  };
+  int i = 0;
+  for (const Case& c : std::vector<Case>{
+           {R"("lr": -1)", "StepOptions: learning_rate = -1 must be a finite number > 0"},
+           {R"("sigma": "nan")", "GradientEsOptions: sigma = nan must be a finite number > 0"},
+           {R"("pop": 2, "elite": 3)",
+            "GradientEsOptions: num_elite (b) = 3 must be in [0, num_directions = 2]"},
+           {R"("momentum": 1)", "StepOptions: momentum = 1 must be in [0, 1)"},
+           {R"("k": 4, "warmup": 1)", "SelfGuidedOptions: warmup (Tw) = 1 must be >= subspace_dim (k) = 4"},
+           {R"("alpha-max": 1)", "SelfGuidedOptions: alpha_max (kappa1) = 1 must be in (0, 1)"},
+           {R"("algo": "bogus")", "algo: unknown value 'bogus'"},
+           {R"("algo": "asebo", "warmup": 0)", "AseboSamplerOptions: warmup = 0 must be >= 1"},
+           {R"("algo": "cmaes", "sigma": -2)", "CmaesOptions: sigma0 = -2 must be a finite number > 0"},
+           {R"("env": "Bogus-v2")", "MakeEnvironment: unknown environment 'Bogus-v2'"}}) {
+    SCOPED_TRACE(c.options);
+    const std::string file = (dir / ("lib" + std::to_string(i++) + ".json")).string();
+    const bool env = c.options.find(R"("env")") != std::string::npos;
+    std::ofstream(file) << R"({"command": "train", "options": {)" << (env ? "" : R"("env": "Swimmer-v2", )")
+                        << R"("seed": 1, "quiet": true, "out": ")" << out.string() << R"(", )" << c.options
+                        << "}}";
+    const sges_test::Outcome o = Sges("train --config " + file);
+    EXPECT_EQ(o.status, 2) << o.output;
+    EXPECT_NE(o.output.find("sges: --config: '" + file + "': invalid option: " + c.expected),
+              std::string::npos)
+        << o.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  const std::string file = (dir / "lib0.json").string();
+  sges_test::Outcome o = Sges("train --config " + file + " --lr -2");
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(
+      o.output.find("sges: invalid option: StepOptions: learning_rate = -2 must be a finite number > 0"),
+      std::string::npos)
+      << o.output;
+  EXPECT_EQ(o.output.find(file), std::string::npos) << o.output;
+  // The config.json that --resume reads, edited after a short run.
+  o = Sges(
+      "train --env Swimmer-v2 --seed 1 --iterations 1 --pop 2 --elite 2 --eval-episodes 0 --quiet --out " +
+      out.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  nlohmann::json config = nlohmann::json::parse(sges_test::ReadFile(out / "config.json"));
+  config["options"]["sigma"] = -0.5;
+  std::ofstream(out / "config.json") << config.dump(2);
+  o = Sges("train --resume " + out.string());
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("sges: --resume: '" + (out / "config.json").string() +
+                          "': invalid option: GradientEsOptions: sigma = -0.5 must be a finite number > 0"),
+            std::string::npos)
+      << o.output;
+}
+
 // A run killed before it reached its budget, resumed with a budget it has already passed: refused (as sges
 // run refuses it), and nothing is written; it was said to be "already complete".
 TEST_F(TrainCli, UnfinishedRunResumedBelowWhatItHasDoneIsRefused) {
