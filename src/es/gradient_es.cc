@@ -93,9 +93,12 @@ int GradientEs::DirectionCount() const {
   return count;
 }
 
-void GradientEs::Build(RngDomain domain, std::uint64_t first_index, int count, DirectionSet* dirs,
+void GradientEs::Build(RngDomain domain, std::uint64_t first_index, int count, bool keep, DirectionSet* dirs,
                        CandidateBatch* batch) {
-  drawn_.Clear();
+  // Drawn aside only to keep a batch that waits for its values: a second buffer that takes turns with the
+  // first would leave the draw of every iteration out of cache (Guided ES at n = 1000: 400 KB each).
+  DirectionSet* out = keep ? &drawn_ : dirs;
+  out->Clear();
   SampleRequest request;
   request.seed = options_.seed;
   request.domain = domain;
@@ -104,14 +107,22 @@ void GradientEs::Build(RngDomain domain, std::uint64_t first_index, int count, D
   request.count = count;
   request.table = table_.get();
   request.normalization = options_.normalization;
-  sampler_->Sample(request, &drawn_);
-  std::string why;
-  if (!drawn_.IsValid(count, &why)) {
-    throw std::invalid_argument("DirectionSet: " + why + ", from sampler '" + name() + "' at iteration " +
-                                Str(iteration_));
+  try {
+    sampler_->Sample(request, out);
+    std::string why;
+    if (!out->IsValid(count, &why)) {
+      throw std::invalid_argument("DirectionSet: " + why + ", from sampler '" + name() + "' at iteration " +
+                                  Str(iteration_));
+    }
+  } catch (...) {
+    if (!keep) {  // half drawn: nothing may be read from it
+      dirs->Clear();
+      batch->Clear();
+    }
+    throw;
   }
   // A swap, not a copy: the buffers only change hands (and each keeps its size, so nothing is reallocated).
-  std::swap(drawn_, *dirs);
+  if (keep) std::swap(drawn_, *dirs);
   batch->Clear();
   batch->center = &x_;
   batch->iteration = static_cast<std::uint64_t>(iteration_);
@@ -127,7 +138,8 @@ void GradientEs::Build(RngDomain domain, std::uint64_t first_index, int count, D
 }
 
 const CandidateBatch& GradientEs::Ask() {
-  Build(RngDomain::kDirection, 0, DirectionCount(), &dirs_, &batch_);
+  Build(RngDomain::kDirection, 0, DirectionCount(), /*keep=*/asked_, &dirs_, &batch_);
+  num_directions_ = dirs_.size();
   asked_ = true;
   return batch_;
 }
@@ -241,7 +253,7 @@ void GradientEs::ExplainNonFiniteEstimate(const DirectionSet& dirs) const {
 const CandidateBatch& GradientEs::AskProbe(int repeat) {
   const int count = DirectionCount();
   Build(RngDomain::kVariance, static_cast<std::uint64_t>(repeat) * static_cast<std::uint64_t>(count), count,
-        &probe_dirs_, &probe_batch_);
+        /*keep=*/false, &probe_dirs_, &probe_batch_);
   return probe_batch_;
 }
 
@@ -271,7 +283,7 @@ StrategyInfo GradientEs::info() const {
   info.alpha = sampler_->alpha();
   info.subspace_fraction = subspace_fraction_;
   info.sigma = options_.sigma;
-  info.num_directions = dirs_.size();
+  info.num_directions = num_directions_;
   info.estimate = iteration_ > 0 ? &estimate_ : nullptr;
   return info;
 }

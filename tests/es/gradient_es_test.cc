@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "edited_state.h"
+#include "sges/core/format.h"
 #include "sges/es/direction_sampler.h"
 #include "sges/es/factories.h"
 #include "sges/es/isotropic_sampler.h"
@@ -446,22 +447,24 @@ std::vector<std::uint8_t> Saved(const Strategy& s) {
 // values, and a null or missing direction was read anyway.
 TEST(GradientEs, BadSamplerOutputIsRefusedAndChangesNothing) {
   const Sphere f(kN);
-  const std::string from = ", from sampler 'faulty' at iteration 2";
   struct Case {
     Fault fault;
-    std::string expected;
+    std::string what;
+    bool from_sampler = true;  // the message ends ", from sampler 'faulty' at iteration T"
   };
   for (const Case& c : std::vector<Case>{
            {Fault::kNormalization,
-            "SampleRequest: normalization = 7 is not a Normalization (gaussian or exact-norm)"},
-           {Fault::kOrigin,
-            "DirectionSet: origin[2] = 7 is not an Origin (full, subspace or complement)" + from},
-           {Fault::kScale, "DirectionSet: scale[1] = nan must be finite" + from},
-           {Fault::kNullRaw, "DirectionSet: raw[3] is null" + from},
-           {Fault::kTooFew, "DirectionSet: raw has 4 entries for the 5 directions asked for" + from},
-           {Fault::kShortScale, "DirectionSet: scale has 4 entries for 5 directions" + from},
-           {Fault::kNoDirections, "DirectionSampler: NumDirections(5) = 0 must be >= 1" + from}}) {
-    SCOPED_TRACE(c.expected);
+            "SampleRequest: normalization = 7 is not a Normalization (gaussian or exact-norm)", false},
+           {Fault::kOrigin, "DirectionSet: origin[2] = 7 is not an Origin (full, subspace or complement)"},
+           {Fault::kScale, "DirectionSet: scale[1] = nan must be finite"},
+           {Fault::kNullRaw, "DirectionSet: raw[3] is null"},
+           {Fault::kTooFew, "DirectionSet: raw has 4 entries for the 5 directions asked for"},
+           {Fault::kShortScale, "DirectionSet: scale has 4 entries for 5 directions"},
+           {Fault::kNoDirections, "DirectionSampler: NumDirections(5) = 0 must be >= 1"}}) {
+    SCOPED_TRACE(c.what);
+    const auto expected = [&c](int iteration) {
+      return c.what + (c.from_sampler ? ", from sampler 'faulty' at iteration " + Str(iteration) : "");
+    };
     Fault fault = Fault::kNone, never = Fault::kNone;
     auto es = FaultyEs(&fault), twin = FaultyEs(&never);
     WarmUp(*es, f, 2);
@@ -472,8 +475,8 @@ TEST(GradientEs, BadSamplerOutputIsRefusedAndChangesNothing) {
     const std::vector<const double*> asked = es->directions().raw;
     const Eigen::MatrixXd buffer = es->directions().buffer;
     fault = c.fault;
-    ExpectRefused([&] { es->Ask(); }, c.expected);
-    ExpectRefused([&] { es->AskProbe(1); }, c.expected);
+    ExpectRefused([&] { es->Ask(); }, expected(2));
+    ExpectRefused([&] { es->AskProbe(1); }, expected(2));
     EXPECT_EQ(Saved(*es), before);
     EXPECT_EQ(es->directions().raw, asked);
     EXPECT_EQ(es->directions().buffer, buffer);
@@ -482,6 +485,11 @@ TEST(GradientEs, BadSamplerOutputIsRefusedAndChangesNothing) {
     es->Tell(values);
     twin->Tell(values);
     EXPECT_EQ(Saved(*es), Saved(*twin));
+    // With no batch waiting for its values, a refused Ask leaves none to answer.
+    ExpectRefused([&] { es->Ask(); }, expected(3));
+    EXPECT_EQ(Saved(*es), Saved(*twin));
+    EXPECT_EQ(es->info().num_directions, 5);
+    EXPECT_THROW(es->Tell(values), std::logic_error);
     fault = Fault::kNone;
     WarmUp(*es, f, 1);
     WarmUp(*twin, f, 1);

@@ -33,9 +33,10 @@ struct GradientEsOptions {
 /// applies the step rule. Only the DirectionSampler differs between the ES-family algorithms.
 ///
 /// What the sampler gives is checked before it is used, and refused with std::invalid_argument naming the
-/// field and value, the strategy left as it was (the last Ask's batch included): at Ask (and AskProbe) its
-/// number of directions and its DirectionSet (DirectionSet::IsValid); at Tell (and ProbeEstimate), a
-/// non-finite entry of a direction whose pair is left out or that made the estimate non-finite.
+/// field and value, the strategy left as it was (a batch still waiting for its values included): at Ask
+/// (and AskProbe) its number of directions and its DirectionSet (DirectionSet::IsValid); at Tell (and
+/// ProbeEstimate), a non-finite entry of a direction whose pair is left out or that made the estimate
+/// non-finite.
 class GradientEs final : public Strategy {
  public:
   /// Builds the strategy; table may be null (a shared table is then taken for options.seed).
@@ -70,9 +71,10 @@ class GradientEs final : public Strategy {
   // Returns the sampler's number of directions for this iteration; throws std::invalid_argument unless it is
   // from 1 to the number of distinct directions the table gives.
   int DirectionCount() const;
-  // Draws count directions into dirs and their candidates into batch; if the sampler throws or writes a set
-  // that DirectionSet::IsValid refuses (std::invalid_argument), dirs and batch are left as they were.
-  void Build(RngDomain domain, std::uint64_t first_index, int count, DirectionSet* dirs,
+  // Draws count directions into dirs and their candidates into batch. If the sampler throws or writes a set
+  // that DirectionSet::IsValid refuses (std::invalid_argument), dirs and batch are left as they were if keep
+  // (a batch still waits for its values), and emptied otherwise.
+  void Build(RngDomain domain, std::uint64_t first_index, int count, bool keep, DirectionSet* dirs,
              CandidateBatch* batch);
   // Throws std::invalid_argument if the direction of a pair whose values are not finite has non-finite
   // entries: the pair would be left out of the estimate without a word.
@@ -97,7 +99,7 @@ class GradientEs final : public Strategy {
   std::int64_t iteration_ = 0;
   std::int64_t distinct_directions_ = 0;  // DistinctSlices of the table for n
   DirectionSet dirs_;
-  DirectionSet drawn_;  // what the sampler writes, moved into dirs_ or probe_dirs_ once checked
+  DirectionSet drawn_;  // drawn while the last batch waits for its values; swapped into dirs_ once checked
   CandidateBatch batch_;
   DirectionSet probe_dirs_;
   CandidateBatch probe_batch_;
@@ -108,6 +110,7 @@ class GradientEs final : public Strategy {
   std::vector<int> order_;
   Eigen::VectorXd scratch_;
   double subspace_fraction_ = 0.0;
+  int num_directions_ = 0;  // directions of the last Ask that succeeded
   bool asked_ = false;
 };
 
