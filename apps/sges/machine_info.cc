@@ -51,7 +51,8 @@ std::string InvokedCommandLine() {
   while (start < raw.size()) {
     std::size_t end = raw.find('\0', start);
     if (end == std::string::npos) end = raw.size();
-    line += (line.empty() ? "" : " ") + ShellQuote(raw.substr(start, end - start));
+    if (!line.empty()) line += ' ';
+    line += ShellQuote(raw.substr(start, end - start));
     start = end + 1;
   }
   return line;

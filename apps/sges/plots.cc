@@ -99,7 +99,9 @@ std::string Body(const Figure& figure) {
     for (std::size_t s = 0; s < panel.series.size(); ++s) {
       const PlotSeries& series = panel.series[s];
       if (series.points.empty()) continue;
-      const std::string file = "'" + DataFileName(figure, p, s) + "'";
+      std::string file = "'";  // appended: GCC 12 warns (-Wrestrict, falsely) on "'" + std::string&&
+      file += DataFileName(figure, p, s);
+      file += '\'';
       const std::string color = "rgb " + Quoted(series.color);
       if (series.band) {
         items.push_back(file + " using 1:3:4 with filledcurves fillcolor " + color +

@@ -344,8 +344,9 @@ TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
     const Outcome o = Sges("run --config " + file + " " + flags);
     EXPECT_EQ(o.status, 2) << o.output;
     EXPECT_NE(o.output.find(expected), std::string::npos) << o.output;
-    if (expected.find(file) == std::string::npos)
+    if (expected.find(file) == std::string::npos) {
       EXPECT_EQ(o.output.find(file), std::string::npos) << o.output;
+    }
   }
   // The config.json that --resume reads, after a run whose config was then edited.
   const auto run = dir / "resumed";
