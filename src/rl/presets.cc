@@ -17,8 +17,8 @@ const std::vector<RlPreset>& Presets() {
       {"Ant-v2", 0.001, 0.02, 60, 20, 20, 40, 600, 20'000'000, true, ""},
       {"Humanoid-v2", 0.075, 0.0075, 230, 230, 100, 100, 800, 30'000'000, true,
        "the paper preset's eta 0.075 (5.0 in ARS's units, 170-300 times the other tasks') did not learn here "
-       "in 8e6 timesteps; --lr 0.0005 reached evaluation returns of 4939, 4731, 1821 and 4579 at 3e7 on "
-       "seeds 2016 to 2019 (docs/rl_results.md)"},
+       "in 8e6 timesteps; --lr 0.0005 reached evaluation returns of 4939, 4731, 1821, 4579 and 4434 at 3e7 "
+       "on seeds 2016 to 2020 (docs/rl_results.md)"},
       {"Hopper-v2", 0.0005, 0.025, 8, 4, 4, 8, 1000, 1'000'000, false, ""},
       {"Walker2d-v2", 0.0005, 0.01, 40, 30, 30, 60, 1000, 10'000'000, false, ""},
   };
