@@ -128,9 +128,9 @@ void Cmaes::SaveModel(nlohmann::json* model) const {
 void Cmaes::LoadModel(const nlohmann::json& model, std::int64_t iteration) {
   const int n = dimension();
   // C is stored as its lower triangle, the only part any update writes or any read uses: symmetric by
-  // construction. Its entries are not checked: with the negative (active) weights scaled by a B and D up to
-  // eigen_gap iterations old, a run can make C indefinite (a negative diagonal entry after 160 iterations of
-  // f = |x_0| in dimension 3, seed 1) and, later, infinite; Decompose then keeps the last B and D.
+  // construction. Its entries are not checked: a run can make C indefinite, through rounding once its
+  // condition number passes ~1e16 (a negative diagonal entry after 175 iterations of f = |x_0| in dimension
+  // 3, seed 1) or with a user's long eigen_gap, and later infinite; Decompose then keeps the last B and D.
   Eigen::MatrixXd c = Eigen::MatrixXd::Identity(n, n);
   cmaes_internal::LowerFromJson(model, "c_lower", who(), &c);
   Eigen::VectorXd d = cmaes_internal::VectorFromJson(model, "d", n, who());
