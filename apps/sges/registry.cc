@@ -1,5 +1,6 @@
 #include "registry.h"
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -47,6 +48,12 @@ CmaesOptions CmaOptions(const StrategyConfig& c) {
   if (c.cmaes_population == 0 && (c.num_directions < 1 || c.num_directions > kMaxPop)) {
     throw std::invalid_argument("--pop: " + Str(c.num_directions) + " must be from 1 to " + Str(kMaxPop) +
                                 " for CMA-ES (its lambda is 2 * --pop)");
+  }
+  // The library reads a sigma0 of 0 as 0.01 / sqrt(n); here --sigma already defaults to that, so an explicit
+  // 0 (or a negative or non-finite value, which the library's message would answer with its "0 for" hint) is
+  // refused as the ES algorithms refuse it.
+  if (!(c.sigma > 0.0) || !std::isfinite(c.sigma)) {
+    throw std::invalid_argument("--sigma: " + Str(c.sigma) + " must be a finite number > 0");
   }
   o.population = c.cmaes_population > 0 ? c.cmaes_population : 2 * c.num_directions;
   o.sigma0 = c.sigma;

@@ -124,6 +124,9 @@ TEST(Cli, RefusedRunOptionsWriteNothing) {
                          {"--algo cmaes --cmaes-pop -7", "--cmaes-pop: -7 must be 0 (2 * --pop) or >= 2"},
                          {"--algo cmaes --cmaes-pop 1", "--cmaes-pop: 1 must be 0 (2 * --pop) or >= 2"},
                          {"--algo cmaes --pop 0", "--pop: 0 must be from 1 to 1073741823 for CMA-ES"},
+                         // sigma0 = 0 is the library's "default"; on the command line it ran silently
+                         {"--algo cmaes --sigma 0", "--sigma: 0 must be a finite number > 0"},
+                         {"--algo sep-cmaes --sigma -1", "--sigma: -1 must be a finite number > 0"},
                          {"--algo sep-cmaes --pop 1073741824", "--pop: 1073741824 must be from 1 to"}}) {
     SCOPED_TRACE(c.flags);
     const Outcome o = Sges("run --dim 10 --k 3 --budget 200 " + c.flags + " --out " + out);
