@@ -446,7 +446,8 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
       ->required();  // with --resume it comes from the run's config.json
   cmd->add_option("--algo", f->algo, "Algorithm: es (ARS V2-t), sges, ges, asebo, cmaes or sep-cmaes")
       ->capture_default_str();
-  cmd->add_option("--preset", f->preset, "paper (the authors' settings) or none")->capture_default_str();
+  cmd->add_option("--preset", f->preset, "paper (the authors' settings; Humanoid-v2's eta is ours) or none")
+      ->capture_default_str();
   cmd->add_option("--seed", f->seed, "Run seed (drawn and printed if absent)")->transform(SeedValidator());
   cmd->add_option("--threads", f->threads, "Rollout worker threads")->capture_default_str();
   cmd->add_option("--timesteps", f->timesteps,
