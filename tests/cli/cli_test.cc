@@ -317,7 +317,8 @@ TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
            {R"("algo": "asebo", "asebo-ratio": "bogus")", "asebo ratio: unknown value 'bogus'"},
            {R"("algo": "asebo", "asebo-complement": "bogus")", "asebo complement: unknown value 'bogus'"},
            {R"("algo": "asebo", "warmup": 0)", "AseboSamplerOptions: warmup = 0 must be >= 1"},
-           {R"("algo": "cmaes", "sigma": -1)", "CmaesOptions: sigma0 = -1 must be a finite number > 0"},
+           // Refused by the CLI's own check (naming --sigma) since 996ac81; the file is named all the same.
+           {R"("algo": "cmaes", "sigma": -1)", "--sigma: -1 must be a finite number > 0"},
            {R"("algo": "cmaes", "eigen-gap": -1)",
             "CmaesOptions: eigen_gap = -1 must be a finite number >= 0"},
            {R"("algo": "sep-cmaes", "cmaes-threads": 0)",

@@ -265,7 +265,8 @@ TEST_F(TrainCli, LibraryRefusalOfAConfigValueNamesTheFile) {
            {R"("alpha-max": 1)", "SelfGuidedOptions: alpha_max (kappa1) = 1 must be in (0, 1)"},
            {R"("algo": "bogus")", "algo: unknown value 'bogus'"},
            {R"("algo": "asebo", "warmup": 0)", "AseboSamplerOptions: warmup = 0 must be >= 1"},
-           {R"("algo": "cmaes", "sigma": -2)", "CmaesOptions: sigma0 = -2 must be a finite number > 0"},
+           // Refused by the CLI's own check (naming --sigma) since 996ac81; the file is named all the same.
+           {R"("algo": "cmaes", "sigma": -2)", "--sigma: -2 must be a finite number > 0"},
            {R"("env": "Bogus-v2")", "MakeEnvironment: unknown environment 'Bogus-v2'"}}) {
     SCOPED_TRACE(c.options);
     const std::string file = (dir / ("lib" + std::to_string(i++) + ".json")).string();
