@@ -25,6 +25,8 @@ std::string ToString(Termination termination) {
       return "non_finite_value";
     case Termination::kUserStopped:
       return "user_stopped";
+    case Termination::kStrategyStopped:
+      return "strategy_stopped";
   }
   return InvalidEnumName("Termination", static_cast<int>(termination));
 }
@@ -180,6 +182,12 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
     if (options.stop_requested && options.stop_requested->load()) {
       result.termination = Termination::kUserStopped;
       result.message = "stopped on request after " + Str(strategy.iteration()) + " iterations";
+      break;
+    }
+    // Before the limits: a strategy that cannot go on ends the run for good, whatever budget is left.
+    if (std::string reason = strategy.StopReason(); !reason.empty()) {
+      result.termination = Termination::kStrategyStopped;
+      result.message = std::move(reason);
       break;
     }
     if (options.max_iterations > 0 && strategy.iteration() >= options.max_iterations) {

@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -367,11 +368,72 @@ TEST(RunResultJson, RefusesValuesNoRunProduces) {
 
 // A termination cast in from an integer is named as invalid (it was "unknown"), and matches none of the
 // names that the CLI compares a saved result's termination with.
+// Vanilla ES that reports a stop once it has done stop_at iterations.
+class StopsAfter final : public Strategy {
+ public:
+  StopsAfter(const VanillaEsOptions& o, int n, std::int64_t stop_at)
+      : inner_(MakeVanillaEs(Eigen::VectorXd::Ones(n), o)), stop_at_(stop_at) {}
+  std::string name() const override { return inner_->name(); }
+  int dimension() const override { return inner_->dimension(); }
+  const CandidateBatch& Ask() override { return inner_->Ask(); }
+  void Tell(std::span<const double> values) override { inner_->Tell(values); }
+  const Eigen::VectorXd& current() const override { return inner_->current(); }
+  std::int64_t iteration() const override { return inner_->iteration(); }
+  StrategyInfo info() const override { return inner_->info(); }
+  void SaveState(nlohmann::json* state) const override { inner_->SaveState(state); }
+  void LoadState(const nlohmann::json& state) override { inner_->LoadState(state); }
+  std::string StopReason() const override {
+    return iteration() >= stop_at_ ? "test: stop after " + std::to_string(stop_at_) : "";
+  }
+
+ private:
+  std::unique_ptr<Strategy> inner_;
+  std::int64_t stop_at_;
+};
+
+TEST(Minimize, StrategyStopEndsTheRunBeforeTheLimitsAndIsNoFailure) {
+  const Sphere f(10);
+  VanillaEsOptions o;
+  o.es.num_directions = 4;
+  o.es.sigma = 0.01;
+  o.step.learning_rate = 0.05;
+  o.es.noise_table_size = 1 << 16;
+  SerialEvaluator ev;
+  RunOptions run;
+  run.max_evaluations = 1000;
+  StopsAfter a(o, 10, 5);
+  const RunResult r = Minimize(a, f, ev, run);
+  EXPECT_EQ(r.termination, Termination::kStrategyStopped);
+  EXPECT_EQ(r.message, "test: stop after 5");
+  EXPECT_EQ(r.iterations, 5);
+  EXPECT_EQ(r.evaluations, 5 * 8);
+  EXPECT_EQ(r.history.size(), 6u);
+  EXPECT_FALSE(IsFailure(r.termination));
+  EXPECT_EQ(ToString(r.termination), "strategy_stopped");
+  EXPECT_EQ(ToJson(r).at("termination"), "strategy_stopped");
+  // Checked before the iteration limit and the budget, which the next iteration would also meet.
+  run.max_iterations = 5;
+  run.max_evaluations = 5 * 8 + 7;
+  StopsAfter b(o, 10, 5);
+  EXPECT_EQ(Minimize(b, f, ev, run).termination, Termination::kStrategyStopped);
+  // A target reached by the same iteration comes first (it is checked right after it).
+  run = {};
+  run.target_value = std::numeric_limits<double>::infinity();
+  StopsAfter c(o, 10, 1);
+  EXPECT_EQ(Minimize(c, f, ev, run).termination, Termination::kTargetReached);
+  // A strategy stopped from the start (a state loaded after the stop) runs no batch.
+  run = {};
+  StopsAfter d(o, 10, 0);
+  const RunResult none = Minimize(d, f, ev, run);
+  EXPECT_EQ(none.termination, Termination::kStrategyStopped);
+  EXPECT_EQ(none.evaluations, 0);
+}
+
 TEST(Termination, ToStringNamesAValueOutsideTheEnumAsInvalid) {
   EXPECT_EQ(ToString(static_cast<Termination>(9)), "invalid Termination (9)");
   for (Termination t : {Termination::kNotRun, Termination::kBudgetExhausted, Termination::kMaxIterations,
                         Termination::kTargetReached, Termination::kTimeLimit, Termination::kNonFiniteValue,
-                        Termination::kUserStopped}) {
+                        Termination::kUserStopped, Termination::kStrategyStopped}) {
     EXPECT_NE(ToString(t), ToString(static_cast<Termination>(9)));
     EXPECT_EQ(ToString(t).find("invalid"), std::string::npos) << ToString(t);
   }

@@ -29,10 +29,12 @@ enum class Termination {
   kNonFiniteValue,   ///< NaN or infinity (policy kStop) at a candidate or the iterate, or an overflowing
                      ///< update.
   kUserStopped,      ///< The iteration callback asked to stop.
+  kStrategyStopped,  ///< The strategy's StopReason() was not empty (e.g. CMA-ES's max_condition); the
+                     ///< message gives it. A finished run, not a failure.
 };
 
-/// Returns the snake_case name of a termination ("budget_exhausted", ...), "invalid Termination (n)" for n
-/// outside the enumerators.
+/// Returns the snake_case name of a termination ("budget_exhausted", ..., "strategy_stopped"), "invalid
+/// Termination (n)" for n outside the enumerators.
 std::string ToString(Termination termination);
 /// Returns true if the termination means the run failed (only kNonFiniteValue).
 bool IsFailure(Termination termination);

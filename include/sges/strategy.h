@@ -55,6 +55,10 @@ class Strategy {
   /// Restores what SaveState wrote; throws std::invalid_argument if it does not fit this strategy or holds a
   /// value no run produces (the built-in strategies then stay as they were).
   virtual void LoadState(const nlohmann::json& state) = 0;
+  /// Returns why the strategy cannot usefully go on (a sentence naming the rule and the values), or "" to go
+  /// on; a function of the state (LoadState restores it). Minimize then ends the run with
+  /// Termination::kStrategyStopped; Ask and Tell still work.
+  virtual std::string StopReason() const { return {}; }
 
   /// Returns true if the strategy estimates gradients and supports the variance probe below.
   virtual bool has_estimator() const { return false; }

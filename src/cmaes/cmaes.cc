@@ -12,6 +12,13 @@ namespace sges {
 
 namespace {
 double FullScale(int) { return 1.0; }
+
+// (max D / min D)^2: the ratio of C's largest eigenvalue to its smallest, as pycma compares it. NaN for a D
+// of zeros, which no decomposition gives (its eigenvalues are floored at 1e-20 of a largest one > 0).
+double ConditionOf(const Eigen::VectorXd& d) {
+  const double ratio = d.maxCoeff() / d.minCoeff();
+  return ratio * ratio;
+}
 }  // namespace
 
 Cmaes::Cmaes(Eigen::VectorXd x0, const CmaesOptions& options)
@@ -108,6 +115,7 @@ void Cmaes::Decompose() {
   d_ = ev.cwiseMax(min_eigenvalue).cwiseSqrt();
   bd_.noalias() = b_ * d_.asDiagonal();
   b_is_identity_ = false;
+  condition_ = ConditionOf(d_);
   ++eigen_count_;
 }
 
@@ -204,6 +212,7 @@ void Cmaes::LoadModel(const nlohmann::json& model, std::int64_t iteration) {
   }
   eigen_iteration_ = eigen_iteration;
   eigen_count_ = eigen_count;
+  condition_ = ConditionOf(d_);
 }
 
 // y = B D z with B and D from a decomposition whose eigenvalues were finite: every entry is finite.

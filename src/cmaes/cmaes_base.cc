@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <stdexcept>
@@ -123,6 +124,18 @@ StrategyInfo CmaesBase::info() const {
   info.sigma = sigma_;
   info.num_directions = params_.lambda;
   return info;
+}
+
+std::string CmaesBase::StopReason() const {
+  const double limit = options_.max_condition;
+  const double condition = condition_number();
+  // pycma's test, D_max > sqrt(tolconditioncov) D_min, squared; a NaN condition number (0 / 0 or inf / inf
+  // from underflowed or overflowed variances) does not stop, as in pycma.
+  if (limit == 0.0 || !(condition > limit)) return {};
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.4g", condition);
+  return who_ + ": condition number of C " + text + " > max_condition " + Str(limit) + " at iteration " +
+         Str(condition_iteration());
 }
 
 void CmaesBase::SaveState(nlohmann::json* state) const {

@@ -22,6 +22,11 @@ bool CmaesOptions::IsValid(std::string* why) const {
     return fail("eigen_gap = " + Str(eigen_gap) +
                 " must be a finite number >= 0 (0 for lambda/(c1+cmu)/n/10)");
   }
+  // A finite limit, so that config.json (JSON has no infinity) records it; a condition number is >= 1.
+  if (max_condition != 0.0 && !(max_condition >= 1.0 && std::isfinite(max_condition))) {
+    return fail("max_condition = " + Str(max_condition) +
+                " must be 0 (no stop) or a finite number >= 1 (a condition number)");
+  }
   if (!IsValidThreadCount(threads)) {
     return fail("threads = " + Str(threads) + " must be between 1 and " + Str(kMaxThreads));
   }

@@ -1,6 +1,8 @@
 #include "sges/cmaes/sep_cmaes.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -12,6 +14,17 @@ namespace sges {
 namespace {
 // Ros & Hansen (2008): c_cov of the diagonal model is (n + 2) / 3 times that of the full one.
 double SeparableScale(int n) { return (n + 2.0) / 3.0; }
+
+// max c / min c, one O(n) pass; NaN if any variance is NaN (Eigen's min and max would pass it over or not).
+double ConditionOf(const Eigen::VectorXd& c) {
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (const double v : c) {
+    if (std::isnan(v)) return std::numeric_limits<double>::quiet_NaN();
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  return hi / lo;
+}
 }  // namespace
 
 SepCmaes::SepCmaes(Eigen::VectorXd x0, const CmaesOptions& options)
@@ -34,6 +47,7 @@ void SepCmaes::UpdateCovariance(const CovarianceUpdate& u) {
     if (u.weight[r] != 0.0) c_.array() += u.weight[r] * u.y->col(u.order[r]).array().square();
   }
   d_ = c_.cwiseSqrt();
+  condition_ = ConditionOf(c_);
 }
 
 void SepCmaes::SaveModel(nlohmann::json* model) const { *model = {{"c_diag", cmaes_internal::ToJson(c_)}}; }
@@ -52,6 +66,7 @@ void SepCmaes::LoadModel(const nlohmann::json& model, std::int64_t) {
   }
   c_ = std::move(c);
   d_ = c_.cwiseSqrt();
+  condition_ = ConditionOf(c_);
 }
 
 // y_i = sqrt(c_i) z_i: finite while c_i is, and a non-finite c_i never turns finite again.

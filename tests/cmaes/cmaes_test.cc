@@ -164,6 +164,125 @@ TEST(Cmaes, DefaultEigenGapKeepsTheCovariancePositiveDefiniteWhenLambdaExceedsN)
               condition, t);
 }
 
+// f = |x_0| in dimension 3 (seed 1, sigma0 1, lambda 20, a decomposition every iteration): C's condition
+// number about doubles every iteration, and past ~1e16 rounding turns C indefinite.
+const FunctionObjective& AbsX0() {
+  static const FunctionObjective f(3,
+                                   [](const Eigen::Ref<const Eigen::VectorXd>& x) { return std::abs(x[0]); });
+  return f;
+}
+
+CmaesOptions AbsX0Options(double max_condition) {
+  CmaesOptions o = Options(1, 1.0);
+  o.population = 20;
+  o.max_condition = max_condition;
+  return o;
+}
+
+// The condition number after each iteration of an |x_0| run without the stop (entry t: after t iterations).
+std::vector<double> AbsX0Conditions(int iterations) {
+  Cmaes cma(Eigen::VectorXd::Zero(3), AbsX0Options(0.0));
+  std::vector<double> condition = {cma.condition_number()};
+  for (int t = 0; t < iterations; ++t) {
+    cma.Tell(Values(cma.Ask(), AbsX0()));
+    EXPECT_EQ(cma.eigen_iteration(), cma.iteration());  // a decomposition every iteration: D is current
+    const Eigen::VectorXd& d = cma.axis_lengths();
+    const double ratio = d.maxCoeff() / d.minCoeff();
+    EXPECT_EQ(cma.condition_number(), ratio * ratio);
+    EXPECT_EQ(cma.StopReason(), "");
+    condition.push_back(cma.condition_number());
+  }
+  return condition;
+}
+
+TEST(Cmaes, StopsOnceTheConditionNumberPassesMaxCondition) {
+  const std::vector<double> condition = AbsX0Conditions(100);
+  EXPECT_EQ(condition[0], 1.0);
+  for (const double limit : {1e8, 1e14}) {
+    Cmaes cma(Eigen::VectorXd::Zero(3), AbsX0Options(limit));
+    const RunResult r = RunOn(cma, AbsX0(), 20 * 1000);
+    ASSERT_EQ(r.termination, Termination::kStrategyStopped) << r.message;
+    EXPECT_FALSE(IsFailure(r.termination));
+    const std::int64_t t = r.iterations;
+    std::printf("|x_0|, n = 3, lambda = 20, max_condition %g: stopped after %lld iterations (%s)\n", limit,
+                static_cast<long long>(t), r.message.c_str());
+    // At the first iteration whose condition number passes the limit, the one of the run without the stop.
+    ASSERT_LT(t, static_cast<std::int64_t>(condition.size()));
+    EXPECT_GT(condition[t], limit);
+    EXPECT_LE(condition[t - 1], limit);
+    EXPECT_EQ(cma.condition_number(), condition[t]);
+    EXPECT_EQ(r.message, cma.StopReason());
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.4g", condition[t]);
+    EXPECT_EQ(r.message, std::string("Cmaes: condition number of C ") + text + " > max_condition " +
+                             Str(limit) + " at iteration " + Str(t));
+    EXPECT_EQ(r.evaluations, 20 * t);  // no batch after the stop
+  }
+  // Measured: 42 iterations with GCC 12 -O3 -march=native (4.2e13 after 41, 1.04e14 after 42). The
+  // condition number about doubles per iteration, so another rounding (other FMA use) moves it by one or
+  // two; allow 3.
+  Cmaes cma(Eigen::VectorXd::Zero(3), AbsX0Options(CmaesOptions{}.max_condition));
+  EXPECT_NEAR(static_cast<double>(RunOn(cma, AbsX0(), 20 * 1000).iterations), 42.0, 3.0);
+}
+
+TEST(Cmaes, MaxConditionZeroRunsOnToTheBudgetAlongTheSamePath) {
+  Cmaes off(Eigen::VectorXd::Zero(3), AbsX0Options(0.0));
+  Cmaes on(Eigen::VectorXd::Zero(3), AbsX0Options(1e14));
+  const RunResult r_off = RunOn(off, AbsX0(), 20 * 100);
+  const RunResult r_on = RunOn(on, AbsX0(), 20 * 100);
+  EXPECT_EQ(r_off.termination, Termination::kBudgetExhausted);
+  EXPECT_EQ(r_off.iterations, 100);
+  EXPECT_GT(off.condition_number(), 1e14);  // past the limit, and on it went
+  EXPECT_EQ(off.StopReason(), "");
+  // Until the stop, the stop changes nothing.
+  ASSERT_EQ(r_on.termination, Termination::kStrategyStopped);
+  ASSERT_LT(r_on.history.size(), r_off.history.size());
+  for (std::size_t i = 0; i < r_on.history.size(); ++i)
+    EXPECT_TRUE(r_on.history[i].SameAs(r_off.history[i])) << "row " << i;
+}
+
+TEST(Cmaes, TheStopSurvivesSaveAndLoad) {
+  const double limit = 1e14;
+  Cmaes straight(Eigen::VectorXd::Zero(3), AbsX0Options(limit));
+  Cmaes first(Eigen::VectorXd::Zero(3), AbsX0Options(limit));
+  for (int t = 0; t < 30; ++t) first.Tell(Values(first.Ask(), AbsX0()));
+  ASSERT_EQ(first.StopReason(), "");
+  nlohmann::json state;
+  first.SaveState(&state);
+  // No field of its own: the model is what it was before the stop existed (C, B, D and the counters).
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : state.at("model").items()) keys.push_back(key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"b", "b_is_identity", "c_lower", "d", "eigen_count",
+                                            "eigen_iteration"}));
+  Cmaes resumed(Eigen::VectorXd::Zero(3), AbsX0Options(limit));
+  resumed.LoadState(nlohmann::json::parse(state.dump()));
+  SerialEvaluator ev;
+  RunOptions run;
+  run.max_evaluations = 20 * 1000;
+  const RunResult r_straight = Minimize(straight, AbsX0(), ev, run);
+  const RunResult r_resumed = Minimize(resumed, AbsX0(), ev, run);
+  ASSERT_EQ(r_straight.termination, Termination::kStrategyStopped);
+  EXPECT_EQ(r_resumed.termination, Termination::kStrategyStopped);
+  EXPECT_EQ(r_resumed.iterations, r_straight.iterations);
+  EXPECT_EQ(r_resumed.message, r_straight.message);
+  EXPECT_TRUE(r_resumed.final_x == r_straight.final_x);
+  // A state saved after the stop loads stopped: Minimize ends at once, without a batch.
+  straight.SaveState(&state);
+  Cmaes stopped(Eigen::VectorXd::Zero(3), AbsX0Options(limit));
+  stopped.LoadState(nlohmann::json::parse(state.dump()));
+  EXPECT_EQ(stopped.condition_number(), straight.condition_number());
+  EXPECT_EQ(stopped.StopReason(), straight.StopReason());
+  const RunResult again = Minimize(stopped, AbsX0(), ev, run, &r_straight);
+  EXPECT_EQ(again.termination, Termination::kStrategyStopped);
+  EXPECT_EQ(again.iterations, r_straight.iterations);
+  EXPECT_EQ(again.evaluations, r_straight.evaluations);
+  EXPECT_EQ(again.message, r_straight.message);
+  // The same state under another limit: the stop is the options' and the state's, not saved.
+  Cmaes looser(Eigen::VectorXd::Zero(3), AbsX0Options(0.0));
+  looser.LoadState(state);
+  EXPECT_EQ(looser.StopReason(), "");
+}
+
 TEST(Cmaes, StepSizeGrowsOnALinearFunction) {
   const int n = 10;
   Cmaes cma(Eigen::VectorXd::Zero(n), Options(3, 1e-3));
@@ -261,6 +380,10 @@ TEST(Cmaes, InvalidOptionsThrowNamingTheField) {
   add("eigen_gap", [](CmaesOptions& o) { o.eigen_gap = -1.0; });
   add("eigen_gap", [](CmaesOptions& o) { o.eigen_gap = std::numeric_limits<double>::quiet_NaN(); });
   add("threads", [](CmaesOptions& o) { o.threads = 0; });
+  add("max_condition", [](CmaesOptions& o) { o.max_condition = -1.0; });
+  add("max_condition", [](CmaesOptions& o) { o.max_condition = 0.5; });
+  add("max_condition", [](CmaesOptions& o) { o.max_condition = std::numeric_limits<double>::infinity(); });
+  add("max_condition", [](CmaesOptions& o) { o.max_condition = std::numeric_limits<double>::quiet_NaN(); });
   for (const Case& c : cases) {
     std::string why;
     EXPECT_FALSE(c.options.IsValid(&why)) << c.field;
@@ -275,6 +398,16 @@ TEST(Cmaes, InvalidOptionsThrowNamingTheField) {
   EXPECT_THROW(Cmaes(Eigen::VectorXd(), CmaesOptions{}), std::invalid_argument);
   EXPECT_THROW(Cmaes(Eigen::VectorXd::Constant(3, std::nan("")), CmaesOptions{}), std::invalid_argument);
   EXPECT_TRUE(CmaesOptions{}.IsValid(nullptr));
+  CmaesOptions o;
+  o.max_condition = -1.0;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "max_condition = -1 must be 0 (no stop) or a finite number >= 1 (a condition number)");
+  EXPECT_EQ(CmaesOptions{}.max_condition, 1e14);  // pycma's tolconditioncov
+  for (const double fine : {0.0, 1.0, 1e14, 1e300}) {
+    o.max_condition = fine;
+    EXPECT_TRUE(o.IsValid(nullptr)) << fine;
+  }
 }
 
 TEST(Cmaes, SmallestPopulationsAndDimensionOneWork) {

@@ -15,6 +15,7 @@
 #include "cmaes_test_util.h"
 #include "edited_state.h"
 #include "sges/cmaes/cmaes.h"
+#include "sges/core/format.h"
 #include "sges/problems/functions.h"
 
 namespace sges {
@@ -153,6 +154,92 @@ TEST(SepCmaes, InvalidOptionsThrowNamingTheField) {
   o.eigen_gap = -2.0;  // unused by SepCmaes, but still validated
   EXPECT_THROW(SepCmaes(Eigen::VectorXd::Zero(3), o), std::invalid_argument);
   EXPECT_THROW(SepCmaes(Eigen::VectorXd(), CmaesOptions{}), std::invalid_argument);
+  o = CmaesOptions{};
+  o.max_condition = -1.0;
+  try {
+    SepCmaes sep(Eigen::VectorXd::Zero(3), o);
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "CmaesOptions: max_condition = -1 must be 0 (no stop) or a finite number >= 1 (a condition "
+              "number)");
+  }
+}
+
+// f = |x_0| in dimension 3 (seed 1, sigma0 1, lambda 20): the variance of x_0 shrinks while the others, on
+// which f is flat, do not, so their ratio diverges (about x2.3 per iteration; 1e172 after 400 iterations).
+const FunctionObjective& AbsX0() {
+  static const FunctionObjective f(3,
+                                   [](const Eigen::Ref<const Eigen::VectorXd>& x) { return std::abs(x[0]); });
+  return f;
+}
+
+CmaesOptions AbsX0Options(double max_condition) {
+  CmaesOptions o = Options(1, 1.0);
+  o.population = 20;
+  o.max_condition = max_condition;
+  return o;
+}
+
+TEST(SepCmaes, StopsOnceTheConditionNumberOfTheVariancesPassesMaxCondition) {
+  // Without the stop: the condition number is max c / min c after every iteration, and runs on to the budget.
+  SepCmaes off(Eigen::VectorXd::Zero(3), AbsX0Options(0.0));
+  std::vector<double> condition = {off.condition_number()};
+  for (int t = 0; t < 100; ++t) {
+    off.Tell(Values(off.Ask(), AbsX0()));
+    EXPECT_EQ(off.condition_number(), off.variances().maxCoeff() / off.variances().minCoeff());
+    EXPECT_EQ(off.StopReason(), "");
+    condition.push_back(off.condition_number());
+  }
+  EXPECT_EQ(condition[0], 1.0);
+  EXPECT_GT(condition[100], 1e40);
+  SepCmaes off_run(Eigen::VectorXd::Zero(3), AbsX0Options(0.0));
+  const RunResult r_off = RunOn(off_run, AbsX0(), 20 * 100);
+  EXPECT_EQ(r_off.termination, Termination::kBudgetExhausted);
+  EXPECT_EQ(r_off.iterations, 100);
+  for (const double limit : {1e8, 1e14}) {
+    SepCmaes sep(Eigen::VectorXd::Zero(3), AbsX0Options(limit));
+    const RunResult r = RunOn(sep, AbsX0(), 20 * 100);
+    ASSERT_EQ(r.termination, Termination::kStrategyStopped) << r.message;
+    const std::int64_t t = r.iterations;
+    std::printf(
+        "sep-CMA-ES |x_0|, n = 3, lambda = 20, max_condition %g: stopped after %lld iterations (%s)\n", limit,
+        static_cast<long long>(t), r.message.c_str());
+    EXPECT_GT(condition[t], limit);
+    EXPECT_LE(condition[t - 1], limit);
+    EXPECT_EQ(r.message, sep.StopReason());
+    EXPECT_EQ(r.message.rfind("SepCmaes: condition number of C ", 0), 0u) << r.message;
+    EXPECT_NE(r.message.find(" > max_condition " + Str(limit) + " at iteration " + Str(t)), std::string::npos)
+        << r.message;
+    for (std::size_t i = 0; i < r.history.size(); ++i)
+      EXPECT_TRUE(r.history[i].SameAs(r_off.history[i])) << "row " << i;
+  }
+  // Measured: 33 iterations with GCC 12 -O3 -march=native (4.5e13 after 32, 1.16e14 after 33); the
+  // condition number grows about 2.5x per iteration there, so another rounding moves it by one or two.
+  SepCmaes sep(Eigen::VectorXd::Zero(3), AbsX0Options(CmaesOptions{}.max_condition));
+  EXPECT_NEAR(static_cast<double>(RunOn(sep, AbsX0(), 20 * 100).iterations), 33.0, 3.0);
+}
+
+TEST(SepCmaes, TheStopSurvivesSaveAndLoad) {
+  SepCmaes straight(Eigen::VectorXd::Zero(3), AbsX0Options(1e14));
+  for (int t = 0; t < 20; ++t) straight.Tell(Values(straight.Ask(), AbsX0()));
+  nlohmann::json state;
+  straight.SaveState(&state);
+  EXPECT_EQ(state.at("model").size(), 1u);  // c_diag only: the stop is a function of it
+  SepCmaes resumed(Eigen::VectorXd::Zero(3), AbsX0Options(1e14));
+  resumed.LoadState(nlohmann::json::parse(state.dump()));
+  EXPECT_EQ(resumed.condition_number(), straight.condition_number());
+  const RunResult a = RunOn(straight, AbsX0(), 20 * 100), b = RunOn(resumed, AbsX0(), 20 * 100);
+  ASSERT_EQ(a.termination, Termination::kStrategyStopped);
+  EXPECT_EQ(b.termination, Termination::kStrategyStopped);
+  EXPECT_EQ(b.iterations, a.iterations);
+  EXPECT_EQ(b.message, a.message);
+  EXPECT_TRUE(b.final_x == a.final_x);
+  straight.SaveState(&state);
+  SepCmaes stopped(Eigen::VectorXd::Zero(3), AbsX0Options(1e14));
+  stopped.LoadState(nlohmann::json::parse(state.dump()));
+  EXPECT_EQ(stopped.StopReason(), straight.StopReason());
+  EXPECT_NE(stopped.StopReason(), "");
 }
 
 TEST(SepCmaes, SameSeedGivesTheSameHistory) {

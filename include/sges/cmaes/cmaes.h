@@ -42,6 +42,9 @@ class Cmaes final : public CmaesBase {
   std::int64_t eigen_iteration() const { return eigen_iteration_; }
   /// Returns the resolved gap between eigendecompositions, in iterations.
   double eigen_gap() const { return eigen_gap_; }
+  /// Returns (max D / min D)^2 of the last eigendecomposition, whose eigenvalues are floored at 1e-20 of the
+  /// largest (so at most 1e20); 1 before the first one. Measured at no cost beyond the decomposition's.
+  double condition_number() const override { return condition_; }
 
  protected:
   void Transform(const Eigen::MatrixXd& z, Eigen::MatrixXd* y) const override;
@@ -51,9 +54,10 @@ class Cmaes final : public CmaesBase {
   void SaveModel(nlohmann::json* model) const override;
   void LoadModel(const nlohmann::json& model, std::int64_t iteration) override;
   bool SampledFinitely(int i) const override;
+  std::int64_t condition_iteration() const override { return eigen_iteration_; }
 
  private:
-  // Recomputes B, D and B D from the lower triangle of C.
+  // Recomputes B, D and B D from the lower triangle of C, and the condition number from D.
   void Decompose();
   // Runs body(block) for block in [0, count), on the pool if there is one. The blocking of every product
   // is fixed by n alone, so the results do not depend on the number of threads.
@@ -67,6 +71,7 @@ class Cmaes final : public CmaesBase {
   bool b_is_identity_ = true;  // B = I (before the first decomposition): sample with D alone
   std::int64_t eigen_iteration_ = 0;
   std::int64_t eigen_count_ = 0;
+  double condition_ = 1.0;  // (max D / min D)^2, a function of D (so restored with it)
   // Scratch.
   Eigen::MatrixXd samples_, weighted_;  // n x k factors of the update U V^T
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver_;

@@ -30,7 +30,12 @@ class CmaesBase : public Strategy {
   StrategyInfo info() const override;
   void SaveState(nlohmann::json* state) const override;
   void LoadState(const nlohmann::json& state) override;
+  /// Returns "<who>: condition number of C <c> > max_condition <m> at iteration <t>" once condition_number()
+  /// exceeds a max_condition other than 0 (pycma's tolconditioncov), "" otherwise.
+  std::string StopReason() const override;
 
+  /// Returns the condition number of C as last measured (see the subclass), 1 at the start.
+  virtual double condition_number() const = 0;
   /// Returns the current step size sigma.
   double sigma() const { return sigma_; }
   /// Returns the step-size evolution path p_sigma (n).
@@ -76,6 +81,8 @@ class CmaesBase : public Strategy {
   virtual void LoadModel(const nlohmann::json& model, std::int64_t iteration) = 0;
   /// Returns true if coordinate i of every sample y drawn so far was finite (then p_c[i] is finite too).
   virtual bool SampledFinitely(int i) const = 0;
+  /// Returns the number of completed iterations at which condition_number() was measured.
+  virtual std::int64_t condition_iteration() const = 0;
 
   /// Returns the class name given at construction.
   const std::string& who() const { return who_; }

@@ -15,6 +15,8 @@ struct CmaesOptions {
   double eigen_gap =
       0.0;          ///< Generations between eigendecompositions (Cmaes); 0: min(lambda,n)/(c1+cmu)/n/10.
   int threads = 1;  ///< Threads for Cmaes's n x n matrix products, >= 1; results do not depend on it.
+  /// Stop (StopReason) once the condition number of C exceeds this, pycma's tolconditioncov; 0: never.
+  double max_condition = 1e14;
 
   /// Returns true if usable; otherwise writes the offending field and its value to why.
   bool IsValid(std::string* why) const;

@@ -26,6 +26,9 @@ class SepCmaes final : public CmaesBase {
 
   /// Returns the diagonal of C (n).
   const Eigen::VectorXd& variances() const { return c_; }
+  /// Returns max c / min c of the current variances (C is diagonal: they are its eigenvalues); +inf once a
+  /// variance underflows to 0 or overflows, NaN if one is NaN or all are 0 or all infinite.
+  double condition_number() const override { return condition_; }
 
  protected:
   void Transform(const Eigen::MatrixXd& z, Eigen::MatrixXd* y) const override;
@@ -34,10 +37,12 @@ class SepCmaes final : public CmaesBase {
   void SaveModel(nlohmann::json* model) const override;
   void LoadModel(const nlohmann::json& model, std::int64_t iteration) override;
   bool SampledFinitely(int i) const override;
+  std::int64_t condition_iteration() const override { return iteration(); }
 
  private:
-  Eigen::VectorXd c_;  // n, diagonal of C
-  Eigen::VectorXd d_;  // n, sqrt(c_)
+  Eigen::VectorXd c_;       // n, diagonal of C
+  Eigen::VectorXd d_;       // n, sqrt(c_)
+  double condition_ = 1.0;  // max c / min c, a function of c (so restored with it)
 };
 
 }  // namespace sges
