@@ -25,6 +25,7 @@
 #include "plots.h"
 #include "progress_meter.h"
 #include "registry.h"
+#include "sges/cmaes/cmaes_options.h"
 #include "sges/config.h"
 #include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
@@ -32,6 +33,7 @@
 #include "sges/problems/functions.h"
 #include "sges_git_commit.h"
 #include "signals.h"
+#include "strategy_flags.h"
 
 namespace sges::cli {
 namespace {
@@ -55,6 +57,7 @@ struct CompareFlags {
   int variance_repeats = 10;
   int variance_every = 20;
   std::int64_t noise_table = NoiseTable::kDefaultSize;
+  double cmaes_max_cond = CmaesOptions{}.max_condition;
   std::string resume;
 };
 
@@ -134,6 +137,8 @@ CompareSettings Validate(const CompareFlags& flags) {
     throw UsageError("--variance-every: " + Str(flags.variance_every) + " must be >= 1");
   s.variance_every = flags.variance_every;
   s.noise_table = flags.noise_table;
+  CheckMaxCondition(flags.cmaes_max_cond);
+  s.cmaes_max_condition = flags.cmaes_max_cond;
   if (flags.out.empty() && flags.resume.empty()) throw UsageError("--out: an output directory is required");
   return s;
 }
@@ -197,6 +202,8 @@ std::string FullCommand(const CompareSettings& s, int threads, const std::string
   cmd += " --variance-repeats " + std::to_string(s.variance_repeats) + " --variance-every " +
          std::to_string(s.variance_every);
   if (s.noise_table != NoiseTable::kDefaultSize) cmd += " --noise-table " + std::to_string(s.noise_table);
+  if (s.cmaes_max_condition != CmaesOptions{}.max_condition)
+    cmd += " --cmaes-max-cond " + Str(s.cmaes_max_condition);
   cmd += " --threads " + std::to_string(threads) + " --out " + ShellQuote(out);
   return cmd;
 }
@@ -214,7 +221,8 @@ nlohmann::json ConfigJson(const CompareSettings& s, int threads, const std::stri
                             {"ks", s.ks.empty() ? std::string("none") : JoinNumbers(s.ks)},
                             {"variance-repeats", s.variance_repeats},
                             {"variance-every", s.variance_every},
-                            {"noise-table", s.noise_table}};
+                            {"noise-table", s.noise_table},
+                            {"cmaes-max-cond", s.cmaes_max_condition}};
   if (s.sigma) options["sigma"] = *s.sigma;
   return {{"command", "compare"},
           {"version", SGES_VERSION},
@@ -234,6 +242,10 @@ nlohmann::json CheckResumable(const fs::path& out, const nlohmann::json& options
     record = nlohmann::json::parse(in);
     before = record.at("options");
     record.at("status").get<std::string>();
+    // Added since comparisons were first recorded: an older compare.json lacks it, and --resume, reading that
+    // file, gave the flag its default.
+    if (before.is_object() && !before.contains("cmaes-max-cond"))
+      before["cmaes-max-cond"] = CmaesOptions{}.max_condition;
   } catch (const std::exception& e) {
     throw UsageError("--resume: " + file.string() + " is not a comparison's record (" + e.what() + ")");
   }
@@ -475,6 +487,9 @@ void AddCompareCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--variance-every", flags->variance_every, "Fig. 2b: iterations between variance probes")
       ->capture_default_str();
   cmd->add_option("--noise-table", flags->noise_table, "Entries of the shared noise table")
+      ->capture_default_str();
+  cmd->add_option("--cmaes-max-cond", flags->cmaes_max_cond,
+                  "CMA-ES: stop once C's condition number exceeds this (pycma's tolconditioncov; 0: never)")
       ->capture_default_str();
   cmd->callback([action, flags] { *action = [flags] { return Compare(*flags); }; });
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sges/cmaes/cmaes_options.h"
 #include "sges/core/noise_table.h"
 
 namespace sges::cli {
@@ -25,7 +26,8 @@ struct CompareSettings {
   std::vector<int> ks;               ///< Fig. 2c: the k of the extra SGES runs on Sphere.
   int variance_repeats = 10;         ///< Fig. 2b: estimates per variance probe.
   int variance_every = 20;           ///< Fig. 2b: iterations between probes.
-  std::int64_t noise_table = NoiseTable::kDefaultSize;  ///< Noise table entries.
+  std::int64_t noise_table = NoiseTable::kDefaultSize;        ///< Noise table entries.
+  double cmaes_max_condition = CmaesOptions{}.max_condition;  ///< CMA-ES's max_condition (0: no stop).
 };
 
 /// Returns true for the algorithms that take a learning rate (everything but the CMA-ES family).

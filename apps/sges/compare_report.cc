@@ -1,5 +1,6 @@
 #include "compare_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -117,7 +118,14 @@ void WriteReport(const std::string& path, const Comparison& c, const std::vector
      << " antithetic pairs (" << 2 * s.pop << " evaluations per iteration; CMA-ES lambda = " << 2 * s.pop
      << "), k = " << s.k << ", Tw = k, sigma = "
      << (s.sigma ? Str(*s.sigma) : "0.01/sqrt(n) = " + Short(0.01 / std::sqrt(static_cast<double>(s.dim))))
-     << " (CMA-ES: sigma0 = sigma), theta0 ~ N(0, I) from the seed; seeds " << SeedText(s.seeds) << ".\n";
+     << " (CMA-ES: sigma0 = sigma), theta0 ~ N(0, I) from the seed; seeds " << SeedText(s.seeds);
+  if (std::any_of(s.algos.begin(), s.algos.end(), [](const std::string& a) { return !HasLearningRate(a); })) {
+    md << (s.cmaes_max_condition > 0.0
+               ? "; CMA-ES stops a run once the condition number of C exceeds " + Str(s.cmaes_max_condition) +
+                     " (`--cmaes-max-cond`)"
+               : std::string("; CMA-ES runs on whatever the condition number of C (`--cmaes-max-cond 0`)"));
+  }
+  md << ".\n";
   md << "- Learning rate: for each function and each algorithm with a learning rate, every eta_ref in {";
   for (std::size_t i = 0; i < s.lr_refs.size(); ++i) md << (i ? ", " : "") << Str(s.lr_refs[i]);
   md << "} (eta = eta_ref / n) ran on the first seed (" << s.seeds.front()
@@ -140,9 +148,18 @@ void WriteReport(const std::string& path, const Comparison& c, const std::vector
       }
       md << " " << Short(r->median_loss) << " [" << Short(r->min_loss) << ", " << Short(r->max_loss) << "]";
       if (r->diverged > 0) md << " (" << r->diverged << " diverged)";
+      if (r->stopped > 0) md << " (" << r->stopped << " stopped)";
       md << " |";
     }
     md << "\n";
+  }
+  int stopped = 0;
+  for (const auto& r : rows) stopped += r.stopped;
+  if (stopped > 0) {
+    md << "\nStopped: the strategy ended the run before its budget, CMA-ES once the condition number of C "
+          "exceeded "
+       << Str(s.cmaes_max_condition)
+       << " (`--cmaes-max-cond`, pycma's `tolconditioncov`); the final loss is the one at that point.\n";
   }
   md << "\nBest median per function: ";
   for (std::size_t f = 0; f < s.funcs.size(); ++f) {

@@ -91,6 +91,7 @@ std::vector<SummaryRow> Summarize(const Comparison& c) {
         seconds.push_back(r->outcome.seconds);
         cpu.push_back(r->outcome.cpu_seconds);
         if (r->outcome.diverged()) ++row.diverged;
+        if (r->outcome.termination == Termination::kStrategyStopped) ++row.stopped;
       }
       row.runs = static_cast<int>(losses.size());
       if (!losses.empty()) {

@@ -59,6 +59,7 @@ struct SummaryRow {
   std::optional<double> lr;         ///< eta = eta_ref / n.
   int runs = 0;                     ///< Seeds.
   int diverged = 0;                 ///< Runs that met NaN or infinity (their loss counts as +inf).
+  int stopped = 0;                  ///< Runs the strategy ended early (CMA-ES past its max_condition).
   double median_loss = 0.0;         ///< Median final loss.
   double min_loss = 0.0;            ///< Smallest final loss.
   double max_loss = 0.0;            ///< Largest final loss.

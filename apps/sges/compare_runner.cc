@@ -38,6 +38,7 @@ StrategyConfig ConfigFor(const CompareSettings& settings, const RunSpec& spec) {
   flags.sigma = settings.sigma;
   flags.k = spec.k;
   flags.noise_table = settings.noise_table;
+  flags.cmaes_max_cond = settings.cmaes_max_condition;
   if (HasLearningRate(spec.algo)) flags.lr = spec.lr_ref / settings.dim;
   return flags.Resolve(settings.dim, spec.seed);
 }
@@ -134,7 +135,7 @@ std::optional<RunOutcome> LoadOutcome(const std::string& out_dir, const RunSpec&
     std::optional<Termination> termination;
     for (Termination t :
          {Termination::kBudgetExhausted, Termination::kMaxIterations, Termination::kTargetReached,
-          Termination::kTimeLimit, Termination::kNonFiniteValue}) {
+          Termination::kTimeLimit, Termination::kNonFiniteValue, Termination::kStrategyStopped}) {
       if (ended == ToString(t)) termination = t;
     }
     if (!termination) return std::nullopt;

@@ -55,6 +55,7 @@ constexpr FieldFlag kFieldFlags[] = {
     {"CmaesOptions", "sigma0", "--sigma"},
     {"CmaesOptions", "eigen_gap", "--eigen-gap"},
     {"CmaesOptions", "threads", "--cmaes-threads"},
+    {"CmaesOptions", "max_condition", "--cmaes-max-cond"},
     {"step", "", "--step"},
     {"exploration", "", "--exploration"},
     {"normalization", "", "--normalization"},

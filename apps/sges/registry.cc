@@ -59,6 +59,7 @@ CmaesOptions CmaOptions(const StrategyConfig& c) {
   o.sigma0 = c.sigma;
   o.eigen_gap = c.cmaes_eigen_gap;
   o.threads = c.cmaes_threads;
+  o.max_condition = c.cmaes_max_condition;
   return o;
 }
 

@@ -12,6 +12,7 @@
 #include "parallel.h"
 #include "run_paths.h"
 #include "sges/checkpoint.h"
+#include "sges/cmaes/cmaes_options.h"
 #include "sges/config.h"
 #include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
@@ -60,8 +61,11 @@ nlohmann::json ResolvedOptions(const RunFlags& flags, const StrategyConfig& conf
 
 // The options that define the run: everything but the thread count, the checkpoint period and the budget.
 // The budget (evaluations and iterations) only says where a run stops: a resumed one may be given a larger
-// budget, and goes on exactly as a run given that budget from the start would have.
+// budget, and goes on exactly as a run given that budget from the start would have. An option added since a
+// run was recorded reads as its default there: its config.json lacks the key, so --resume gave the flag its
+// default.
 nlohmann::json Identity(nlohmann::json options) {
+  if (!options.contains("cmaes-max-cond")) options["cmaes-max-cond"] = CmaesOptions{}.max_condition;
   options.erase("checkpoint-every");
   options.erase("threads");
   options.erase("budget");
@@ -162,12 +166,13 @@ int Run(const RunFlags& flags) {
                                  " iterations the run in " + out + " has already done");
     }
     if (!unfinished && (passed || !BudgetGrew(ended, checkpoint.at("options"), options))) {
-      const char* hint = ended == ToString(Termination::kBudgetExhausted)
-                             ? "; to run on, resume with a larger --budget"
-                         : ended == ToString(Termination::kMaxIterations)
-                             ? "; to run on, resume with a larger --max-iterations (0: none)"
-                             : "";
-      std::printf("sges run: %s is already complete (%s)%s\n", out.c_str(), ended.c_str(), hint);
+      const std::string hint = ended == ToString(Termination::kBudgetExhausted)
+                                   ? "; to run on, resume with a larger --budget"
+                               : ended == ToString(Termination::kMaxIterations)
+                                   ? "; to run on, resume with a larger --max-iterations (0: none)"
+                               : ended == ToString(Termination::kStrategyStopped) ? "; " + previous->message
+                                                                                  : "";
+      std::printf("sges run: %s is already complete (%s)%s\n", out.c_str(), ended.c_str(), hint.c_str());
       return 0;
     }
   }
@@ -243,6 +248,8 @@ int Run(const RunFlags& flags) {
                  out.empty() ? "" : ("; checkpoint written, continue with --resume " + out).c_str());
     return 128 + signal;
   }
+  if (result.termination == Termination::kStrategyStopped)
+    std::printf("sges run: the strategy stopped: %s\n", result.message.c_str());
   if (IsFailure(result.termination)) {
     std::fprintf(stderr, "sges: run failed: %s\n", result.message.c_str());
     return 1;

@@ -1,8 +1,16 @@
 #include "strategy_flags.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace sges::cli {
+
+void CheckMaxCondition(double value) {
+  CmaesOptions cma;
+  cma.max_condition = value;
+  if (std::string why; !cma.IsValid(&why)) throw std::invalid_argument("CmaesOptions: " + why);
+}
 
 void StrategyFlags::Add(CLI::App* app, bool with_algo) {
   if (with_algo) app->add_option("--algo", algo, "Algorithm: " + AlgorithmNames())->capture_default_str();
@@ -29,6 +37,9 @@ void StrategyFlags::Add(CLI::App* app, bool with_algo) {
       ->capture_default_str();
   app->add_option("--cmaes-threads", cmaes_threads, "CMA-ES threads for its matrix products (same results)")
       ->capture_default_str();
+  app->add_option("--cmaes-max-cond", cmaes_max_cond,
+                  "CMA-ES: stop once C's condition number exceeds this (pycma's tolconditioncov; 0: never)")
+      ->capture_default_str();
   app->add_option("--elite", elite, "Keep the b best directions (0 keeps all)")->capture_default_str();
   app->add_flag("--std-normalize", std_normalize, "Divide the estimate by the std of the kept values");
   app->add_option("--noise-table", noise_table, "Entries of the shared noise table")->capture_default_str();
@@ -51,6 +62,7 @@ void StrategyFlags::Add(CLI::App* app, bool with_algo) {
 }
 
 StrategyConfig StrategyFlags::Resolve(int n, std::uint64_t seed) const {
+  CheckMaxCondition(cmaes_max_cond);
   StrategyConfig c;
   c.algo = algo;
   c.seed = seed;
@@ -72,6 +84,7 @@ StrategyConfig StrategyFlags::Resolve(int n, std::uint64_t seed) const {
   c.cmaes_population = cmaes_pop;
   c.cmaes_eigen_gap = eigen_gap;
   c.cmaes_threads = cmaes_threads;
+  c.cmaes_max_condition = cmaes_max_cond;
   c.num_elite = elite;
   c.normalize_by_std = std_normalize;
   c.noise_table_size = noise_table;
@@ -106,6 +119,7 @@ nlohmann::json ToJson(const StrategyConfig& c) {
           {"cmaes-pop", c.cmaes_population},
           {"eigen-gap", c.cmaes_eigen_gap},
           {"cmaes-threads", c.cmaes_threads},
+          {"cmaes-max-cond", c.cmaes_max_condition},
           {"elite", c.num_elite},
           {"std-normalize", c.normalize_by_std},
           {"noise-table", c.noise_table_size},

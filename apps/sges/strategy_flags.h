@@ -2,12 +2,12 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
 #include "registry.h"
+#include "sges/cmaes/cmaes_options.h"
 
 namespace sges::cli {
 
@@ -29,9 +29,10 @@ struct StrategyFlags {
   std::string exploration = "full";
   std::string normalization = "gaussian";
   bool inverse_cov = false;
-  int cmaes_pop = 0;         // 0: 2 * pop
-  double eigen_gap = 0.0;    // 0: automatic
+  int cmaes_pop = 0;       // 0: 2 * pop
+  double eigen_gap = 0.0;  // 0: automatic
   int cmaes_threads = 1;
+  double cmaes_max_cond = CmaesOptions{}.max_condition;  // 0: no stop
   int elite = 0;
   bool std_normalize = false;
   std::int64_t noise_table = NoiseTable::kDefaultSize;
@@ -48,6 +49,11 @@ struct StrategyFlags {
   /// Resolves the flags for dimension n and seed; throws std::invalid_argument naming a bad value.
   StrategyConfig Resolve(int n, std::uint64_t seed) const;
 };
+
+/// Throws std::invalid_argument with CmaesOptions's message unless value is a valid max_condition: checked
+/// whatever the algorithm, so that a config.json (which records it for every one, and has no infinity) can
+/// be read back.
+void CheckMaxCondition(double value);
 
 /// Returns the resolved config as JSON with the flag names as keys.
 nlohmann::json ToJson(const StrategyConfig& config);

@@ -322,7 +322,11 @@ TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
            {R"("algo": "cmaes", "eigen-gap": -1)",
             "CmaesOptions: eigen_gap = -1 must be a finite number >= 0"},
            {R"("algo": "sep-cmaes", "cmaes-threads": 0)",
-            "CmaesOptions: threads = 0 must be between 1 and 4096"}}) {
+            "CmaesOptions: threads = 0 must be between 1 and 4096"},
+           {R"("algo": "cmaes", "cmaes-max-cond": -1)",
+            "CmaesOptions: max_condition = -1 must be 0 (no stop) or a finite number >= 1"},
+           {R"("cmaes-max-cond": 0.5)",  // checked for every algorithm: config.json records it for all
+            "CmaesOptions: max_condition = 0.5 must be 0 (no stop) or a finite number >= 1"}}) {
     SCOPED_TRACE(c.options);
     const std::string file = (dir / ("lib" + std::to_string(i++) + ".json")).string();
     std::ofstream(file) << R"({"command": "run", "options": {"seed": 1, "budget": 100, )" << c.options

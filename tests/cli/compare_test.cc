@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -344,6 +345,57 @@ TEST_F(CompareTest, ResumeKeepsTheSavedRunsAndRunsTheRest) {
   EXPECT_NE(sges_test::ReadFile(dir / "report.md")
                 .find("resumed an interrupted comparison: " + std::to_string(kept) + " of"),
             std::string::npos);
+}
+
+// CMA-ES on Rosenbrock in dimension 10 (lambda 10) passes a condition number of 1e3 after about 430
+// iterations (seed 1: 432), of the 1000 the budget allows.
+std::string CmaesGrid(const fs::path& out, const std::string& more) {
+  return "compare --funcs rosenbrock --algos cmaes --seeds 1..2 --dim 10 --budget 10000 --pop 5 --sigma 0.5 "
+         "--ks none --variance-repeats 0 --threads 2 --out " +
+         out.string() + " " + more;
+}
+
+TEST(Compare, CmaesMaxConditionStopsRunsAndTheReportSaysSo) {
+  const fs::path dir = TempDir("max_cond");
+  Outcome o = Sges(CmaesGrid(dir, "--cmaes-max-cond 1e3"));
+  ASSERT_EQ(o.status, 0) << o.output;
+  const std::vector<fs::path> saved = OutcomeFiles(dir);
+  ASSERT_EQ(saved.size(), 2u);
+  for (const auto& file : saved) {
+    const std::string record = sges_test::ReadFile(file);
+    EXPECT_NE(record.find("\"termination\": \"strategy_stopped\""), std::string::npos) << record;
+    EXPECT_NE(record.find("> max_condition 1000 at iteration"), std::string::npos) << record;
+  }
+  const std::string report = sges_test::ReadFile(dir / "report.md");
+  EXPECT_NE(report.find("(2 stopped)"), std::string::npos) << report;
+  EXPECT_NE(report.find("CMA-ES stops a run once the condition number of C exceeds 1000"), std::string::npos);
+  EXPECT_NE(sges_test::ReadFile(dir / "compare.json").find("\"cmaes-max-cond\": 1000.0"), std::string::npos);
+  // Saved as finished: resumed as such (here: a complete comparison is left as it is).
+  o = Sges("compare --resume " + dir.string());
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("already complete"), std::string::npos) << o.output;
+  o = Sges(CmaesGrid(TempDir("max_cond_bad"), "--cmaes-max-cond -1"));
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("max_condition = -1 must be 0 (no stop) or a finite number >= 1"),
+            std::string::npos)
+      << o.output;
+  fs::remove_all(dir);
+}
+
+// A compare.json written before --cmaes-max-cond existed has no such key: its comparison resumes with the
+// default, its saved runs kept.
+TEST(Compare, ACompareJsonWithoutMaxConditionResumesWithTheDefault) {
+  const fs::path dir = TempDir("old_record");
+  ASSERT_EQ(Sges(CmaesGrid(dir, "")).status, 0);
+  nlohmann::json record = nlohmann::json::parse(sges_test::ReadFile(dir / "compare.json"));
+  ASSERT_EQ(record["options"]["cmaes-max-cond"], 1e14);
+  record["options"].erase("cmaes-max-cond");
+  record["status"] = "running";
+  std::ofstream(dir / "compare.json", std::ios::trunc) << record.dump(2) << "\n";
+  const Outcome o = Sges("compare --resume " + dir.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("(2 of them saved by an earlier invocation)"), std::string::npos) << o.output;
+  fs::remove_all(dir);
 }
 
 TEST(Compare, ResumeRefusesOtherOptionsAndMissingComparisons) {

@@ -3,14 +3,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "cli/cli_support.h"
 #include "scratch_dir.h"
+#include "sges/checkpoint.h"
 
 namespace {
 
@@ -56,6 +59,78 @@ TEST_P(CmaesCli, RunsAndItsConfigReRunsTheSameHistory) {
 
 INSTANTIATE_TEST_SUITE_P(BothVariants, CmaesCli, ::testing::Values("cmaes", "sep-cmaes"));
 
+// sges run --out DIR with the flags of a Rosenbrock run in dimension 10 (lambda 10, 100 evaluations per
+// 10 iterations), on which CMA-ES's condition number passes 1e3 after 432 iterations (measured, GCC 12).
+std::string RosenbrockRun(const std::string& algo, const std::string& more) {
+  return "run --algo " + algo + " --func rosenbrock --dim 10 --seed 1 --cmaes-pop 10 --sigma 0.5 " + more;
+}
+
+TEST(CmaesCliStop, MaxConditionEndsTheRunWithStatusZeroAndResumeLeavesItAsItIs) {
+  const auto dir = sges_test::ScratchDir("sges_cmaes_cli") / "stop";
+  std::filesystem::remove_all(dir);
+  Outcome o = Sges(RosenbrockRun("cmaes", "--budget 10000 --cmaes-max-cond 1e3 --out " + dir.string()));
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("termination=strategy_stopped"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("sges run: the strategy stopped: Cmaes: condition number of C "), std::string::npos)
+      << o.output;
+  EXPECT_NE(o.output.find(" > max_condition 1000 at iteration "), std::string::npos) << o.output;
+  const std::vector<std::string> rows = Rows(dir / "history.csv");
+  // Header and row 0, then one row per iteration: ended before the 1000 the budget allows (432 measured).
+  EXPECT_GT(rows.size(), 2u + 400u);
+  EXPECT_LT(rows.size(), 2u + 460u);
+  EXPECT_NE(sges_test::ReadFile(dir / "config.json").find("\"cmaes-max-cond\": 1000.0"), std::string::npos);
+  // Finished: --resume, even with a larger budget, leaves it as it is (as a reached target does).
+  o = Sges("run --resume " + dir.string() + " --budget 20000");
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("is already complete (strategy_stopped); Cmaes: condition number of C "),
+            std::string::npos)
+      << o.output;
+  EXPECT_EQ(Rows(dir / "history.csv"), rows);
+  // Another limit is another run.
+  o = Sges("run --resume " + dir.string() + " --cmaes-max-cond 0");
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("belongs to another run"), std::string::npos) << o.output;
+  // With the stop off, the same run spends its budget, along the same path until the stop.
+  const auto off = sges_test::ScratchDir("sges_cmaes_cli") / "stop-off";
+  std::filesystem::remove_all(off);
+  o = Sges(RosenbrockRun("cmaes", "--budget 10000 --cmaes-max-cond 0 --out " + off.string()));
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("termination=budget_exhausted"), std::string::npos) << o.output;
+  const std::vector<std::string> all = Rows(off / "history.csv");
+  ASSERT_EQ(all.size(), 1002u);
+  EXPECT_TRUE(std::equal(rows.begin(), rows.end(), all.begin()));
+  // sep-CMA-ES's variances pass a condition number of 10 after 49 iterations here.
+  o = Sges(RosenbrockRun("sep-cmaes", "--budget 10000 --cmaes-max-cond 10"));
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("termination=strategy_stopped"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("SepCmaes: condition number of C "), std::string::npos) << o.output;
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(off);
+}
+
+// A run recorded before --cmaes-max-cond existed (no such key in its config.json nor in its checkpoint's
+// options) resumes, with the default limit.
+TEST(CmaesCliStop, RunRecordedWithoutTheKeyResumesWithTheDefault) {
+  const auto dir = sges_test::ScratchDir("sges_cmaes_cli") / "old";
+  const auto straight = sges_test::ScratchDir("sges_cmaes_cli") / "straight";
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(straight);
+  ASSERT_EQ(Sges(RosenbrockRun("cmaes", "--budget 3000 --out " + dir.string())).status, 0);
+  nlohmann::json config = nlohmann::json::parse(sges_test::ReadFile(dir / "config.json"));
+  ASSERT_EQ(config["options"].erase("cmaes-max-cond"), 1u);
+  std::ofstream(dir / "config.json") << config.dump(2) << "\n";
+  nlohmann::json checkpoint = sges::ReadCheckpoint((dir / "checkpoint.ckpt").string());
+  ASSERT_EQ(checkpoint["options"].erase("cmaes-max-cond"), 1u);
+  sges::WriteCheckpoint((dir / "checkpoint.ckpt").string(), checkpoint);
+  Outcome o = Sges("run --resume " + dir.string() + " --budget 6000");
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("evaluations=6000"), std::string::npos) << o.output;
+  ASSERT_EQ(Sges(RosenbrockRun("cmaes", "--budget 6000 --out " + straight.string())).status, 0);
+  EXPECT_EQ(Rows(dir / "history.csv"), Rows(straight / "history.csv"));
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(straight);
+}
+
 TEST(CmaesCliErrors, BadOptionsExitTwoNamingTheField) {
   Outcome o = Sges("run --algo cmaes --cmaes-pop 1 --seed 1 --dim 5 --budget 100");
   EXPECT_EQ(o.status, 2);
@@ -68,6 +143,14 @@ TEST(CmaesCliErrors, BadOptionsExitTwoNamingTheField) {
   o = Sges("run --algo cmaes --cmaes-threads 0 --seed 1 --dim 5 --budget 100");
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.output.find("threads = 0"), std::string::npos) << o.output;
+  for (const char* bad : {"-1", "0.5", "inf", "nan"}) {
+    o = Sges(std::string("run --algo sep-cmaes --cmaes-max-cond ") + bad + " --seed 1 --dim 5 --budget 100");
+    EXPECT_EQ(o.status, 2) << bad;
+    EXPECT_NE(
+        o.output.find(std::string("max_condition = ") + bad + " must be 0 (no stop) or a finite number"),
+        std::string::npos)
+        << o.output;
+  }
 }
 
 }  // namespace
