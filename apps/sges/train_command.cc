@@ -296,7 +296,9 @@ int Train(const TrainFlags& f) {
       const std::int64_t old_iterations = before.at("iterations").get<std::int64_t>();
       const std::int64_t done_timesteps = trainer.timesteps(),
                          done_iterations = trainer.strategy().iteration();
-      const bool finished = (old_timesteps > 0 && done_timesteps >= old_timesteps) ||
+      // A strategy that stopped itself (CMA-ES's condition number) finished its run whatever the budget.
+      const std::string stopped = trainer.StopReason();
+      const bool finished = !stopped.empty() || (old_timesteps > 0 && done_timesteps >= old_timesteps) ||
                             (old_iterations > 0 && done_iterations >= old_iterations);
       if (!finished) {
         const bool by_timesteps = t.max_timesteps > 0 && done_timesteps >= t.max_timesteps;
@@ -308,6 +310,12 @@ int Train(const TrainFlags& f) {
         throw UsageError(passed + " that the unfinished run in " + dir.string() +
                          " has already done; nothing was done (resume without it to finish the run under its "
                          "own budget, or with a larger one)");
+      }
+      if (!stopped.empty()) {
+        std::printf("sges train: %s is already complete (%lld timesteps, %lld iterations): %s\n",
+                    dir.string().c_str(), static_cast<long long>(trainer.timesteps()),
+                    static_cast<long long>(trainer.strategy().iteration()), stopped.c_str());
+        return 0;
       }
       std::printf(
           "sges train: %s is already complete (%lld timesteps, %lld iterations); to train on, resume with a "
@@ -389,6 +397,9 @@ int Train(const TrainFlags& f) {
     std::fprintf(stderr, "sges: interrupted by signal %d; checkpoint written, continue with --resume %s\n",
                  signal, dir.string().c_str());
     return 128 + signal;
+  }
+  if (const std::string stopped = trainer.StopReason(); !stopped.empty()) {
+    std::printf("sges train: stopped before the budget: %s\n", stopped.c_str());
   }
   std::printf("sges train: env=%s algo=%s seed=%llu iterations=%lld timesteps=%lld eval_return=%.2f out=%s\n",
               env_name.c_str(), c.algo.c_str(), static_cast<unsigned long long>(seed),

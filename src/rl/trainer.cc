@@ -95,7 +95,8 @@ Trainer::Trainer(std::unique_ptr<Environment> env, std::unique_ptr<Strategy> str
 
 bool Trainer::Done() const {
   return (options_.max_timesteps > 0 && timesteps_ >= options_.max_timesteps) ||
-         (options_.max_iterations > 0 && strategy_->iteration() >= options_.max_iterations);
+         (options_.max_iterations > 0 && strategy_->iteration() >= options_.max_iterations) ||
+         !strategy_->StopReason().empty();
 }
 
 TrainRecord Trainer::Step() {

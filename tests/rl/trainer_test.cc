@@ -9,6 +9,7 @@
 
 #include "edited_state.h"
 #include "point_env.h"
+#include "sges/cmaes/sep_cmaes.h"
 #include "sges/es/factories.h"
 
 namespace sges::rl {
@@ -91,6 +92,36 @@ TEST(Trainer, CountsOnlyTrainingStepsAndEvaluatesWhenDue) {
     EXPECT_EQ(r.eval.episodes > 0, r.iteration % 5 == 0) << r.iteration;
     EXPECT_EQ(r.episodes, 16 * r.iteration);
   }
+}
+
+// A strategy's StopReason ends training as a budget does (sep-CMA-ES's condition number here): Done() holds
+// from the iteration the reason appears, and with the stop off the same run goes on to its budget.
+TEST(Trainer, StrategyStopReasonEndsTraining) {
+  const auto run = [](double max_condition, std::string* reason) {
+    CmaesOptions o;
+    o.seed = 5;
+    o.sigma0 = 0.1;
+    o.max_condition = max_condition;
+    auto ev = MakeEvaluator(1);
+    Trainer trainer(std::make_unique<PointEnv>(), std::make_unique<SepCmaes>(Eigen::VectorXd::Zero(8), o),
+                    Options(40), ev.get());
+    std::int64_t steps = 0;
+    while (!trainer.Done()) {
+      EXPECT_TRUE(trainer.StopReason().empty()) << "Done() missed the stop at " << steps;
+      trainer.Step();
+      ++steps;
+    }
+    *reason = trainer.StopReason();
+    return steps;
+  };
+  std::string reason;
+  EXPECT_EQ(run(0.0, &reason), 40);
+  EXPECT_EQ(reason, "");
+  // Measured: the variances' ratio is 8.803 after 13 iterations on this task (seed 5), the first above 8;
+  // deterministic (seeded), so the iteration is asserted exactly.
+  EXPECT_EQ(run(8.0, &reason), 13);
+  EXPECT_NE(reason.find("SepCmaes: condition number of C"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("> max_condition 8 at iteration 13"), std::string::npos) << reason;
 }
 
 TEST(Trainer, SaveLoadContinuesIdentically) {

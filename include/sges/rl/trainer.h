@@ -59,8 +59,10 @@ class Trainer {
   Trainer(std::unique_ptr<Environment> env, std::unique_ptr<Strategy> strategy, const TrainerOptions& options,
           Evaluator* evaluator);
 
-  /// Returns true once a stop rule holds.
+  /// Returns true once a stop rule holds: the budget, or the strategy's StopReason() (CMA-ES's condition).
   bool Done() const;
+  /// Returns the strategy's StopReason(): why training ended before its budget, or "".
+  std::string StopReason() const { return strategy_->StopReason(); }
   /// Runs one iteration (and its evaluation when due) and returns its row.
   TrainRecord Step();
   /// Evaluates the current policy for episodes episodes with the filter frozen (not counted).
