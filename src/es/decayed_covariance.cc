@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,9 @@ constexpr double kNewDirectionTolerance = 1e-12;
 // B is compacted to Q once it holds more than m + kCompactSlack columns: B's extra columns cost
 // O(n r) each per sample, a compaction O(n m0 m), and a slack near m sqrt(2 / r) balances the two.
 constexpr int kCompactSlack = 16;
+// Binary exponents of doubles lie in [-1073, 1024]: the scale never leaves [kMinExponent, kMaxExponent].
+constexpr int kMinExponent = -1074;
+constexpr int kMaxExponent = 1024;
 
 // Grows buf to at least size entries, keeping nothing (callers rewrite it).
 void Reserve(Eigen::VectorXd* buf, Eigen::Index size) {
@@ -29,7 +33,20 @@ std::vector<double> Flat(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   return out;
 }
 
+// LargestEntryExponent of a non-empty, finite v.
+int TopExponent(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  const double top = v.cwiseAbs().maxCoeff();
+  if (top == 0.0) return kZeroVectorExponent;
+  int e = 0;
+  std::frexp(top, &e);
+  return e;
+}
+
 }  // namespace
+
+int LargestEntryExponent(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  return v.size() == 0 || !v.allFinite() ? 0 : TopExponent(v);
+}
 
 DecayedCovariance::DecayedCovariance(int n, double decay, double truncation, int min_rank)
     : n_(n), decay_(decay), truncation_(truncation), min_rank_(min_rank), d_(0) {
@@ -49,6 +66,40 @@ void DecayedCovariance::Push(const Eigen::Ref<const Eigen::VectorXd>& g) {
                                 ", expected " + Str(n_));
   }
   if (!g.allFinite()) throw std::invalid_argument("DecayedCovariance: estimate has non-finite entries");
+  Rescale(TopExponent(g));
+  if (exponent_ == 0) {
+    PushScaled(g);
+    return;
+  }
+  const int e = exponent_;
+  scaled_ = g.unaryExpr([e](double x) { return std::ldexp(x, -e); });
+  PushScaled(scaled_);
+}
+
+int DecayedCovariance::StateExponent() const {
+  if (!(trace_ > 0.0 && std::isfinite(trace_))) return kZeroVectorExponent;
+  // trace_ in [2^(t-1), 2^t) puts its root in [2^((t-1)/2), 2^(t/2)): the root's exponent is ceil(t / 2).
+  int t = 0;
+  std::frexp(trace_, &t);
+  return exponent_ + (t >= 0 ? (t + 1) / 2 : -(-t / 2));
+}
+
+void DecayedCovariance::Rescale(int g_exponent) {
+  const int top = std::max(g_exponent, StateExponent());
+  const int want = (top == kZeroVectorExponent || std::abs(top) <= kExponentRange)
+                       ? 0
+                       : std::clamp(top, kMinExponent, kMaxExponent);
+  if (want == exponent_) return;
+  // Powers of two scale exactly; eigenvalues pushed below the smallest double are negligible next to the
+  // trace. The factors B and R are orthonormal and do not depend on the scale.
+  const int shift = 2 * (exponent_ - want);
+  d_ = d_.unaryExpr([shift](double x) { return std::ldexp(x, shift); });
+  trace_ = std::ldexp(trace_, shift);
+  dropped_ = std::ldexp(dropped_, shift);
+  exponent_ = want;
+}
+
+void DecayedCovariance::PushScaled(const Eigen::Ref<const Eigen::VectorXd>& g) {
   const double rho = 1.0 - decay_;
   const int m0 = m0_;
   const int m = rank();
@@ -196,6 +247,8 @@ void DecayedCovariance::SaveState(nlohmann::json* state) const {
             {"dropped", dropped_},
             {"pushes", pushes_},
             {"healthy", healthy_}};
+  // Written only when the covariance is scaled, so that ordinary states are as before.
+  if (exponent_ != 0) (*state)["exponent"] = exponent_;
 }
 
 void DecayedCovariance::LoadState(const nlohmann::json& state) {
@@ -205,6 +258,7 @@ void DecayedCovariance::LoadState(const nlohmann::json& state) {
   std::vector<double> basis, rotation, values;
   std::int64_t pushes = 0;
   bool healthy = true;
+  int exponent = 0;
   try {
     n = state.at("n").get<int>();
     decay = state.at("decay").get<double>();
@@ -219,6 +273,17 @@ void DecayedCovariance::LoadState(const nlohmann::json& state) {
     dropped = state.at("dropped").get<double>();
     pushes = state.at("pushes").get<std::int64_t>();
     healthy = state.at("healthy").get<bool>();
+    if (state.contains("exponent")) {
+      const nlohmann::json& saved = state.at("exponent");
+      // A saved exponent is always an integer in range: a fraction or one outside is no run's.
+      if (!saved.is_number_integer() || saved.get<double>() < kMinExponent ||
+          saved.get<double>() > kMaxExponent) {
+        throw std::invalid_argument("DecayedCovariance: saved exponent = " + saved.dump() +
+                                    " must be an integer in [" + Str(kMinExponent) + ", " +
+                                    Str(kMaxExponent) + "]");
+      }
+      exponent = saved.get<int>();
+    }
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("DecayedCovariance: malformed state (") + e.what() + ")");
   }
@@ -255,6 +320,7 @@ void DecayedCovariance::LoadState(const nlohmann::json& state) {
   dropped_ = dropped;
   pushes_ = pushes;
   healthy_ = healthy;
+  exponent_ = exponent;
 }
 
 }  // namespace sges

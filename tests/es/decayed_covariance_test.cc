@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "edited_state.h"
 #include "sges/problems/functions.h"
@@ -136,6 +138,136 @@ TEST(DecayedCovariance, LoadStateIsAllOrNothing) {
   nlohmann::json no_dropped = saved;
   no_dropped.erase("dropped");
   testing::ExpectRefusedAndKept(b, no_dropped, "DecayedCovariance: malformed state");
+}
+
+Eigen::VectorXd TimesPowerOfTwo(const Eigen::VectorXd& v, int e) {
+  return v.unaryExpr([e](double x) { return std::ldexp(x, e); });
+}
+
+// Estimates of norm ~2^700 or ~2^-700 have squared norms outside double's range (the trace and the
+// eigenvalues were inf or 0, and the rank 0); kept scaled by a power of two they give the eigenvectors,
+// component counts and coordinates of the same estimates at norm ~1, bit for bit.
+TEST(DecayedCovariance, ExtremeScalesGiveTheSameEigenvectorsBitForBit) {
+  const int n = 40;
+  for (const int e : {700, -700}) {
+    DecayedCovariance plain(n, 0.9, 1e-3, 3), scaled(n, 0.9, 1e-3, 3);
+    for (int t = 0; t < 60; ++t) {
+      plain.Push(Estimate(n, t));
+      scaled.Push(TimesPowerOfTwo(Estimate(n, t), e));
+    }
+    ASSERT_TRUE(scaled.healthy()) << e;
+    EXPECT_EQ(plain.exponent(), 0);
+    EXPECT_NE(scaled.exponent(), 0) << e;
+    ASSERT_GT(plain.rank(), 10);
+    ASSERT_EQ(scaled.rank(), plain.rank()) << e;
+    EXPECT_EQ(scaled.stored_columns(), plain.stored_columns()) << e;
+    for (const double threshold : {0.5, 0.9, 0.995, 1.0})
+      EXPECT_EQ(scaled.ComponentsFor(threshold), plain.ComponentsFor(threshold)) << e << " " << threshold;
+    const int r = plain.rank();
+    EXPECT_EQ(scaled.TopEigenvectors(r), plain.TopEigenvectors(r)) << e;
+    const Eigen::MatrixXd v = Eigen::Map<const Eigen::MatrixXd>(InitialPoint(99, 3 * n).data(), n, 3);
+    Eigen::MatrixXd a, b;
+    plain.TopCoordinates(r, v, &a);
+    scaled.TopCoordinates(r, v, &b);
+    EXPECT_EQ(a, b) << e;
+    // The sums of squares are the plain ones times 4^(e - exponent()), exactly.
+    const int shift = 2 * (scaled.exponent() - e);
+    EXPECT_EQ(TimesPowerOfTwo(scaled.eigenvalues(), shift), plain.eigenvalues()) << e;
+    EXPECT_EQ(std::ldexp(scaled.trace(), shift), plain.trace()) << e;
+    EXPECT_EQ(std::ldexp(scaled.dropped(), shift), plain.dropped()) << e;
+    EXPECT_GT(plain.dropped(), 0.0);
+  }
+}
+
+// A run on its way to diverging: the estimates grow by 2^20 a push over 50 pushes, here from norm ~1, ~2^-500
+// and ~2^-1000, so that each run crosses the range boundaries at different pushes. The three give the same
+// eigenvectors bit for bit, stay healthy and orthonormal, and the newest estimate (2^40 times the variance of
+// the one before) is the top eigenvector. With the range at 2^+-300 instead of 2^+-100 the three differed
+// from push 10 on, and orthogonality fell to 7e-11 at norm 2^280 (the secular solver squares reciprocals of
+// eigenvalue differences, which overflowed or underflowed).
+TEST(DecayedCovariance, EstimatesGrowingThroughEveryScaleKeepTheEigenpairs) {
+  const int n = 20;
+  std::vector<DecayedCovariance> c(3, DecayedCovariance(n, 0.9, 1e-3, 3));
+  const int offsets[] = {0, -500, -1000};
+  for (int t = 0; t <= 50; ++t) {
+    for (int i = 0; i < 3; ++i) {
+      c[static_cast<size_t>(i)].Push(TimesPowerOfTwo(Estimate(n, t), 20 * t + offsets[i]));
+      ASSERT_TRUE(c[static_cast<size_t>(i)].healthy()) << t;
+    }
+    const DecayedCovariance& x = c[0];
+    ASSERT_GE(x.rank(), std::min(t + 1, 3)) << t;
+    ASSERT_TRUE(x.eigenvalues().allFinite()) << t;
+    const Eigen::MatrixXd u = x.TopEigenvectors(x.rank());
+    ASSERT_EQ(c[1].TopEigenvectors(c[1].rank()), u) << t;
+    ASSERT_EQ(c[2].TopEigenvectors(c[2].rank()), u) << t;
+    ASSERT_LT((u.transpose() * u - Eigen::MatrixXd::Identity(x.rank(), x.rank())).norm(), 1e-13) << t;
+    ASSERT_GT(std::abs(u.col(0).dot(Estimate(n, t).normalized())), 1.0 - 1e-9) << t;
+  }
+  EXPECT_GT(c[0].exponent(), 990);
+  EXPECT_GT(c[1].exponent(), 490);
+  EXPECT_EQ(c[2].exponent(), 0);
+}
+
+// The scale follows the state: extreme estimates set it, and once decay has brought the trace back into
+// range (the new estimates being ordinary) it returns to 0. A state saved at an extreme scale carries its
+// exponent and continues bit-identically; an ordinary one has none, as before the scaling existed.
+TEST(DecayedCovariance, ScaleFollowsTheStateAndRoundTrips) {
+  const int n = 10;
+  DecayedCovariance a(n, 0.5, 1e-3), b(n, 0.5, 1e-3);
+  for (int t = 0; t < 4; ++t) a.Push(TimesPowerOfTwo(Estimate(n, t), 900));
+  EXPECT_GT(a.exponent(), 900);
+  ASSERT_EQ(a.rank(), 4);
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  EXPECT_EQ(saved.at("exponent"), a.exponent());
+  b.LoadState(nlohmann::json::parse(saved.dump()));
+  EXPECT_EQ(b.exponent(), a.exponent());
+  EXPECT_EQ(b.TopEigenvectors(4), a.TopEigenvectors(4));
+  int pushes = 0;
+  for (DecayedCovariance* x : {&a, &b}) {
+    for (int t = 4; t < 4000 && x->exponent() != 0; ++t) x->Push(Estimate(n, t));
+    pushes = static_cast<int>(x->pushes());
+  }
+  EXPECT_EQ(a.exponent(), 0);
+  EXPECT_EQ(b.pushes(), a.pushes());
+  EXPECT_GT(pushes, 1000);  // 0.5^t takes the 2^(2 x 900) trace below 2^600
+  EXPECT_EQ(b.eigenvalues(), a.eigenvalues());
+  EXPECT_EQ(b.ToDense(), a.ToDense());
+  EXPECT_TRUE(a.eigenvalues().allFinite());
+  a.SaveState(&saved);
+  EXPECT_FALSE(saved.contains("exponent"));
+}
+
+// A saved exponent is an integer within the binary exponents of doubles; anything else is refused naming
+// it, the covariance (here itself at an extreme scale) left as it was.
+TEST(DecayedCovariance, LoadStateRefusesAnExponentNoRunProduces) {
+  using testing::Edited;
+  using testing::ExpectRefusedAndKept;
+  const int n = 10;
+  DecayedCovariance a(n, 0.9, 1e-3), b(n, 0.9, 1e-3);
+  for (int t = 0; t < 5; ++t) a.Push(TimesPowerOfTwo(Estimate(n, t), 700));
+  b.Push(TimesPowerOfTwo(Estimate(n, 9), -700));
+  ASSERT_LT(b.exponent(), -600);
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  const std::string range = " must be an integer in [-1074, 1024]";
+  ExpectRefusedAndKept(b, Edited(saved, "/exponent", 2.5), "DecayedCovariance: saved exponent = 2.5" + range);
+  ExpectRefusedAndKept(b, Edited(saved, "/exponent", 5000), "saved exponent = 5000" + range);
+  ExpectRefusedAndKept(b, Edited(saved, "/exponent", -1075), "saved exponent = -1075" + range);
+  ExpectRefusedAndKept(b, Edited(saved, "/exponent", "7"), "saved exponent = \"7\"" + range);
+  ExpectRefusedAndKept(b, Edited(saved, "/exponent", nullptr), "saved exponent = null" + range);
+  b.LoadState(saved);
+  EXPECT_EQ(b.exponent(), a.exponent());
+  b.LoadState(Edited(saved, "/exponent", 0));  // loads: 0 is what a state without the field means
+  EXPECT_EQ(b.exponent(), 0);
+}
+
+TEST(DecayedCovariance, LargestEntryExponentIsTheBinaryExponentOfTheLargestEntry) {
+  EXPECT_EQ(LargestEntryExponent(Eigen::Vector3d(0.5, -3.0, 1.0)), 2);  // 3 in [2, 4)
+  EXPECT_EQ(LargestEntryExponent(Eigen::Vector2d(std::ldexp(1.0, 700), 1.0)), 701);
+  EXPECT_EQ(LargestEntryExponent(Eigen::Vector2d(0.0, -std::ldexp(1.0, -1074))), -1073);
+  EXPECT_EQ(LargestEntryExponent(Eigen::VectorXd::Zero(3)), kZeroVectorExponent);
+  EXPECT_EQ(LargestEntryExponent(Eigen::Vector2d(INFINITY, 1.0)), 0);
 }
 
 TEST(DecayedCovariance, ChecksItsInput) {

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <nlohmann/json_fwd.hpp>
 
 #include "sges/es/rank_one_eigen.h"
@@ -25,6 +26,14 @@ namespace sges {
 /// (sum of the top j eigenvalues over the trace) is within truncation of the exact one (Ky Fan), and the
 /// kept rank settles near k ln(1 / truncation) for decay = 1 - 1/k instead of growing with t.
 /// trace() is the exact trace of the recursion, dropped mass included.
+///
+/// The eigenvalues, trace and dropped mass are kept as 4^-exponent() times the true values, and each
+/// estimate is pushed as 2^-exponent() g. The exponent is 0 unless the larger of the largest entry of g and
+/// the root of the trace leaves [2^-kExponentRange, 2^kExponentRange] (it is then that one's binary
+/// exponent): the squared norms of estimates of norm ~1e200 or ~1e-200 overflow or underflow and lose the
+/// eigenpairs, and the secular solver, which squares reciprocals of eigenvalue differences, loses accuracy
+/// well before that. Every quantity derived (shares of the trace, eigenvectors, coordinates) is a ratio, and
+/// a power of two scales exactly, so they are the same, bit for bit, as for the estimates at norm ~1.
 class DecayedCovariance {
  public:
   /// Creates an empty covariance for vectors of length n; decay in [0, 1), truncation in [0, 1). Truncation
@@ -39,12 +48,15 @@ class DecayedCovariance {
   std::int64_t pushes() const { return pushes_; }
   /// Returns the rank m of the kept part (the number of stored eigenpairs).
   int rank() const { return static_cast<int>(d_.size()); }
-  /// Returns the kept eigenvalues in ascending order (m).
+  /// Returns the kept eigenvalues in ascending order (m), times 4^-exponent().
   const Eigen::VectorXd& eigenvalues() const { return d_; }
-  /// Returns the exact trace of C (the total variance).
+  /// Returns the exact trace of C (the total variance), times 4^-exponent().
   double trace() const { return trace_; }
-  /// Returns the decayed mass removed by truncation (a bound on the trace norm of the error).
+  /// Returns the decayed mass removed by truncation (a bound on the trace norm of the error), times
+  /// 4^-exponent().
   double dropped() const { return dropped_; }
+  /// Returns the binary exponent e with eigenvalues(), trace() and dropped() 4^-e times the true values.
+  int exponent() const { return exponent_; }
   /// Returns the number of columns of B in use (m0); for diagnostics.
   int stored_columns() const { return m0_; }
   /// Returns the smallest j with (top j eigenvalues) >= threshold * trace(), or rank() if none.
@@ -57,21 +69,34 @@ class DecayedCovariance {
                          Eigen::Ref<Eigen::MatrixXd> out) const;
   /// Returns U_r (n x r) explicitly, columns by descending eigenvalue; for tests and diagnostics.
   Eigen::MatrixXd TopEigenvectors(int r) const;
-  /// Returns the kept part Q diag(d) Q^T as a dense n x n matrix; O(n^2 m), for tests at small n only.
+  /// Returns the kept part Q diag(d) Q^T times 4^-exponent() as a dense n x n matrix; O(n^2 m), for tests
+  /// at small n only.
   Eigen::MatrixXd ToDense() const;
   /// Returns false if the last push's eigen-update failed (the covariance was then left unchanged).
   bool healthy() const { return healthy_; }
 
-  /// Writes the state (factors, traces, counters).
+  /// Largest |binary exponent| of the estimates' entries and the trace's root kept unscaled. Not the
+  /// GradientArchive's 300: with eigenvalues near 2^600 the secular solver's squared reciprocals leave
+  /// double's range (a history growing 2^20 a push lost orthogonality to 7e-11 at norm 2^280).
+  static constexpr int kExponentRange = 100;
+
+  /// Writes the state (factors, traces, counters, and the exponent if it is not 0).
   void SaveState(nlohmann::json* state) const;
   /// Restores what SaveState wrote, all or nothing; throws std::invalid_argument (the covariance left as it
-  /// was) if the document is malformed, the sizes or settings differ, or a count or sum is one no run makes.
+  /// was) if the document is malformed, the sizes or settings differ, or a count, sum or exponent is one no
+  /// run makes.
   void LoadState(const nlohmann::json& state);
 
  private:
   Eigen::Map<const Eigen::MatrixXd> R() const { return {r_.data(), m0_, rank()}; }
   void CheckRank(int r) const;
   void Compact();
+  // The binary exponent of the root of the true trace; kZeroVectorExponent if the trace is 0 or not finite.
+  int StateExponent() const;
+  // Sets exponent_ from g's exponent and StateExponent(), rescaling d_, trace_ and dropped_ if it moves.
+  void Rescale(int g_exponent);
+  // Push of g already times 2^-exponent_.
+  void PushScaled(const Eigen::Ref<const Eigen::VectorXd>& g);
 
   int n_;
   double decay_;
@@ -87,10 +112,19 @@ class DecayedCovariance {
   double dropped_ = 0.0;
   std::int64_t pushes_ = 0;
   bool healthy_ = true;
+  int exponent_ = 0;  // d_, trace_ and dropped_ hold 4^-exponent_ times the true values
   // Scratch of Push, kept so that the sizes changing by one each push cost no allocation.
   RankOneEigenSolver solver_;
   Eigen::VectorXd r_ext_;
   Eigen::VectorXd resid_;
+  Eigen::VectorXd scaled_;  // g times 2^-exponent_, when that is not 0
 };
+
+/// What LargestEntryExponent returns for a vector of zeros.
+inline constexpr int kZeroVectorExponent = std::numeric_limits<int>::min();
+
+/// Returns e with the largest |entry| of v in [2^(e-1), 2^e); kZeroVectorExponent if v is all zeros, and 0
+/// if it is empty or has non-finite entries (no power of two makes those finite).
+int LargestEntryExponent(const Eigen::Ref<const Eigen::VectorXd>& v);
 
 }  // namespace sges
