@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <vector>
@@ -185,18 +186,27 @@ void AseboSampler::Observe(const SamplerFeedback& feedback) {
   const Eigen::VectorXd& g = *feedback.estimate;
   if (mode_ != AseboMode::kWarmup && r_ > 0) {
     // The reference updates a with this iteration's U also when it fell back to isotropic sampling.
+    // The norms of an estimate of norm beyond ~1e+-154 overflow or underflow (a was then NaN): one whose
+    // largest entry leaves the covariance's range has its ratio taken of g times a power of two instead,
+    // which is exact, so that a is the same bit for bit.
+    const int e = LargestEntryExponent(g);
+    Eigen::VectorXd scaled;
+    if (e != kZeroVectorExponent && std::abs(e) > DecayedCovariance::kExponentRange) {
+      scaled = g.unaryExpr([e](double x) { return std::ldexp(x, -e); });
+    }
+    const Eigen::VectorXd& x = scaled.size() > 0 ? scaled : g;
     double in, out;
     Eigen::MatrixXd coords;
     if (options_.complement == AseboComplement::kFullSpace) {
-      cov_.TopCoordinates(r_, g, &coords);
-      Eigen::VectorXd outside = g;
+      cov_.TopCoordinates(r_, x, &coords);
+      Eigen::VectorXd outside = x;
       cov_.AddTopCombination(r_, -coords, outside);
       in = coords.norm();
       out = outside.norm();
     } else {
       // Coordinates along all kept eigenvectors, ascending: the last r are U's.
       const int m = cov_.rank();
-      cov_.TopCoordinates(m, g, &coords);
+      cov_.TopCoordinates(m, x, &coords);
       in = coords.bottomRows(r_).norm();
       out = coords.topRows(m - r_).norm();
     }

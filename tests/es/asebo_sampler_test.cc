@@ -236,6 +236,72 @@ TEST(AseboSampler, FixedNormDirectionsHaveNormSqrtN) {
   }
 }
 
+Eigen::VectorXd TimesPowerOfTwo(const Eigen::VectorXd& v, int e) {
+  return v.unaryExpr([e](double x) { return std::ldexp(x, e); });
+}
+
+// Estimates near a 3-dimensional subspace with a large part outside it, so that both modes occur.
+Eigen::VectorXd NearSubspace(int n, int t) {
+  const Eigen::MatrixXd basis = Eigen::Map<const Eigen::MatrixXd>(InitialPoint(3, n * 3).data(), n, 3);
+  return basis * InitialPoint(100 + t, 3) + (0.2 + 0.1 * (t % 4)) * InitialPoint(200 + t, n);
+}
+
+// Estimates of norm ~2^700 or ~2^-700, whose squared norms overflow or underflow (the covariance kept rank 0
+// and every iteration fell back to isotropic sampling): the sampler picks the same r, U and a as for the
+// same estimates at norm ~1 and draws the same directions, bit for bit, with either ratio and complement.
+TEST(AseboSampler, ExtremeScalesDrawTheSameDirectionsBitForBit) {
+  const int n = 30;
+  for (const AseboComplement complement : {AseboComplement::kFullSpace, AseboComplement::kHistory}) {
+    for (const AseboRatio ratio : {AseboRatio::kInOverOut, AseboRatio::kOutOverIn}) {
+      for (const int e : {700, -700}) {
+        AseboSamplerOptions o = Options(5, 5);
+        o.min_components = 3;
+        o.ratio = ratio;
+        o.complement = complement;
+        AseboSampler plain(n, o), scaled(n, o);
+        int subspace = 0;
+        const std::string what = ToString(complement) + " " + ToString(ratio) + " e = " + std::to_string(e);
+        for (int t = 0; t < 30; ++t) {
+          Feed(plain, NearSubspace(n, t));
+          Feed(scaled, TimesPowerOfTwo(NearSubspace(n, t), e));
+          ASSERT_EQ(scaled.mode(), plain.mode()) << what << ", t = " << t;
+          ASSERT_EQ(scaled.components(), plain.components()) << what << ", t = " << t;
+          ASSERT_EQ(scaled.isotropic_weight(), plain.isotropic_weight()) << what << ", t = " << t;
+          ASSERT_EQ(scaled.basis(), plain.basis()) << what << ", t = " << t;
+          ASSERT_EQ(Draw(scaled, n, scaled.NumDirections(7), 1), Draw(plain, n, plain.NumDirections(7), 1))
+              << what << ", t = " << t;
+          subspace += plain.mode() == AseboMode::kSubspace ? 1 : 0;
+        }
+        EXPECT_GT(subspace, 0) << what;
+        EXPECT_EQ(scaled.fallbacks(), plain.fallbacks()) << what;
+      }
+    }
+  }
+}
+
+// A sampler saved at an extreme scale (the covariance's exponent in its state) continues bit-identically.
+TEST(AseboSampler, SaveLoadAtAnExtremeScaleContinuesBitIdentically) {
+  const int n = 30;
+  AseboSamplerOptions o = Options(5, 5);
+  o.min_components = 3;
+  AseboSampler a(n, o), b(n, o);
+  for (int t = 0; t < 12; ++t) Feed(a, TimesPowerOfTwo(NearSubspace(n, t), 800));
+  nlohmann::json state;
+  a.SaveState(&state);
+  ASSERT_GT(state.at("covariance").at("exponent").get<int>(), 800);
+  b.LoadState(nlohmann::json::parse(state.dump()));
+  for (int t = 12; t < 24; ++t) {
+    Feed(a, TimesPowerOfTwo(NearSubspace(n, t), 800));
+    Feed(b, TimesPowerOfTwo(NearSubspace(n, t), 800));
+    ASSERT_EQ(b.mode(), a.mode()) << t;
+    ASSERT_TRUE(std::isfinite(a.isotropic_weight())) << t;
+    ASSERT_EQ(b.isotropic_weight(), a.isotropic_weight()) << t;
+    ASSERT_EQ(Draw(b, n, b.NumDirections(7), 1), Draw(a, n, a.NumDirections(7), 1)) << t;
+  }
+  EXPECT_GE(a.components(), 3);
+  EXPECT_EQ(b.basis(), a.basis());
+}
+
 std::vector<double> Values(const Objective& f, const CandidateBatch& batch) {
   std::vector<double> v(static_cast<size_t>(batch.size()));
   SerialEvaluator ev;
@@ -272,6 +338,30 @@ TEST(Asebo, SaveLoadContinuesBitIdentically) {
   }
   EXPECT_EQ(a->current(), b->current());
   EXPECT_EQ(a->info().num_directions, b->info().num_directions);
+}
+
+// An objective in odd units: values times 2^600 or 2^-600 and the learning rate times the inverse give
+// estimates of norm ~2^600 or ~2^-600 and, step for step, the same directions and iterates bit for bit as
+// the objective itself (before, the covariance kept rank 0 and every iteration sampled the full space).
+TEST(Asebo, ObjectiveInOddUnitsFollowsTheSameIteratesBitForBit) {
+  const int n = 20;
+  const Sphere f(n);
+  auto table = NoiseTable::Shared(2, std::int64_t{1} << 20);
+  for (const int e : {600, -600}) {
+    AseboOptions o = SmallAsebo(2);
+    auto plain = MakeAsebo(InitialPoint(1, n), o, table);
+    o.step.learning_rate = std::ldexp(o.step.learning_rate, -e);
+    auto odd = MakeAsebo(InitialPoint(1, n), o, table);
+    for (int t = 0; t < 40; ++t) {
+      plain->Tell(Values(f, plain->Ask()));
+      std::vector<double> v = Values(f, odd->Ask());
+      for (double& x : v) x = std::ldexp(x, e);
+      odd->Tell(v);
+      ASSERT_EQ(odd->info().num_directions, plain->info().num_directions) << e << ", t = " << t;
+      ASSERT_EQ(odd->current(), plain->current()) << e << ", t = " << t;
+    }
+    EXPECT_NE(plain->info().num_directions, 10);  // past the warm-up: r directions
+  }
 }
 
 // Counts edited by hand into a saved state are refused, and the strategy stays as it was; a non-finite a,
