@@ -149,11 +149,17 @@ void GradientArchive::LoadState(const nlohmann::json& state) {
   const auto gram = state.at("gram").get<std::vector<double>>();
   const int size = state.at("size").get<int>();
   const int next = state.at("next").get<int>();
-  const int exponent = state.contains("exponent") ? state.at("exponent").get<int>() : 0;
-  if (exponent < kMinExponent || exponent > kMaxExponent) {
-    throw std::invalid_argument("GradientArchive: saved exponent = " + std::to_string(exponent) +
-                                " is outside [" + std::to_string(kMinExponent) + ", " +
-                                std::to_string(kMaxExponent) + "]");
+  // An integer in range: get<int>() would truncate 2.5 to 2 (and a huge value's conversion is undefined).
+  int exponent = 0;
+  if (state.contains("exponent")) {
+    const nlohmann::json& saved = state.at("exponent");
+    if (!saved.is_number_integer() || saved.get<double>() < kMinExponent ||
+        saved.get<double>() > kMaxExponent) {
+      throw std::invalid_argument("GradientArchive: saved exponent = " + saved.dump() + " is outside [" +
+                                  std::to_string(kMinExponent) + ", " + std::to_string(kMaxExponent) +
+                                  "] or not an integer");
+    }
+    exponent = saved.get<int>();
   }
   if (static_cast<Eigen::Index>(data.size()) != n * k || static_cast<Eigen::Index>(gram.size()) != k * k ||
       size < 0 || size > k || next < 0 || next >= k) {

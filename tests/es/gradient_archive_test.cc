@@ -162,6 +162,10 @@ TEST(GradientArchive, ScaleFollowsTheStoredEstimatesAndRoundTrips) {
   EXPECT_FALSE(saved.contains("exponent"));
   ExpectRefusedAndKept(b, Edited(saved, "/exponent", 5000),
                        "GradientArchive: saved exponent = 5000 is outside [-1074, 1024]");
+  // A fraction was read as its integer part (2.5 as 2) before.
+  ExpectRefusedAndKept(b, Edited(saved, "/exponent", 2.5),
+                       "GradientArchive: saved exponent = 2.5 is outside [-1074, 1024] or not an integer");
+  ExpectRefusedAndKept(b, Edited(saved, "/exponent", 1e300), "GradientArchive: saved exponent = 1e+300");
 }
 
 TEST(GradientArchive, RejectsBadSizes) {
