@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sges/core/binary_exponent.h"
 #include "sges/core/format.h"
 
 namespace sges {

@@ -18,9 +18,6 @@ constexpr double kNewDirectionTolerance = 1e-12;
 // B is compacted to Q once it holds more than m + kCompactSlack columns: B's extra columns cost
 // O(n r) each per sample, a compaction O(n m0 m), and a slack near m sqrt(2 / r) balances the two.
 constexpr int kCompactSlack = 16;
-// Binary exponents of doubles lie in [-1073, 1024]: the scale never leaves [kMinExponent, kMaxExponent].
-constexpr int kMinExponent = -1074;
-constexpr int kMaxExponent = 1024;
 
 // Grows buf to at least size entries, keeping nothing (callers rewrite it).
 void Reserve(Eigen::VectorXd* buf, Eigen::Index size) {
@@ -33,20 +30,7 @@ std::vector<double> Flat(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   return out;
 }
 
-// LargestEntryExponent of a non-empty, finite v.
-int TopExponent(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  const double top = v.cwiseAbs().maxCoeff();
-  if (top == 0.0) return kZeroVectorExponent;
-  int e = 0;
-  std::frexp(top, &e);
-  return e;
-}
-
 }  // namespace
-
-int LargestEntryExponent(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  return v.size() == 0 || !v.allFinite() ? 0 : TopExponent(v);
-}
 
 DecayedCovariance::DecayedCovariance(int n, double decay, double truncation, int min_rank)
     : n_(n), decay_(decay), truncation_(truncation), min_rank_(min_rank), d_(0) {
@@ -66,7 +50,7 @@ void DecayedCovariance::Push(const Eigen::Ref<const Eigen::VectorXd>& g) {
                                 ", expected " + Str(n_));
   }
   if (!g.allFinite()) throw std::invalid_argument("DecayedCovariance: estimate has non-finite entries");
-  Rescale(TopExponent(g));
+  Rescale(LargestEntryExponent(g));  // g is finite (checked above)
   if (exponent_ == 0) {
     PushScaled(g);
     return;
@@ -88,7 +72,7 @@ void DecayedCovariance::Rescale(int g_exponent) {
   const int top = std::max(g_exponent, StateExponent());
   const int want = (top == kZeroVectorExponent || std::abs(top) <= kExponentRange)
                        ? 0
-                       : std::clamp(top, kMinExponent, kMaxExponent);
+                       : std::clamp(top, kMinBinaryExponent, kMaxBinaryExponent);
   if (want == exponent_) return;
   // Powers of two scale exactly; eigenvalues pushed below the smallest double are negligible next to the
   // trace. The factors B and R are orthonormal and do not depend on the scale.
@@ -276,11 +260,10 @@ void DecayedCovariance::LoadState(const nlohmann::json& state) {
     if (state.contains("exponent")) {
       const nlohmann::json& saved = state.at("exponent");
       // A saved exponent is always an integer in range: a fraction or one outside is no run's.
-      if (!saved.is_number_integer() || saved.get<double>() < kMinExponent ||
-          saved.get<double>() > kMaxExponent) {
+      if (!IsSavedBinaryExponent(saved)) {
         throw std::invalid_argument("DecayedCovariance: saved exponent = " + saved.dump() +
-                                    " must be an integer in [" + Str(kMinExponent) + ", " +
-                                    Str(kMaxExponent) + "]");
+                                    " must be an integer in [" + Str(kMinBinaryExponent) + ", " +
+                                    Str(kMaxBinaryExponent) + "]");
       }
       exponent = saved.get<int>();
     }

@@ -10,27 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "sges/core/binary_exponent.h"
+
 namespace sges {
-namespace {
-
-// Stands for the exponent of a zero column, which takes no part in choosing the scale.
-constexpr int kZeroColumn = std::numeric_limits<int>::min();
-// Binary exponents of doubles lie in [-1073, 1024]: a saved exponent outside is no run's.
-constexpr int kMinExponent = -1074;
-constexpr int kMaxExponent = 1024;
-
-// Returns e with the largest |entry| of v in [2^(e-1), 2^e), kZeroColumn for a zero v, and 0 for a v with
-// non-finite entries (left unscaled: its Gram entries are not finite whatever the scale).
-int ExponentOf(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  if (!v.allFinite()) return 0;
-  const double top = v.cwiseAbs().maxCoeff();
-  if (top == 0.0) return kZeroColumn;
-  int e = 0;
-  std::frexp(top, &e);
-  return e;
-}
-
-}  // namespace
 
 GradientArchive::GradientArchive(int n, int capacity)
     : g_(Eigen::MatrixXd::Zero(n, capacity)), gram_(Eigen::MatrixXd::Zero(capacity, capacity)), coef_(0, 0) {
@@ -38,7 +20,7 @@ GradientArchive::GradientArchive(int n, int capacity)
   if (capacity < 1) {
     throw std::invalid_argument("GradientArchive: capacity (" + std::to_string(capacity) + ") must be >= 1");
   }
-  col_exp_.assign(static_cast<size_t>(capacity), kZeroColumn);
+  col_exp_.assign(static_cast<size_t>(capacity), kZeroVectorExponent);
 }
 
 void GradientArchive::Push(const Eigen::Ref<const Eigen::VectorXd>& g) {
@@ -47,7 +29,7 @@ void GradientArchive::Push(const Eigen::Ref<const Eigen::VectorXd>& g) {
                                 ", expected " + std::to_string(g_.rows()));
   }
   const int s = next_;
-  col_exp_[static_cast<size_t>(s)] = ExponentOf(g);
+  col_exp_[static_cast<size_t>(s)] = LargestEntryExponent(g);
   if (size_ < capacity()) ++size_;
   next_ = (next_ + 1) % capacity();
   Rescale();
@@ -65,9 +47,9 @@ void GradientArchive::Push(const Eigen::Ref<const Eigen::VectorXd>& g) {
 }
 
 void GradientArchive::Rescale() {
-  int top = kZeroColumn;
+  int top = kZeroVectorExponent;
   for (int i = 0; i < size_; ++i) top = std::max(top, col_exp_[static_cast<size_t>(i)]);
-  const int want = (top == kZeroColumn || std::abs(top) <= kExponentRange) ? 0 : top;
+  const int want = (top == kZeroVectorExponent || std::abs(top) <= kExponentRange) ? 0 : top;
   if (want == exponent_) return;
   // Powers of two scale exactly; entries pushed below the smallest double are negligible next to the top.
   // The Gram matrix is recomputed rather than scaled: entries that underflowed at the old scale are lost.
@@ -149,15 +131,14 @@ void GradientArchive::LoadState(const nlohmann::json& state) {
   const auto gram = state.at("gram").get<std::vector<double>>();
   const int size = state.at("size").get<int>();
   const int next = state.at("next").get<int>();
-  // An integer in range: get<int>() would truncate 2.5 to 2 (and a huge value's conversion is undefined).
+  // An integer in range: get<int>() alone would truncate 2.5 to 2.
   int exponent = 0;
   if (state.contains("exponent")) {
     const nlohmann::json& saved = state.at("exponent");
-    if (!saved.is_number_integer() || saved.get<double>() < kMinExponent ||
-        saved.get<double>() > kMaxExponent) {
+    if (!IsSavedBinaryExponent(saved)) {
       throw std::invalid_argument("GradientArchive: saved exponent = " + saved.dump() + " is outside [" +
-                                  std::to_string(kMinExponent) + ", " + std::to_string(kMaxExponent) +
-                                  "] or not an integer");
+                                  std::to_string(kMinBinaryExponent) + ", " +
+                                  std::to_string(kMaxBinaryExponent) + "] or not an integer");
     }
     exponent = saved.get<int>();
   }
@@ -176,8 +157,9 @@ void GradientArchive::LoadState(const nlohmann::json& state) {
   gram_ = Eigen::Map<const Eigen::MatrixXd>(gram.data(), k, k);
   exponent_ = exponent;
   for (int i = 0; i < k; ++i) {
-    const int e = i < size ? ExponentOf(g_.col(i)) : kZeroColumn;
-    col_exp_[static_cast<size_t>(i)] = (e == kZeroColumn || !g_.col(i).allFinite()) ? e : e + exponent;
+    const int e = i < size ? LargestEntryExponent(g_.col(i)) : kZeroVectorExponent;
+    col_exp_[static_cast<size_t>(i)] =
+        (e == kZeroVectorExponent || !g_.col(i).allFinite()) ? e : e + exponent;
   }
   RefreshBasis();
 }

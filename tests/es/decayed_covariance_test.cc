@@ -262,14 +262,6 @@ TEST(DecayedCovariance, LoadStateRefusesAnExponentNoRunProduces) {
   EXPECT_EQ(b.exponent(), 0);
 }
 
-TEST(DecayedCovariance, LargestEntryExponentIsTheBinaryExponentOfTheLargestEntry) {
-  EXPECT_EQ(LargestEntryExponent(Eigen::Vector3d(0.5, -3.0, 1.0)), 2);  // 3 in [2, 4)
-  EXPECT_EQ(LargestEntryExponent(Eigen::Vector2d(std::ldexp(1.0, 700), 1.0)), 701);
-  EXPECT_EQ(LargestEntryExponent(Eigen::Vector2d(0.0, -std::ldexp(1.0, -1074))), -1073);
-  EXPECT_EQ(LargestEntryExponent(Eigen::VectorXd::Zero(3)), kZeroVectorExponent);
-  EXPECT_EQ(LargestEntryExponent(Eigen::Vector2d(INFINITY, 1.0)), 0);
-}
-
 TEST(DecayedCovariance, ChecksItsInput) {
   EXPECT_THROW(DecayedCovariance(0, 0.9, 0.0), std::invalid_argument);
   EXPECT_THROW(DecayedCovariance(3, 1.0, 0.0), std::invalid_argument);

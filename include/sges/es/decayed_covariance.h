@@ -3,9 +3,9 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <limits>
 #include <nlohmann/json_fwd.hpp>
 
+#include "sges/core/binary_exponent.h"
 #include "sges/es/rank_one_eigen.h"
 
 namespace sges {
@@ -119,12 +119,5 @@ class DecayedCovariance {
   Eigen::VectorXd resid_;
   Eigen::VectorXd scaled_;  // g times 2^-exponent_, when that is not 0
 };
-
-/// What LargestEntryExponent returns for a vector of zeros.
-inline constexpr int kZeroVectorExponent = std::numeric_limits<int>::min();
-
-/// Returns e with the largest |entry| of v in [2^(e-1), 2^e); kZeroVectorExponent if v is all zeros, and 0
-/// if it is empty or has non-finite entries (no power of two makes those finite).
-int LargestEntryExponent(const Eigen::Ref<const Eigen::VectorXd>& v);
 
 }  // namespace sges
