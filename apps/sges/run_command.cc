@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <random>
@@ -10,6 +11,7 @@
 #include "commands.h"
 #include "json_config.h"
 #include "parallel.h"
+#include "recorded_options.h"
 #include "run_paths.h"
 #include "sges/checkpoint.h"
 #include "sges/cmaes/cmaes_options.h"
@@ -104,7 +106,9 @@ int Run(const RunFlags& flags) {
   }
   if (flags.max_iterations < 0)
     throw UsageError("--max-iterations: " + Str(flags.max_iterations) + " must be >= 0 (0: none)");
-  if (std::isnan(flags.target)) throw UsageError("--target: nan must be a number");
+  // -inf is the default, no target; +inf would stop every run at once, and config.json could not record it.
+  if (!(flags.target < std::numeric_limits<double>::infinity()))
+    throw UsageError("--target: " + Str(flags.target) + " must be a number below inf");
   if (flags.variance_repeats < 0 || flags.variance_repeats == 1) {
     throw UsageError("--variance-repeats: " + Str(flags.variance_repeats) + " must be 0 (off) or >= 2");
   }
@@ -133,6 +137,7 @@ int Run(const RunFlags& flags) {
   const nlohmann::json options = ResolvedOptions(flags, config);
   auto table = NoiseTable::Shared(seed, config.noise_table_size, flags.threads);
   auto strategy = MakeStrategy(config, InitialPoint(seed, flags.dim), table);
+  RequireFiniteNumbers(options);  // after the library's checks, whose messages say more
   auto evaluator = MakeRunEvaluator(flags.threads);
 
   std::optional<RunResult> previous;

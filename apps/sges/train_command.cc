@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "output_lock.h"
 #include "parallel.h"
+#include "recorded_options.h"
 #include "registry.h"
 #include "sges/checkpoint.h"
 #include "sges/config.h"
@@ -228,13 +229,6 @@ int Train(const TrainFlags& f) {
   if (!f.seed && IsOutputRank()) std::cout << "seed: " << seed << " (drawn; pass --seed to fix it)\n";
   const std::string env_name = env->name();
   rl::Trainer trainer(std::move(env), std::move(strategy), t, evaluator.get());
-  // Only now that every option has been accepted, so that a refused one leaves no empty directory behind.
-  OnOutputRank([&] {
-    std::filesystem::create_directories(dir);
-    if (!lock) busy = lock.emplace(dir).busy();
-  });
-  if (FromOutputRank(busy)) throw UsageError(DirectoryInUse("--out", dir));
-
   nlohmann::json options = {{"env", env_name},
                             {"algo", c.algo},
                             {"preset", f.preset},
@@ -259,6 +253,14 @@ int Train(const TrainFlags& f) {
                             {"alpha-max", c.alpha_max},
                             {"fixed-alpha", f.fixed_alpha},
                             {"checkpoint-every", f.checkpoint_every}};
+  RequireFiniteNumbers(options);  // after the library's checks, whose messages say more
+  // Only now that every option has been accepted, so that a refused one leaves no empty directory behind.
+  OnOutputRank([&] {
+    std::filesystem::create_directories(dir);
+    if (!lock) busy = lock.emplace(dir).busy();
+  });
+  if (FromOutputRank(busy)) throw UsageError(DirectoryInUse("--out", dir));
+
   const nlohmann::json config = {{"command", "train"},
                                  {"version", SGES_VERSION},
                                  {"commit", SGES_GIT_COMMIT},

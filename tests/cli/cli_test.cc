@@ -120,7 +120,12 @@ TEST(Cli, RefusedRunOptionsWriteNothing) {
                          {"--variance-repeats 1", "--variance-repeats: 1 must be 0 (off) or >= 2"},
                          {"--max-iterations -1", "--max-iterations: -1 must be >= 0 (0: none)"},
                          {"--progress -5", "--progress: -5 must be >= 0 (0: none)"},
-                         {"--target nan", "--target: nan must be a number"},
+                         {"--target nan", "--target: nan must be a number below inf"},
+                         {"--target inf", "--target: inf must be a number below inf"},
+                         // options the algorithm does not use: config.json would record them as null
+                         {"--algo es --alpha-max inf", "--alpha-max: inf must be a finite number"},
+                         {"--algo sges --ges-alpha nan", "--ges-alpha: nan must be a finite number"},
+                         {"--algo cmaes --lr inf", "--lr: inf must be a finite number"},
                          {"--algo cmaes --cmaes-pop -7", "--cmaes-pop: -7 must be 0 (2 * --pop) or >= 2"},
                          {"--algo cmaes --cmaes-pop 1", "--cmaes-pop: 1 must be 0 (2 * --pop) or >= 2"},
                          {"--algo cmaes --pop 0", "--pop: 0 must be from 1 to 1073741823 for CMA-ES"},

@@ -216,7 +216,10 @@ TEST_F(TrainCli, BadBudgetsAndFlagsExitTwoNamingThem) {
                          {"--iterations -1", "--iterations: -1 must be >= 0 (0: none)"},
                          {"--eval-every 0", "--eval-every: 0 must be >= 1"},
                          {"--eval-episodes -1", "--eval-episodes: -1 must be >= 0 (0: no evaluation)"},
-                         {"--episode-steps -1", "--episode-steps: -1 must be >= 0 (0: the task's)"}}) {
+                         {"--episode-steps -1", "--episode-steps: -1 must be >= 0 (0: the task's)"},
+                         // options the algorithm does not use: config.json would record them as null
+                         {"--algo es --alpha-max inf", "--alpha-max: inf must be a finite number"},
+                         {"--algo cmaes --lr nan", "--lr: nan must be a finite number"}}) {
     SCOPED_TRACE(c.flags);
     const sges_test::Outcome o = Sges(base + " " + c.flags);
     EXPECT_EQ(o.status, 2) << o.output;
