@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "commands.h"
@@ -95,19 +96,21 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  try {
-    return action ? sges::cli::RunCommand(action) : 2;
-  } catch (const sges::cli::UsageError& e) {
-    std::cerr << "sges: " << from_file(e.what()) << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "sges: " << from_file(e.what()) << "invalid option: " << e.what() << "\n";
-    return 2;
-  } catch (const sges::RunError& e) {
-    std::cerr << "sges: run failed: " << e.what() << "\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "sges: error: " << e.what() << "\n";
-    return 1;
-  }
+  // On every rank (each read the same files), so that a message names the file under MPI too.
+  const auto describe = [&from_file](std::exception_ptr error) -> std::pair<int, std::string> {
+    try {
+      std::rethrow_exception(std::move(error));
+    } catch (const sges::cli::UsageError& e) {
+      return {2, "sges: " + from_file(e.what()) + e.what()};
+    } catch (const std::invalid_argument& e) {
+      return {2, "sges: " + from_file(e.what()) + "invalid option: " + e.what()};
+    } catch (const sges::RunError& e) {
+      return {1, std::string("sges: run failed: ") + e.what()};
+    } catch (const std::exception& e) {
+      return {1, std::string("sges: error: ") + e.what()};
+    } catch (...) {
+      return {1, "sges: error: unknown exception"};
+    }
+  };
+  return action ? sges::cli::RunCommand(action, describe) : 2;
 }

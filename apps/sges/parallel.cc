@@ -37,23 +37,6 @@ void Say(const std::string& text) {
   [[maybe_unused]] ssize_t written = write(real_stderr, line.data(), line.size());
 }
 
-// Returns the message and exit status that main would give the exception (keep in step with main.cc).
-std::pair<int, std::string> Describe(std::exception_ptr error) {
-  try {
-    std::rethrow_exception(std::move(error));
-  } catch (const UsageError& e) {
-    return {2, std::string("sges: ") + e.what()};
-  } catch (const std::invalid_argument& e) {
-    return {2, std::string("sges: invalid option: ") + e.what()};
-  } catch (const RunError& e) {
-    return {1, std::string("sges: run failed: ") + e.what()};
-  } catch (const std::exception& e) {
-    return {1, std::string("sges: error: ") + e.what()};
-  } catch (...) {
-    return {1, "sges: error: unknown exception"};
-  }
-}
-
 #if SGES_HAS_MPI
 
 std::unique_ptr<mpi::MpiContext> context;
@@ -275,15 +258,18 @@ int AgreedStopSignal() {
   return signal;
 }
 
-int RunCommand(const CommandAction& action) {
-  if (ranks <= 1) return action();
+int RunCommand(const CommandAction& action, const FailureDescriber& describe) {
   std::exception_ptr error;
   try {
     return action();
   } catch (...) {
     error = std::current_exception();
   }
-  const auto [status, message] = Describe(error);
+  const auto [status, message] = describe(error);
+  if (ranks <= 1) {
+    std::cerr << message << "\n";
+    return status;
+  }
 #if SGES_HAS_MPI
   // Rank 0 reports at once, in case the launcher kills the job while we wait for the others.
   if (rank == 0) Say(message);

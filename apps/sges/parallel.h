@@ -7,8 +7,11 @@
 
 #include <atomic>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <memory>
+#include <string>
+#include <utility>
 
 #include "commands.h"
 #include "sges/eval/evaluator.h"
@@ -54,9 +57,12 @@ void OnOutputRank(const std::function<void()>& write);
 /// Returns the signal that stopped the run on some rank (the highest of every rank's StopSignal(), 0 if
 /// none; collective with several ranks): a stop agreed after a signal to one rank reports it everywhere.
 int AgreedStopSignal();
-/// Runs action and returns its exit status. With several ranks, an exception becomes a report: if every
-/// rank failed, rank 0 prints its message (and any other rank's that differs) and all return the
-/// status; if only some failed, each prints its message with its rank and the job is aborted.
-int RunCommand(const CommandAction& action);
+/// Gives a failure of a command its exit status and the line to print for it ("sges: ...").
+using FailureDescriber = std::function<std::pair<int, std::string>(std::exception_ptr)>;
+/// Runs action and returns its exit status; an exception is printed as describe says and gives its status.
+/// With several ranks: if every rank failed, rank 0 prints its message (and any other rank's that differs)
+/// and all return the status; if only some failed, each prints its message with its rank and the job is
+/// aborted.
+int RunCommand(const CommandAction& action, const FailureDescriber& describe);
 
 }  // namespace sges::cli

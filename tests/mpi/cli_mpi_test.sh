@@ -9,7 +9,8 @@
 #               iteration, the files written before are intact
 #   stop-resume SIGTERM to mpirun during sges train, then --resume on 2 ranks: the same result as one
 #               uninterrupted process
-#   usage       a bad flag on every rank: exit status 2, the message printed once, no abort
+#   usage       a bad flag, or a config file's bad value, on every rank: exit status 2, the message printed
+#               once (naming the file), no abort
 #   unwritable  an --out that rank 0 cannot create, or a checkpoint it cannot replace mid-run: exit status
 #               1 on every rank, the message printed once, no abort
 #   stop-one-rank SIGINT to rank 1 alone during sges run: every rank stops, exit status 130 naming signal
@@ -125,6 +126,15 @@ case "$case_name" in
     [[ $status == 2 ]] || fail "exit status $status, expected 2: $(cat u.log)"
     [[ $(grep -c -- "--budget: 1.5" u.log) == 1 ]] || fail "the message is not printed exactly once: $(cat u.log)"
     if grep -q MPI_ABORT u.log; then fail "aborted instead of a clean exit: $(cat u.log)"; fi
+    # A config file's value that the library refuses: the message names the file, as in one process (it
+    # named none under mpirun, the ranks' messages being formed without main's tracing).
+    echo '{"command": "run", "options": {"seed": 1, "budget": 100, "pop": 0}}' > bad.json
+    "${mpirun[@]}" -np 2 "$sges" run --config bad.json > c.log 2>&1
+    status=$?
+    [[ $status == 2 ]] || fail "config: exit status $status, expected 2: $(cat c.log)"
+    expected="sges: --config: 'bad.json': invalid option: GradientEsOptions: num_directions (P) = 0 must be >= 1"
+    [[ $(grep -cF -- "$expected" c.log) == 1 ]] || fail "config: not printed exactly once: $(cat c.log)"
+    if grep -q "^sges: rank" c.log; then fail "config: the ranks' messages differ: $(cat c.log)"; fi
     ;;
   unwritable)
     touch file
