@@ -22,6 +22,7 @@
 #include "sges/rl/trainer.h"
 #include "sges_git_commit.h"
 #include "signals.h"
+#include "strategy_flags.h"
 #if SGES_HAS_MUJOCO
 #include "sges/mujoco/environments.h"
 #include "sges/mujoco/error.h"
@@ -46,6 +47,7 @@ struct TrainFlags {
   int episode_steps = 0;
   std::optional<double> lr, sigma, alpha0, delta, alpha_min, alpha_max, momentum;
   std::optional<int> pop, elite, k, warmup;
+  double cmaes_max_cond = CmaesOptions{}.max_condition;  // 0: no stop
   bool fixed_alpha = false;
   bool quiet = false;
   int checkpoint_every = 10;
@@ -113,6 +115,8 @@ rl::TrainRecord RowFromJson(const nlohmann::json& j) {
 // The budget only says where a training stops: a resumed one may be given a larger budget, and goes on
 // exactly as a run given that budget from the start would have.
 nlohmann::json Identity(nlohmann::json options) {
+  // Added since runs were first recorded: an older config.json lacks it, and --resume gave it its default.
+  if (!options.contains("cmaes-max-cond")) options["cmaes-max-cond"] = CmaesOptions{}.max_condition;
   options.erase("threads");
   options.erase("checkpoint-every");
   options.erase("timesteps");
@@ -179,6 +183,8 @@ int Train(const TrainFlags& f) {
   c.exploration = Exploration::kFullSpace;
   c.normalization = Normalization::kExactNorm;
   c.normalize_by_std = true;
+  CheckMaxCondition(f.cmaes_max_cond);
+  c.cmaes_max_condition = f.cmaes_max_cond;
   const int n = env->observation_size() * env->action_size();
 
   rl::TrainerOptions t;
@@ -252,6 +258,7 @@ int Train(const TrainFlags& f) {
                             {"alpha-min", c.alpha_min},
                             {"alpha-max", c.alpha_max},
                             {"fixed-alpha", f.fixed_alpha},
+                            {"cmaes-max-cond", c.cmaes_max_condition},
                             {"checkpoint-every", f.checkpoint_every}};
   RequireFiniteNumbers(options);  // after the library's checks, whose messages say more
   // Only now that every option has been accepted, so that a refused one leaves no empty directory behind.
@@ -486,6 +493,9 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--delta", f->delta, "Alpha step factor (default 1.05)");
   cmd->add_option("--alpha-min", f->alpha_min, "Lower clamp of alpha (default 0.1)");
   cmd->add_option("--alpha-max", f->alpha_max, "Upper clamp of alpha (default 0.8)");
+  cmd->add_option("--cmaes-max-cond", f->cmaes_max_cond,
+                  "CMA-ES: stop once C's condition number exceeds this (pycma's tolconditioncov; 0: never)")
+      ->capture_default_str();
   cmd->add_flag("--fixed-alpha", f->fixed_alpha, "Keep alpha at --alpha0");
   cmd->add_flag("--quiet", f->quiet, "No progress line");
   cmd->add_option("--checkpoint-every", f->checkpoint_every,

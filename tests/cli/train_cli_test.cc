@@ -21,6 +21,7 @@
 #include "cli/cli_support.h"
 #include "dead_pid.h"
 #include "scratch_dir.h"
+#include "sges/checkpoint.h"
 #include "sges/config.h"
 
 namespace {
@@ -329,6 +330,53 @@ TEST_F(TrainCli, UnfinishedRunResumedBelowWhatItHasDoneIsRefused) {
   EXPECT_NE(o.output.find("--iterations: 1 is not above the "), std::string::npos) << o.output;
   EXPECT_EQ(sges_test::ReadFile(killed / "progress.csv"), progress);
   EXPECT_EQ(sges_test::ReadFile(killed / "config.json"), config);
+}
+
+// --cmaes-max-cond ends a CMA-ES training once C's condition number passes it, says so, and a resume finds
+// the run complete; 0 never stops. (sep-CMA-ES on Swimmer, 100-step episodes: a limit of 3 stopped after 8
+// of 30 iterations when measured.) A config.json from before the flag resumes with its default.
+TEST_F(TrainCli, CmaesConditionLimitEndsTheTraining) {
+  const fs::path limited = Dir("max_cond"), unlimited = Dir("max_cond_0"), old = Dir("max_cond_old");
+  const std::string base =
+      "train --env Swimmer-v2 --algo sep-cmaes --preset none --seed 1 --timesteps 0 "
+      "--episode-steps 100 --eval-episodes 0 --quiet";
+  sges_test::Outcome o = Sges(base + " --iterations 30 --cmaes-max-cond 3 --out " + limited.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  const auto rows = [](const fs::path& dir) {
+    const std::string p = sges_test::ReadFile(dir / "progress.csv");
+    return static_cast<int>(std::count(p.begin(), p.end(), '\n')) - 1;  // without the header
+  };
+  const int done = rows(limited);
+  EXPECT_GT(done, 1);
+  EXPECT_LT(done, 30);
+  const std::string reason = "SepCmaes: condition number of C ";
+  EXPECT_NE(o.output.find("sges train: stopped before the budget: " + reason), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("> max_condition 3 at iteration " + std::to_string(done)), std::string::npos)
+      << o.output;
+  EXPECT_NE(o.output.find("iterations=" + std::to_string(done) + " "), std::string::npos) << o.output;
+  EXPECT_NE(sges_test::ReadFile(limited / "config.json").find("\"cmaes-max-cond\": 3.0"), std::string::npos);
+  const std::string progress = sges_test::ReadFile(limited / "progress.csv");
+  o = Sges("train --resume " + limited.string() + " --iterations 40 --quiet");
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("is already complete"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find(std::to_string(done) + " iterations): " + reason), std::string::npos) << o.output;
+  EXPECT_EQ(sges_test::ReadFile(limited / "progress.csv"), progress);
+  ASSERT_EQ(Sges(base + " --iterations 30 --cmaes-max-cond 0 --out " + unlimited.string()).status, 0);
+  EXPECT_EQ(rows(unlimited), 30);
+  // Recorded before the flag existed: neither the config nor the checkpoint has the key, which reads as the
+  // default (1e14).
+  ASSERT_EQ(Sges(base + " --iterations 2 --out " + old.string()).status, 0);
+  nlohmann::json config = nlohmann::json::parse(sges_test::ReadFile(old / "config.json"));
+  ASSERT_EQ(config["options"]["cmaes-max-cond"], 1e14);
+  config["options"].erase("cmaes-max-cond");
+  std::ofstream(old / "config.json", std::ios::trunc) << config.dump(2) << "\n";
+  const std::string checkpoint = (old / "checkpoint.ckpt").string();
+  nlohmann::json state = sges::ReadCheckpoint(checkpoint);
+  ASSERT_EQ(state["options"].erase("cmaes-max-cond"), 1u);
+  sges::WriteCheckpoint(checkpoint, state);
+  o = Sges("train --resume " + old.string() + " --iterations 3 --quiet");
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_EQ(rows(old), 3);
 }
 
 // progress.csv has its header from the moment it is created: a run killed during its first iteration (here
