@@ -255,6 +255,10 @@ int Run(const RunFlags& flags) {
   }
   if (result.termination == Termination::kStrategyStopped)
     std::printf("sges run: the strategy stopped: %s\n", result.message.c_str());
+  if (result.termination == Termination::kBudgetExhausted && result.iterations == 0 && IsOutputRank()) {
+    std::fprintf(stderr, "sges: note: --budget %s is less than one iteration's evaluations: nothing ran\n",
+                 Str(flags.budget).c_str());
+  }
   if (IsFailure(result.termination)) {
     std::fprintf(stderr, "sges: run failed: %s\n", result.message.c_str());
     return 1;

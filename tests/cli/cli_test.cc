@@ -394,6 +394,21 @@ TEST(Cli, NonFiniteRunExitsOne) {
   EXPECT_NE(o.output.find("iteration"), std::string::npos) << o.output;
 }
 
+// A budget below one iteration's batch (here 2 x 50 evaluations) runs nothing: said, not an error. It ran
+// without a word.
+TEST(Cli, BudgetBelowOneIterationSaysNothingRan) {
+  Outcome o = Sges("run --algo es --dim 10 --budget 99 --seed 1");
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("iterations=0 "), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("sges: note: --budget 99 is less than one iteration's evaluations: nothing ran"),
+            std::string::npos)
+      << o.output;
+  o = Sges("run --algo es --dim 10 --budget 100 --seed 1");
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("iterations=1 "), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("nothing ran"), std::string::npos) << o.output;
+}
+
 TEST(Cli, ListShowsAlgorithmsAndFunctions) {
   const Outcome o = Sges("list");
   EXPECT_EQ(o.status, 0);
