@@ -133,6 +133,9 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
 }
 
 std::string ReadFile(const std::string& path) {
+  // An ifstream opens a directory and then reads nothing, which would pass for an empty file.
+  if (std::error_code ec; std::filesystem::is_directory(path, ec))
+    throw std::runtime_error("cannot read '" + path + "': " + std::strerror(EISDIR));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read '" + path + "': " + std::strerror(errno));
   std::ostringstream ss;

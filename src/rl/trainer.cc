@@ -248,8 +248,10 @@ void Trainer::LoadStateUnchecked(const nlohmann::json& state) {
 
 Policy Policy::FromJson(const nlohmann::json& doc) {
   try {
-    if (doc.at("format").get<std::string>() != "sges-policy")
-      throw std::invalid_argument("not an sges policy");
+    if (!doc.is_object() || !doc.contains("format") || doc.at("format") != "sges-policy")
+      throw std::invalid_argument(
+          "not an sges policy (no \"format\": \"sges-policy\"; sges train writes "
+          "one as policy.json)");
     if (doc.at("version").get<int>() != 1) {
       throw std::invalid_argument("policy format version " + Str(doc.at("version").get<int>()) +
                                   " is not supported (expected 1)");

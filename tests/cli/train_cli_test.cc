@@ -453,8 +453,19 @@ TEST_F(TrainCli, EvalRefusesABadPolicyNamingTheFileAndField) {
               (*d)["filter"] = {{"mean", std::vector<double>(4, 0.0)}, {"std", std::vector<double>(4, 1.0)}};
             },
             "its sizes 4 x 2 are not those of Swimmer-v2 (8 x 2)"},
-           {"env.json", [](nlohmann::json* d) { (*d)["env"] = "Pong-v0"; },
-            "unknown environment 'Pong-v0'"}}) {
+           {"env.json", [](nlohmann::json* d) { (*d)["env"] = "Pong-v0"; }, "unknown environment 'Pong-v0'"},
+           // A run's config.json, or any other JSON, given for its policy.json: the message was nlohmann's
+           // "[json.exception.out_of_range.403] key 'format' not found".
+           {"config.json",
+            [](nlohmann::json* d) {
+              *d = {{"command", "train"}, {"options", {}}};
+            },
+            "not an sges policy (no \"format\": \"sges-policy\"; sges train writes one as policy.json)"},
+           {"array.json",
+            [](nlohmann::json* d) {
+              *d = {1, 2};
+            },
+            "not an sges policy"}}) {
     SCOPED_TRACE(c.name);
     nlohmann::json doc = good;
     c.change(&doc);
@@ -465,6 +476,11 @@ TEST_F(TrainCli, EvalRefusesABadPolicyNamingTheFileAndField) {
         << o.output;
     EXPECT_NE(o.output.find(c.expected), std::string::npos) << o.output;
   }
+  // A directory read as an empty file: "is not valid JSON (... unexpected end of input ...)".
+  o = Sges("eval --episodes 1 --policy " + dir.string());
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("--policy: cannot read '" + dir.string() + "': Is a directory"), std::string::npos)
+      << o.output;
 }
 
 }  // namespace

@@ -121,5 +121,16 @@ TEST(ReadFile, AMissingFileNamesIt) {
   }
 }
 
+// An ifstream opens a directory and reads nothing from it: it passed for an empty file.
+TEST(ReadFile, ADirectoryIsRefusedNotReadAsEmpty) {
+  const std::string dir = ::testing::TempDir();
+  try {
+    ReadFile(dir);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot read '" + dir + "': Is a directory");
+  }
+}
+
 }  // namespace
 }  // namespace sges
