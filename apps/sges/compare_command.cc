@@ -305,6 +305,12 @@ int Compare(const CompareFlags& flags) {
   }
   try {
     Preflight(s, tables);
+    // The first iteration of every algorithm evaluates 2 * --pop points (CMA-ES's lambda is 2 * --pop too);
+    // checked after Preflight, whose messages about --pop say more.
+    if (const std::int64_t batch = 2 * std::int64_t{s.pop}; s.budget < batch) {
+      throw UsageError("--budget: " + Str(s.budget) + " is less than one iteration's " + Str(batch) +
+                       " evaluations (2 x --pop): every run would end before its first iteration");
+    }
   } catch (const UsageError&) {
     // A refused option leaves no trace: the directory made for it goes again (it is still empty).
     lock.reset();

@@ -242,6 +242,10 @@ TEST(Compare, UsageErrorsExitTwoNamingTheProblem) {
                                          {" --seeds 1,x --k 5", "--seeds"},
                                          {" --lrs 0.5,-1 --k 5", "--lrs"},
                                          {" --budget 1.5 --k 5", "--budget"},
+                                         // every run ended at iteration 0, and the report said nothing
+                                         {" --pop 101 --k 5",
+                                          "--budget: 200 is less than one iteration's 202 evaluations (2 x "
+                                          "--pop): every run would end before its first iteration"},
                                          {" --threads -1 --k 5", "--threads"},
                                          {" --variance-repeats 1 --k 5", "--variance-repeats"},
                                          {" --bogus 3 --k 5", "--bogus"},
