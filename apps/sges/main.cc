@@ -20,7 +20,7 @@
 
 int main(int argc, char** argv) {
   sges::cli::ParallelScope parallel(&argc, &argv);  // MPI, when started by mpirun or srun
-  CLI::App app{"sges: gradient-estimating evolution strategies (Self-Guided ES, IJCAI-20)"};
+  CLI::App app{"sges: gradient-estimating evolution strategies (Self-Guided ES, IJCAI-20)", "sges"};
   app.set_version_flag("--version", std::string("sges ") + SGES_VERSION + " (" + SGES_GIT_COMMIT + ")");
   app.require_subcommand(1);
   auto config = std::make_shared<sges::cli::JsonConfig>(&app);
