@@ -1,10 +1,12 @@
 #include "sges/es/step_rule.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <vector>
 
+#include "sges/core/binary_exponent.h"
 #include "sges/core/format.h"
 
 namespace sges {
@@ -67,19 +69,56 @@ void StepRule::Apply(const Eigen::Ref<const Eigen::VectorXd>& g, Eigen::Ref<Eige
     case StepKind::kAdam: {
       const double b1 = options_.beta1, b2 = options_.beta2;
       m_ = b1 * m_ + (1.0 - b1) * g;
-      v_ = b2 * v_ + (1.0 - b2) * g.cwiseProduct(g);
+      RescaleSecondMoment(g);
       const double c1 = 1.0 - std::pow(b1, static_cast<double>(steps_));
       const double c2 = 1.0 - std::pow(b2, static_cast<double>(steps_));
-      x.array() -= lr * (m_.array() / c1) / ((v_.array() / c2).sqrt() + options_.epsilon);
+      if (v_exponent_ == 0) {
+        v_ = b2 * v_ + (1.0 - b2) * g.cwiseProduct(g);
+        x.array() -= lr * (m_.array() / c1) / ((v_.array() / c2).sqrt() + options_.epsilon);
+      } else {
+        // The same with g times 2^-e in the square and the root times 2^e: powers of two, so exact but for
+        // entries that underflow, which are negligible beside the largest (about 2^-1000 times it).
+        const double down = std::ldexp(1.0, -v_exponent_), up = std::ldexp(1.0, v_exponent_);
+        v_ = b2 * v_ + (1.0 - b2) * (down * g).cwiseAbs2();
+        x.array() -= lr * (m_.array() / c1) / ((v_.array() / c2).sqrt() * up + options_.epsilon);
+      }
       break;
     }
   }
+}
+
+namespace {
+// Estimates whose largest entry is below 2^kAdamLargestExponent square to below 2^1000, and 1 - beta2 times
+// that plus beta2 times v stays finite: the second moment is kept unscaled up to there.
+constexpr int kAdamLargestExponent = 500;
+// Once scaled, the scale follows the larger of |g| and sqrt(v), kept below 2^(kAdamLargestExponent -
+// kAdamScaleSlack) times it, and is lowered only once it is kAdamScaleSlack binary orders too large (so that
+// it does not change from one step to the next), or when it can be 0.
+constexpr int kAdamScaleSlack = 100;
+}  // namespace
+
+void StepRule::RescaleSecondMoment(const Eigen::Ref<const Eigen::VectorXd>& g) {
+  const int g_exponent = LargestEntryExponent(g);
+  const bool g_large = g_exponent != kZeroVectorExponent && g_exponent > kAdamLargestExponent;
+  if (v_exponent_ == 0 && !g_large) return;  // the ordinary case: nothing scaled, bit for bit as before
+  // The exponent of the largest of |g| and sqrt(v) in true units; the scale wanted keeps it near 2^400.
+  const int v_scaled = LargestEntryExponent(v_);
+  int largest = g_exponent == kZeroVectorExponent ? kMinBinaryExponent : g_exponent;
+  if (v_scaled != kZeroVectorExponent) largest = std::max(largest, (v_scaled + 1) / 2 + v_exponent_);
+  const int wanted = std::max(0, largest - (kAdamLargestExponent - kAdamScaleSlack));
+  // Back to unscaled as soon as it may be (largest is then 100 binary orders below what scales it again).
+  if (wanted <= v_exponent_ && wanted >= v_exponent_ - kAdamScaleSlack && wanted != 0) return;
+  // Exact, but for entries that underflow; ldexp per entry, since the factor alone may not be a double.
+  const int shift = 2 * (v_exponent_ - wanted);
+  v_ = v_.unaryExpr([shift](double v) { return std::ldexp(v, shift); });
+  v_exponent_ = wanted;
 }
 
 void StepRule::SaveState(nlohmann::json* state) const {
   *state = {{"steps", steps_},
             {"m", std::vector<double>(m_.data(), m_.data() + m_.size())},
             {"v", std::vector<double>(v_.data(), v_.data() + v_.size())}};
+  if (v_exponent_ != 0) (*state)["v_exponent"] = v_exponent_;  // absent in states from before it existed
 }
 
 void StepRule::LoadState(const nlohmann::json& state) {
@@ -103,8 +142,18 @@ void StepRule::LoadState(const nlohmann::json& state) {
                                   "] = " + Str(v[i]) + " must be >= 0");
     }
   }
+  int v_exponent = 0;
+  if (state.contains("v_exponent")) {
+    const nlohmann::json& e = state.at("v_exponent");
+    if (!IsSavedBinaryExponent(e) || e.get<double>() < 0.0) {
+      throw std::invalid_argument("StepRule: saved v_exponent = " + e.dump() +
+                                  " must be a whole number in [0, 1024]");
+    }
+    v_exponent = e.get<int>();
+  }
   m_ = Eigen::Map<const Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size()));
   v_ = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+  v_exponent_ = v_exponent;
   steps_ = steps;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -78,8 +79,14 @@ TEST(StepRule, LoadStateRefusesMomentsAndCountsNoRunProduces) {
   b.Apply(-g, x);
   nlohmann::json saved;
   a.SaveState(&saved);
-  EXPECT_TRUE(std::isinf(saved.at("v").at(0).get<double>()));  // (1e300)^2 overflows: reachable, and loads
+  // (1e300)^2 no longer overflows: v is kept times 4^-e.
+  EXPECT_TRUE(std::isfinite(saved.at("v").at(0).get<double>()));
+  ASSERT_TRUE(saved.contains("v_exponent"));
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const nlohmann::json& e : {nlohmann::json(-1), nlohmann::json(2.5), nlohmann::json(2000)}) {
+    ExpectRefusedAndKept(b, Edited(saved, "/v_exponent", e),
+                         "StepRule: saved v_exponent = " + e.dump() + " must be a whole number in [0, 1024]");
+  }
   ExpectRefusedAndKept(b, Edited(saved, "/steps", -1), "StepRule: saved steps = -1 must be >= 0");
   ExpectRefusedAndKept(b, Edited(saved, "/m/1", nan), "StepRule: saved m[1] = nan is not a number");
   ExpectRefusedAndKept(b, Edited(saved, "/v/2", -0.5), "StepRule: saved v[2] = -0.5 must be >= 0");
@@ -89,6 +96,49 @@ TEST(StepRule, LoadStateRefusesMomentsAndCountsNoRunProduces) {
   nlohmann::json back;
   b.SaveState(&back);
   EXPECT_EQ(nlohmann::json::to_cbor(back), nlohmann::json::to_cbor(saved));
+}
+
+// Adam's step does not change when the estimates and epsilon are scaled by the same factor. At 2^700 the
+// squares overflowed: v was inf and every step 0. The second moment is now kept times 4^-e, so the scaled
+// rule follows the plain one (to 1e-12 relative: powers of two scale exactly, and no entry of (2^-e g)^2
+// underflows here), also through a save and load. Then, given ordinary estimates, its scale returns to 0
+// once v has decayed (beta2 = 0.5 for a quick decay), and it saves the state of an unscaled rule.
+TEST(StepRule, AdamFollowsTheSameStepsAtExtremeScales) {
+  StepOptions plain;
+  plain.kind = StepKind::kAdam;
+  plain.learning_rate = 0.01;
+  plain.beta2 = 0.5;
+  StepOptions scaled = plain;
+  const double c = std::ldexp(1.0, 700);
+  scaled.epsilon = plain.epsilon * c;
+  StepRule a(4, plain), b(4, scaled);
+  Eigen::VectorXd xa = Eigen::VectorXd::Zero(4), xb = Eigen::VectorXd::Zero(4), g(4);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  for (int t = 0; t < 600; ++t) {
+    for (int i = 0; i < 4; ++i) g[i] = normal(rng) * (i + 1);
+    a.Apply(g, xa);
+    b.Apply(c * g, xb);
+    if (t == 300) {
+      nlohmann::json saved;
+      b.SaveState(&saved);
+      EXPECT_GT(saved.at("v_exponent").get<int>(), 0);
+      StepRule restored(4, scaled);
+      restored.LoadState(saved);
+      b = restored;
+    }
+    ASSERT_LE((xa - xb).cwiseAbs().maxCoeff(), 1e-12 * xa.cwiseAbs().maxCoeff()) << t;
+  }
+  EXPECT_GT(xa.cwiseAbs().minCoeff(), 0.0);  // it moved
+  // sqrt(v) falls by 2^-0.5 a step from 2^~700; the scale steps down by 2^100 at a time behind it.
+  for (int t = 0; t < 2000; ++t) {
+    for (int i = 0; i < 4; ++i) g[i] = normal(rng);
+    b.Apply(g, xb);
+    ASSERT_TRUE(xb.allFinite()) << t;
+  }
+  nlohmann::json end;
+  b.SaveState(&end);
+  EXPECT_FALSE(end.contains("v_exponent")) << end.dump();
 }
 
 // A kind cast in from an integer that names no rule would make Apply do nothing at all.

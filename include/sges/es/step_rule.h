@@ -45,16 +45,21 @@ class StepRule {
   const StepOptions& options() const { return options_; }
   /// Returns the number of steps applied (GradientEs applies one per iteration).
   std::int64_t steps() const { return steps_; }
-  /// Writes the moments and step count.
+  /// Writes the moments and step count (and v's scale exponent, when it is not 0).
   void SaveState(nlohmann::json* state) const;
   /// Restores what SaveState wrote; throws std::invalid_argument if the sizes differ, steps < 0, an m entry
-  /// is NaN or a v entry is not >= 0.
+  /// is NaN, a v entry is not >= 0 or v's scale exponent is not a whole number in [0, 1024].
   void LoadState(const nlohmann::json& state);
 
  private:
+  // Keeps Adam's squares finite: v_ times 4^v_exponent_ is the second moment, and estimates enter it times
+  // 2^-v_exponent_; 0 (no scaling) until an estimate's entries reach 2^kAdamLargestExponent.
+  void RescaleSecondMoment(const Eigen::Ref<const Eigen::VectorXd>& g);
+
   StepOptions options_;
   Eigen::VectorXd m_;  // momentum or Adam first moment
-  Eigen::VectorXd v_;  // Adam second moment
+  Eigen::VectorXd v_;  // Adam second moment, times 4^-v_exponent_
+  int v_exponent_ = 0;
   std::int64_t steps_ = 0;
 };
 
