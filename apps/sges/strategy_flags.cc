@@ -31,6 +31,12 @@ void StrategyFlags::Add(CLI::App* app, bool with_algo) {
   app->add_option("--normalization", normalization, "Direction scaling: gaussian or exact-norm")
       ->capture_default_str();
   app->add_flag("--inverse-cov", inverse_cov, "Use the Sigma^-1 estimator of the paper's Eq. 5");
+  app->add_option("--elite", elite, "Keep the b best directions (0 keeps all)")->capture_default_str();
+  app->add_flag("--std-normalize", std_normalize, "Divide the estimate by the std of the kept values");
+  AddAlgorithmSettings(app);
+}
+
+void StrategyFlags::AddAlgorithmSettings(CLI::App* app) {
   app->add_option("--cmaes-pop", cmaes_pop, "CMA-ES population lambda >= 2 (0: 2 * --pop)")
       ->capture_default_str();
   app->add_option("--eigen-gap", eigen_gap, "CMA-ES generations between eigendecompositions (0: automatic)")
@@ -40,8 +46,6 @@ void StrategyFlags::Add(CLI::App* app, bool with_algo) {
   app->add_option("--cmaes-max-cond", cmaes_max_cond,
                   "CMA-ES: stop once C's condition number exceeds this (pycma's tolconditioncov; 0: never)")
       ->capture_default_str();
-  app->add_option("--elite", elite, "Keep the b best directions (0 keeps all)")->capture_default_str();
-  app->add_flag("--std-normalize", std_normalize, "Divide the estimate by the std of the kept values");
   app->add_option("--noise-table", noise_table, "Entries of the shared noise table")->capture_default_str();
   app->add_option("--ges-alpha", ges_alpha, "Guided ES: isotropic weight a in [0, 1]")->capture_default_str();
   app->add_option("--asebo-threshold", asebo_threshold, "ASEBO: variance share the kept components explain")
@@ -62,7 +66,6 @@ void StrategyFlags::Add(CLI::App* app, bool with_algo) {
 }
 
 StrategyConfig StrategyFlags::Resolve(int n, std::uint64_t seed) const {
-  CheckMaxCondition(cmaes_max_cond);
   StrategyConfig c;
   c.algo = algo;
   c.seed = seed;
@@ -81,21 +84,26 @@ StrategyConfig StrategyFlags::Resolve(int n, std::uint64_t seed) const {
   c.exploration = ExplorationFromString(exploration);
   c.normalization = NormalizationFromString(normalization);
   c.inverse_covariance = inverse_cov;
-  c.cmaes_population = cmaes_pop;
-  c.cmaes_eigen_gap = eigen_gap;
-  c.cmaes_threads = cmaes_threads;
-  c.cmaes_max_condition = cmaes_max_cond;
   c.num_elite = elite;
   c.normalize_by_std = std_normalize;
-  c.noise_table_size = noise_table;
-  c.ges_alpha = ges_alpha;
-  c.asebo_threshold = asebo_threshold;
-  c.asebo_min_components = asebo_min_components;
-  c.asebo_ratio = AseboRatioFromString(asebo_ratio);
-  c.asebo_complement = AseboComplementFromString(asebo_complement);
-  c.asebo_alpha0 = asebo_alpha0;
-  c.asebo_truncation = asebo_truncation;
+  ApplyAlgorithmSettings(&c);
   return c;
+}
+
+void StrategyFlags::ApplyAlgorithmSettings(StrategyConfig* c) const {
+  CheckMaxCondition(cmaes_max_cond);
+  c->cmaes_population = cmaes_pop;
+  c->cmaes_eigen_gap = eigen_gap;
+  c->cmaes_threads = cmaes_threads;
+  c->cmaes_max_condition = cmaes_max_cond;
+  c->noise_table_size = noise_table;
+  c->ges_alpha = ges_alpha;
+  c->asebo_threshold = asebo_threshold;
+  c->asebo_min_components = asebo_min_components;
+  c->asebo_ratio = AseboRatioFromString(asebo_ratio);
+  c->asebo_complement = AseboComplementFromString(asebo_complement);
+  c->asebo_alpha0 = asebo_alpha0;
+  c->asebo_truncation = asebo_truncation;
 }
 
 nlohmann::json ToJson(const StrategyConfig& c) {

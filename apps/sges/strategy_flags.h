@@ -46,6 +46,11 @@ struct StrategyFlags {
 
   /// Registers the flags on app (with_algo: also --algo).
   void Add(CLI::App* app, bool with_algo = true);
+  /// Registers only the flags of one algorithm's own settings (Guided ES, ASEBO, CMA-ES, the noise table):
+  /// those sges train shares with sges run.
+  void AddAlgorithmSettings(CLI::App* app);
+  /// Copies the settings AddAlgorithmSettings registers into config.
+  void ApplyAlgorithmSettings(StrategyConfig* config) const;
   /// Resolves the flags for dimension n and seed; throws std::invalid_argument naming a bad value.
   StrategyConfig Resolve(int n, std::uint64_t seed) const;
 };

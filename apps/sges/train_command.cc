@@ -47,7 +47,9 @@ struct TrainFlags {
   int episode_steps = 0;
   std::optional<double> lr, sigma, alpha0, delta, alpha_min, alpha_max, momentum;
   std::optional<int> pop, elite, k, warmup;
-  double cmaes_max_cond = CmaesOptions{}.max_condition;  // 0: no stop
+  std::string step = "momentum";
+  StrategyFlags
+      algorithm;  // only its AddAlgorithmSettings flags: Guided ES's, ASEBO's, CMA-ES's, the table's
   bool fixed_alpha = false;
   bool quiet = false;
   int checkpoint_every = 10;
@@ -111,13 +113,30 @@ rl::TrainRecord RowFromJson(const nlohmann::json& j) {
   return r;
 }
 
-// The options that make a run what it is: all but the thread count, the checkpoint period and the budget.
+// The options that make a run what it is: all but the thread counts, the checkpoint period and the budget.
 // The budget only says where a training stops: a resumed one may be given a larger budget, and goes on
 // exactly as a run given that budget from the start would have.
 nlohmann::json Identity(nlohmann::json options) {
-  // Added since runs were first recorded: an older config.json lacks it, and --resume gave it its default.
-  if (!options.contains("cmaes-max-cond")) options["cmaes-max-cond"] = CmaesOptions{}.max_condition;
+  // Added since runs were first recorded: an older config.json lacks them, and --resume gave them their
+  // defaults, which are what the older runs used.
+  const StrategyFlags defaults;
+  const nlohmann::json added = {{"cmaes-max-cond", defaults.cmaes_max_cond},
+                                {"step", "momentum"},
+                                {"ges-alpha", defaults.ges_alpha},
+                                {"asebo-threshold", defaults.asebo_threshold},
+                                {"asebo-min-components", defaults.asebo_min_components},
+                                {"asebo-ratio", defaults.asebo_ratio},
+                                {"asebo-complement", defaults.asebo_complement},
+                                {"asebo-alpha0", defaults.asebo_alpha0},
+                                {"asebo-truncation", defaults.asebo_truncation},
+                                {"cmaes-pop", defaults.cmaes_pop},
+                                {"eigen-gap", defaults.eigen_gap},
+                                {"noise-table", defaults.noise_table}};
+  for (const auto& [key, value] : added.items()) {
+    if (!options.contains(key)) options[key] = value;
+  }
   options.erase("threads");
+  options.erase("cmaes-threads");  // the same results on any number
   options.erase("checkpoint-every");
   options.erase("timesteps");
   options.erase("iterations");
@@ -172,7 +191,7 @@ int Train(const TrainFlags& f) {
   c.num_elite = f.elite.value_or(paper ? preset.num_elite : 0);
   c.subspace_dim = f.k.value_or(paper ? preset.subspace_dim : 4);
   c.warmup = f.warmup.value_or(paper ? preset.warmup : 2 * c.subspace_dim);
-  c.step = StepKind::kMomentum;
+  c.step = StepKindFromString(f.step);
   c.momentum = f.momentum.value_or(0.9);
   // The RL alpha rule and direction scaling of the authors' sges.py (notes.md sections 2 and 5).
   c.alpha0 = f.alpha0.value_or(0.5);
@@ -183,8 +202,7 @@ int Train(const TrainFlags& f) {
   c.exploration = Exploration::kFullSpace;
   c.normalization = Normalization::kExactNorm;
   c.normalize_by_std = true;
-  CheckMaxCondition(f.cmaes_max_cond);
-  c.cmaes_max_condition = f.cmaes_max_cond;
+  f.algorithm.ApplyAlgorithmSettings(&c);
   const int n = env->observation_size() * env->action_size();
 
   rl::TrainerOptions t;
@@ -258,7 +276,19 @@ int Train(const TrainFlags& f) {
                             {"alpha-min", c.alpha_min},
                             {"alpha-max", c.alpha_max},
                             {"fixed-alpha", f.fixed_alpha},
+                            {"step", ToString(c.step)},
+                            {"ges-alpha", c.ges_alpha},
+                            {"asebo-threshold", c.asebo_threshold},
+                            {"asebo-min-components", c.asebo_min_components},
+                            {"asebo-ratio", ToString(c.asebo_ratio)},
+                            {"asebo-complement", ToString(c.asebo_complement)},
+                            {"asebo-alpha0", c.asebo_alpha0},
+                            {"asebo-truncation", c.asebo_truncation},
+                            {"cmaes-pop", c.cmaes_population},
+                            {"eigen-gap", c.cmaes_eigen_gap},
+                            {"cmaes-threads", c.cmaes_threads},
                             {"cmaes-max-cond", c.cmaes_max_condition},
+                            {"noise-table", c.noise_table_size},
                             {"checkpoint-every", f.checkpoint_every}};
   RequireFiniteNumbers(options);  // after the library's checks, whose messages say more
   // Only now that every option has been accepted, so that a refused one leaves no empty directory behind.
@@ -482,7 +512,8 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
       ->capture_default_str();
   cmd->add_option("--episode-steps", f->episode_steps, "Episode step cap (0: the task's, 1000)")
       ->capture_default_str();
-  cmd->add_option("--lr", f->lr, "Learning rate (momentum SGD)");
+  cmd->add_option("--lr", f->lr, "Learning rate eta of the step rule");
+  cmd->add_option("--step", f->step, "Step rule: momentum (the paper's), sgd or adam")->capture_default_str();
   cmd->add_option("--sigma", f->sigma, "Perturbation scale");
   cmd->add_option("--pop", f->pop, "Directions per iteration P");
   cmd->add_option("--elite", f->elite, "Elite directions b");
@@ -493,10 +524,8 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--delta", f->delta, "Alpha step factor (default 1.05)");
   cmd->add_option("--alpha-min", f->alpha_min, "Lower clamp of alpha (default 0.1)");
   cmd->add_option("--alpha-max", f->alpha_max, "Upper clamp of alpha (default 0.8)");
-  cmd->add_option("--cmaes-max-cond", f->cmaes_max_cond,
-                  "CMA-ES: stop once C's condition number exceeds this (pycma's tolconditioncov; 0: never)")
-      ->capture_default_str();
   cmd->add_flag("--fixed-alpha", f->fixed_alpha, "Keep alpha at --alpha0");
+  f->algorithm.AddAlgorithmSettings(cmd);
   cmd->add_flag("--quiet", f->quiet, "No progress line");
   cmd->add_option("--checkpoint-every", f->checkpoint_every,
                   "Checkpoint every N iterations (also at the end and on SIGINT/SIGTERM; 0: only then)")

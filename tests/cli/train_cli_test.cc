@@ -379,6 +379,74 @@ TEST_F(TrainCli, CmaesConditionLimitEndsTheTraining) {
   EXPECT_EQ(rows(old), 3);
 }
 
+// The algorithms' own settings that sges run has (Guided ES's a, ASEBO's ratio, CMA-ES's population, the step
+// rule, ...) reach the strategy, are recorded, and a run recorded before they existed still resumes.
+TEST_F(TrainCli, AlgorithmSettingsReachTheStrategy) {
+  const std::string base =
+      "train --env Swimmer-v2 --preset none --seed 1 --timesteps 0 --episode-steps 100 --eval-episodes 0 "
+      "--quiet ";  // --preset none: P = 8, k = 4, warm-up 8
+  const auto last_row = [](const fs::path& dir) {
+    std::istringstream in(Progress(dir));
+    std::string line, last;
+    while (std::getline(in, line)) last = line;
+    return last;
+  };
+  const auto episodes = [&](const fs::path& dir) {
+    const std::string row = last_row(dir);  // iteration,timesteps,episodes,...
+    const std::size_t a = row.find(',') + 1, b = row.find(',', a) + 1;
+    return std::stoi(row.substr(b, row.find(',', b) - b));
+  };
+  // Each pair: the default and a setting of the same algorithm; after the 8 warm-up iterations they differ.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--algo ges", "--ges-alpha 0.2"},
+      {"--algo asebo", "--asebo-ratio out-over-in"},
+      {"--algo sges", "--step adam"},
+      {"--algo cmaes", "--eigen-gap 1"}};
+  for (const auto& [algo, setting] : cases) {
+    SCOPED_TRACE(algo + " " + setting);
+    const fs::path plain = Dir("settings_plain"), set = Dir("settings_set");
+    ASSERT_EQ(Sges(base + algo + " --iterations 10 --out " + plain.string()).status, 0);
+    ASSERT_EQ(Sges(base + algo + " " + setting + " --iterations 10 --out " + set.string()).status, 0);
+    EXPECT_NE(last_row(plain), last_row(set));
+    const nlohmann::json config = nlohmann::json::parse(sges_test::ReadFile(set / "config.json"));
+    const std::string flag = setting.substr(2, setting.find(' ') - 2);
+    const std::string value = setting.substr(setting.find(' ') + 1);
+    const nlohmann::json& recorded = config.at("options").at(flag);
+    EXPECT_EQ(recorded.is_string() ? recorded.get<std::string>() : recorded.dump(),
+              value == "1" ? "1.0" : value);
+  }
+  // CMA-ES's population is lambda candidates per iteration (2 P = 16 by default).
+  const fs::path pop = Dir("settings_pop");
+  ASSERT_EQ(Sges(base + "--algo cmaes --cmaes-pop 10 --iterations 2 --out " + pop.string()).status, 0);
+  EXPECT_EQ(episodes(pop), 2 * 10);
+  // A run recorded before these flags existed: neither its config nor its checkpoint has them.
+  const fs::path old = Dir("settings_old");
+  ASSERT_EQ(Sges(base + "--algo ges --iterations 2 --out " + old.string()).status, 0);
+  const std::vector<std::string> added = {
+      "step",        "ges-alpha",        "asebo-threshold", "asebo-min-components",
+      "asebo-ratio", "asebo-complement", "asebo-alpha0",    "asebo-truncation",
+      "cmaes-pop",   "eigen-gap",        "cmaes-threads",   "noise-table"};
+  nlohmann::json config = nlohmann::json::parse(sges_test::ReadFile(old / "config.json"));
+  const std::string checkpoint = (old / "checkpoint.ckpt").string();
+  nlohmann::json state = sges::ReadCheckpoint(checkpoint);
+  for (const std::string& key : added) {
+    ASSERT_EQ(config["options"].erase(key), 1u) << key;
+    ASSERT_EQ(state["options"].erase(key), 1u) << key;
+  }
+  std::ofstream(old / "config.json", std::ios::trunc) << config.dump(2) << "\n";
+  sges::WriteCheckpoint(checkpoint, state);
+  sges_test::Outcome o = Sges("train --resume " + old.string() + " --iterations 3 --quiet");
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_EQ(episodes(old), 3 * 16);
+  // A setting other than the one recorded is another run.
+  o = Sges("train --resume " + old.string() + " --iterations 4 --ges-alpha 0.3 --quiet");
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("the checkpoint belongs to another run"), std::string::npos) << o.output;
+  // CMA-ES's thread count is not part of a run's identity: the results do not depend on it.
+  o = Sges("train --resume " + old.string() + " --iterations 4 --cmaes-threads 2 --quiet");
+  EXPECT_EQ(o.status, 0) << o.output;
+}
+
 // progress.csv has its header from the moment it is created: a run killed during its first iteration (here
 // 2 x 100 episodes of 1000 steps) left an empty file.
 TEST_F(TrainCli, ProgressHeaderIsWrittenBeforeTheFirstIteration) {
