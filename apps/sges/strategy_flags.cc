@@ -107,37 +107,36 @@ void StrategyFlags::ApplyAlgorithmSettings(StrategyConfig* c) const {
 }
 
 nlohmann::json ToJson(const StrategyConfig& c) {
-  return {{"algo", c.algo},
-          {"seed", c.seed},
-          {"pop", c.num_directions},
-          {"sigma", c.sigma},
-          {"lr", c.learning_rate},
-          {"step", ToString(c.step)},
-          {"momentum", c.momentum},
-          {"k", c.subspace_dim},
-          {"warmup", c.warmup},
-          {"alpha0", c.alpha0},
-          {"delta", c.delta},
-          {"alpha-max", c.alpha_max},
-          {"alpha-min", c.alpha_min},
-          {"fixed-alpha", !c.adaptive_alpha},
-          {"exploration", ToString(c.exploration)},
-          {"normalization", ToString(c.normalization)},
-          {"inverse-cov", c.inverse_covariance},
-          {"cmaes-pop", c.cmaes_population},
-          {"eigen-gap", c.cmaes_eigen_gap},
-          {"cmaes-threads", c.cmaes_threads},
-          {"cmaes-max-cond", c.cmaes_max_condition},
-          {"elite", c.num_elite},
-          {"std-normalize", c.normalize_by_std},
-          {"noise-table", c.noise_table_size},
-          {"ges-alpha", c.ges_alpha},
-          {"asebo-threshold", c.asebo_threshold},
-          {"asebo-min-components", c.asebo_min_components},
-          {"asebo-ratio", ToString(c.asebo_ratio)},
-          {"asebo-complement", ToString(c.asebo_complement)},
-          {"asebo-alpha0", c.asebo_alpha0},
-          {"asebo-truncation", c.asebo_truncation}};
+  nlohmann::json j = {{"algo", c.algo},
+                      {"seed", c.seed},
+                      {"pop", c.num_directions},
+                      {"sigma", c.sigma},
+                      {"lr", c.learning_rate},
+                      {"step", ToString(c.step)},
+                      {"momentum", c.momentum},
+                      {"k", c.subspace_dim},
+                      {"warmup", c.warmup},
+                      {"alpha0", c.alpha0},
+                      {"delta", c.delta},
+                      {"alpha-max", c.alpha_max},
+                      {"alpha-min", c.alpha_min},
+                      {"fixed-alpha", !c.adaptive_alpha},
+                      {"exploration", ToString(c.exploration)},
+                      {"normalization", ToString(c.normalization)},
+                      {"inverse-cov", c.inverse_covariance},
+                      {"elite", c.num_elite},
+                      {"std-normalize", c.normalize_by_std}};
+  j.update(AlgorithmSettingsToJson(c));
+  return j;
+}
+
+nlohmann::json AlgorithmSettingsToJson(const StrategyConfig& c) {
+  return {{"cmaes-pop", c.cmaes_population},        {"eigen-gap", c.cmaes_eigen_gap},
+          {"cmaes-threads", c.cmaes_threads},       {"cmaes-max-cond", c.cmaes_max_condition},
+          {"noise-table", c.noise_table_size},      {"ges-alpha", c.ges_alpha},
+          {"asebo-threshold", c.asebo_threshold},   {"asebo-min-components", c.asebo_min_components},
+          {"asebo-ratio", ToString(c.asebo_ratio)}, {"asebo-complement", ToString(c.asebo_complement)},
+          {"asebo-alpha0", c.asebo_alpha0},         {"asebo-truncation", c.asebo_truncation}};
 }
 
 }  // namespace sges::cli

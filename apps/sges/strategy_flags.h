@@ -62,5 +62,7 @@ void CheckMaxCondition(double value);
 
 /// Returns the resolved config as JSON with the flag names as keys.
 nlohmann::json ToJson(const StrategyConfig& config);
+/// Returns the part of ToJson(config) that StrategyFlags::AddAlgorithmSettings's flags set.
+nlohmann::json AlgorithmSettingsToJson(const StrategyConfig& config);
 
 }  // namespace sges::cli

@@ -119,19 +119,10 @@ rl::TrainRecord RowFromJson(const nlohmann::json& j) {
 nlohmann::json Identity(nlohmann::json options) {
   // Added since runs were first recorded: an older config.json lacks them, and --resume gave them their
   // defaults, which are what the older runs used.
-  const StrategyFlags defaults;
-  const nlohmann::json added = {{"cmaes-max-cond", defaults.cmaes_max_cond},
-                                {"step", "momentum"},
-                                {"ges-alpha", defaults.ges_alpha},
-                                {"asebo-threshold", defaults.asebo_threshold},
-                                {"asebo-min-components", defaults.asebo_min_components},
-                                {"asebo-ratio", defaults.asebo_ratio},
-                                {"asebo-complement", defaults.asebo_complement},
-                                {"asebo-alpha0", defaults.asebo_alpha0},
-                                {"asebo-truncation", defaults.asebo_truncation},
-                                {"cmaes-pop", defaults.cmaes_pop},
-                                {"eigen-gap", defaults.eigen_gap},
-                                {"noise-table", defaults.noise_table}};
+  StrategyConfig defaults;
+  StrategyFlags{}.ApplyAlgorithmSettings(&defaults);
+  nlohmann::json added = AlgorithmSettingsToJson(defaults);
+  added["step"] = "momentum";
   for (const auto& [key, value] : added.items()) {
     if (!options.contains(key)) options[key] = value;
   }
@@ -277,19 +268,8 @@ int Train(const TrainFlags& f) {
                             {"alpha-max", c.alpha_max},
                             {"fixed-alpha", f.fixed_alpha},
                             {"step", ToString(c.step)},
-                            {"ges-alpha", c.ges_alpha},
-                            {"asebo-threshold", c.asebo_threshold},
-                            {"asebo-min-components", c.asebo_min_components},
-                            {"asebo-ratio", ToString(c.asebo_ratio)},
-                            {"asebo-complement", ToString(c.asebo_complement)},
-                            {"asebo-alpha0", c.asebo_alpha0},
-                            {"asebo-truncation", c.asebo_truncation},
-                            {"cmaes-pop", c.cmaes_population},
-                            {"eigen-gap", c.cmaes_eigen_gap},
-                            {"cmaes-threads", c.cmaes_threads},
-                            {"cmaes-max-cond", c.cmaes_max_condition},
-                            {"noise-table", c.noise_table_size},
                             {"checkpoint-every", f.checkpoint_every}};
+  options.update(AlgorithmSettingsToJson(c));
   RequireFiniteNumbers(options);  // after the library's checks, whose messages say more
   // Only now that every option has been accepted, so that a refused one leaves no empty directory behind.
   OnOutputRank([&] {
