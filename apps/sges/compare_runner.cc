@@ -9,6 +9,7 @@
 
 #include "progress_meter.h"
 #include "sges/core/atomic_file.h"
+#include "sges/core/json_integer.h"
 #include "sges/eval/evaluator.h"
 #include "sges/history_csv.h"
 #include "sges/problems/functions.h"
@@ -145,8 +146,8 @@ std::optional<RunOutcome> LoadOutcome(const std::string& out_dir, const RunSpec&
     out.final_loss = loss.is_null() ? std::numeric_limits<double>::infinity() : loss.get<double>();
     out.seconds = record.at("seconds").get<double>();
     out.cpu_seconds = record.at("cpu_seconds").get<double>();
-    out.iterations = record.at("iterations").get<std::int64_t>();
-    out.evaluations = record.at("evaluations").get<std::int64_t>();
+    out.iterations = JsonInteger<std::int64_t>(record.at("iterations"));
+    out.evaluations = JsonInteger<std::int64_t>(record.at("evaluations"));
     out.history = ReadHistoryCsvFile((dir / spec.CsvPath()).string());
     if (!HistoryMatches(out)) return std::nullopt;
     return out;

@@ -18,6 +18,7 @@
 #include "sges/config.h"
 #include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
+#include "sges/core/json_integer.h"
 #include "sges/driver.h"
 #include "sges/history_csv.h"
 #include "sges/problems/functions.h"
@@ -85,8 +86,8 @@ bool BudgetGrew(const std::string& ended, const nlohmann::json& before, const nl
   if (ended == ToString(Termination::kBudgetExhausted))
     return now.at("budget").get<double>() > before.at("budget").get<double>();
   if (ended != ToString(Termination::kMaxIterations)) return false;
-  const std::int64_t old_limit = before.at("max-iterations").get<std::int64_t>();
-  const std::int64_t new_limit = now.at("max-iterations").get<std::int64_t>();
+  const std::int64_t old_limit = JsonInteger<std::int64_t>(before.at("max-iterations"));
+  const std::int64_t new_limit = JsonInteger<std::int64_t>(now.at("max-iterations"));
   return new_limit == 0 || new_limit > old_limit;
 }
 

@@ -18,6 +18,7 @@
 #include "sges/config.h"
 #include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
+#include "sges/core/json_integer.h"
 #include "sges/rl/presets.h"
 #include "sges/rl/trainer.h"
 #include "sges_git_commit.h"
@@ -97,19 +98,19 @@ rl::TrainRecord RowFromJson(const nlohmann::json& j) {
   if (!j.is_array() || j.size() != 13)
     throw CheckpointError("checkpoint: a progress row must have 13 fields");
   rl::TrainRecord r;
-  r.iteration = j[0].get<std::int64_t>();
-  r.timesteps = j[1].get<std::int64_t>();
-  r.episodes = j[2].get<std::int64_t>();
+  r.iteration = JsonInteger<std::int64_t>(j[0]);
+  r.timesteps = JsonInteger<std::int64_t>(j[1]);
+  r.episodes = JsonInteger<std::int64_t>(j[2]);
   r.train_return_mean = Real(j[3]);
   r.eval.mean = Real(j[4]);
   r.eval.std = Real(j[5]);
   r.eval.min = Real(j[6]);
   r.eval.max = Real(j[7]);
   r.alpha = Real(j[8]);
-  r.unstable_episodes = j[9].get<std::int64_t>();
+  r.unstable_episodes = JsonInteger<std::int64_t>(j[9]);
   r.steps_per_second = Real(j[10]);
   r.seconds = Real(j[11]);
-  r.eval.episodes = j[12].get<int>();
+  r.eval.episodes = JsonInteger<int>(j[12]);
   return r;
 }
 
@@ -311,8 +312,8 @@ int Train(const TrainFlags& f) {
       // Done under the new budget: a run that had not reached its own (killed or interrupted) is refused, as
       // sges run refuses a budget below what a run has spent; a finished one is left as it is.
       const nlohmann::json& before = checkpoint.at("options");
-      const std::int64_t old_timesteps = before.at("timesteps").get<std::int64_t>();
-      const std::int64_t old_iterations = before.at("iterations").get<std::int64_t>();
+      const std::int64_t old_timesteps = JsonInteger<std::int64_t>(before.at("timesteps"));
+      const std::int64_t old_iterations = JsonInteger<std::int64_t>(before.at("iterations"));
       const std::int64_t done_timesteps = trainer.timesteps(),
                          done_iterations = trainer.strategy().iteration();
       // A strategy that stopped itself (CMA-ES's condition number) finished its run whatever the budget.

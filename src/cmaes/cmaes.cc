@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "sges/core/format.h"
+#include "sges/core/json_integer.h"
 #include "state_json.h"
 
 namespace sges {
@@ -170,8 +171,8 @@ void Cmaes::LoadModel(const nlohmann::json& model, std::int64_t iteration) {
       }
     }
   }
-  const auto eigen_iteration = model.at("eigen_iteration").get<std::int64_t>();
-  const auto eigen_count = model.at("eigen_count").get<std::int64_t>();
+  const auto eigen_iteration = JsonInteger<std::int64_t>(model.at("eigen_iteration"));
+  const auto eigen_count = JsonInteger<std::int64_t>(model.at("eigen_count"));
   if (eigen_iteration < 0) {
     throw std::invalid_argument(who() + ": saved eigen_iteration = " + Str(eigen_iteration) +
                                 " must be >= 0");

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "sges/core/format.h"
+#include "sges/core/json_integer.h"
 #include "sges/core/load_or_keep.h"
 #include "sges/core/rng.h"
 #include "state_json.h"
@@ -158,16 +159,16 @@ void CmaesBase::LoadStateUnchecked(const nlohmann::json& state) {
   if (strategy != name()) {
     throw std::invalid_argument(who_ + ": state is of strategy '" + strategy + "', not '" + name() + "'");
   }
-  const auto seed = state.at("seed").get<std::uint64_t>();
+  const auto seed = JsonInteger<std::uint64_t>(state.at("seed"));
   if (seed != options_.seed) {
     throw std::invalid_argument(who_ + ": state has seed " + std::to_string(seed) + ", this run has " +
                                 std::to_string(options_.seed));
   }
-  const int n = state.at("dimension").get<int>();
+  const int n = JsonInteger<int>(state.at("dimension"));
   if (n != dimension()) {
     throw std::invalid_argument(who_ + ": state has dimension " + Str(n) + ", expected " + Str(dimension()));
   }
-  const int lambda = state.at("population").get<int>();
+  const int lambda = JsonInteger<int>(state.at("population"));
   if (lambda != params_.lambda) {
     throw std::invalid_argument(who_ + ": state has population " + Str(lambda) + ", expected " +
                                 Str(params_.lambda));
@@ -180,7 +181,7 @@ void CmaesBase::LoadStateUnchecked(const nlohmann::json& state) {
   Eigen::VectorXd mean = VectorFromJson(state, "mean", n, who_);
   Eigen::VectorXd p_sigma = VectorFromJson(state, "p_sigma", n, who_);
   Eigen::VectorXd p_c = VectorFromJson(state, "p_c", n, who_);
-  const auto iteration = state.at("iteration").get<std::int64_t>();
+  const auto iteration = JsonInteger<std::int64_t>(state.at("iteration"));
   if (iteration < 0)
     throw std::invalid_argument(who_ + ": saved iteration = " + Str(iteration) + " must be >= 0");
   // sigma0 > 0 is multiplied by exp(x) with x >= -c_sigma / d_sigma > -1/2 every iteration: sigma never

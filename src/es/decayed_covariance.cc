@@ -6,9 +6,11 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sges/core/format.h"
+#include "sges/core/json_integer.h"
 
 namespace sges {
 namespace {
@@ -244,18 +246,18 @@ void DecayedCovariance::LoadState(const nlohmann::json& state) {
   bool healthy = true;
   int exponent = 0;
   try {
-    n = state.at("n").get<int>();
+    n = JsonInteger<int>(state.at("n"));
     decay = state.at("decay").get<double>();
     truncation = state.at("truncation").get<double>();
-    min_rank = state.at("min_rank").get<int>();
-    m0 = state.at("stored_columns").get<int>();
-    m = state.at("rank").get<int>();
+    min_rank = JsonInteger<int>(state.at("min_rank"));
+    m0 = JsonInteger<int>(state.at("stored_columns"));
+    m = JsonInteger<int>(state.at("rank"));
     basis = state.at("basis").get<std::vector<double>>();
     rotation = state.at("rotation").get<std::vector<double>>();
     values = state.at("eigenvalues").get<std::vector<double>>();
     trace = state.at("trace").get<double>();
     dropped = state.at("dropped").get<double>();
-    pushes = state.at("pushes").get<std::int64_t>();
+    pushes = JsonInteger<std::int64_t>(state.at("pushes"));
     healthy = state.at("healthy").get<bool>();
     if (state.contains("exponent")) {
       const nlohmann::json& saved = state.at("exponent");
@@ -280,6 +282,18 @@ void DecayedCovariance::LoadState(const nlohmann::json& state) {
       rotation.size() != static_cast<size_t>(m0) * static_cast<size_t>(m) ||
       values.size() != static_cast<size_t>(m)) {
     throw std::invalid_argument("DecayedCovariance: saved state is inconsistent");
+  }
+  // B's columns are unit vectors (residuals of finite estimates over their norm) and R's come from the
+  // secular solver's eigenvectors, kept only when it succeeded: a run never stores a non-finite entry, and
+  // one would make every later direction NaN.
+  for (const auto& [name, entries] :
+       {std::pair<const char*, const std::vector<double>*>{"basis", &basis}, {"rotation", &rotation}}) {
+    for (std::size_t i = 0; i < entries->size(); ++i) {
+      if (!std::isfinite((*entries)[i])) {
+        throw std::invalid_argument(std::string("DecayedCovariance: saved ") + name + "[" +
+                                    std::to_string(i) + "] = " + Str((*entries)[i]) + " must be finite");
+      }
+    }
   }
   if (pushes < 0)
     throw std::invalid_argument("DecayedCovariance: saved pushes = " + Str(pushes) + " must be >= 0");

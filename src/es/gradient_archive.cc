@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sges/core/binary_exponent.h"
+#include "sges/core/json_integer.h"
 
 namespace sges {
 
@@ -120,8 +121,8 @@ void GradientArchive::SaveState(nlohmann::json* state) const {
 }
 
 void GradientArchive::LoadState(const nlohmann::json& state) {
-  const auto n = state.at("n").get<Eigen::Index>();
-  const auto k = state.at("capacity").get<Eigen::Index>();
+  const auto n = JsonInteger<Eigen::Index>(state.at("n"));
+  const auto k = JsonInteger<Eigen::Index>(state.at("capacity"));
   if (n != g_.rows() || k != g_.cols()) {
     throw std::invalid_argument("GradientArchive: saved archive is " + std::to_string(n) + " x " +
                                 std::to_string(k) + ", expected " + std::to_string(g_.rows()) + " x " +
@@ -129,8 +130,8 @@ void GradientArchive::LoadState(const nlohmann::json& state) {
   }
   const auto data = state.at("columns").get<std::vector<double>>();
   const auto gram = state.at("gram").get<std::vector<double>>();
-  const int size = state.at("size").get<int>();
-  const int next = state.at("next").get<int>();
+  const int size = JsonInteger<int>(state.at("size"));
+  const int next = JsonInteger<int>(state.at("next"));
   // An integer in range: get<int>() alone would truncate 2.5 to 2.
   int exponent = 0;
   if (state.contains("exponent")) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "sges/core/format.h"
+#include "sges/core/json_integer.h"
 #include "sges/core/load_or_keep.h"
 
 namespace sges {
@@ -314,10 +315,10 @@ void GradientEs::LoadStateUnchecked(const nlohmann::json& state) {
     throw std::invalid_argument("GradientEs: state is of strategy '" +
                                 state.at("strategy").get<std::string>() + "', not '" + name() + "'");
   }
-  if (state.at("seed").get<std::uint64_t>() != options_.seed) {
+  if (JsonInteger<std::uint64_t>(state.at("seed")) != options_.seed) {
     throw std::invalid_argument("GradientEs: state has seed " +
-                                std::to_string(state.at("seed").get<std::uint64_t>()) + ", this run has " +
-                                std::to_string(options_.seed));
+                                std::to_string(JsonInteger<std::uint64_t>(state.at("seed"))) +
+                                ", this run has " + std::to_string(options_.seed));
   }
   const auto x = state.at("x").get<std::vector<double>>();
   const auto g = state.at("estimate").get<std::vector<double>>();
@@ -326,7 +327,7 @@ void GradientEs::LoadStateUnchecked(const nlohmann::json& state) {
                                 ", expected " + Str(dimension()));
   }
   // x and the estimate are not checked: an overflowing run can leave either non-finite (and saves it).
-  const auto iteration = state.at("iteration").get<std::int64_t>();
+  const auto iteration = JsonInteger<std::int64_t>(state.at("iteration"));
   if (iteration < 0)
     throw std::invalid_argument("GradientEs: saved iteration = " + Str(iteration) + " must be >= 0");
   const double fraction = state.at("subspace_fraction").get<double>();

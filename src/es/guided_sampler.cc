@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sges/core/format.h"
+#include "sges/core/json_integer.h"
 #include "sges/es/tall_product.h"
 
 namespace sges {
@@ -171,7 +172,7 @@ void GuidedSampler::SaveState(nlohmann::json* state) const {
 
 void GuidedSampler::LoadState(const nlohmann::json& state) {
   DirectionSampler::LoadState(state);
-  const auto observed = state.at("observed").get<std::int64_t>();
+  const auto observed = JsonInteger<std::int64_t>(state.at("observed"));
   if (observed < 0) {
     throw std::invalid_argument("GuidedSampler: saved observed = " + Str(observed) + " must be >= 0");
   }
@@ -182,7 +183,7 @@ void GuidedSampler::LoadState(const nlohmann::json& state) {
   std::unique_ptr<GradientArchive> surrogates;
   if (state.contains("surrogates")) {
     const auto& s = state.at("surrogates");
-    surrogates = std::make_unique<GradientArchive>(n_, s.at("capacity").get<int>());
+    surrogates = std::make_unique<GradientArchive>(n_, JsonInteger<int>(s.at("capacity")));
     surrogates->LoadState(s);
   }
   archive_ = std::move(archive);

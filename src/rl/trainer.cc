@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "sges/core/format.h"
+#include "sges/core/json_integer.h"
 #include "sges/core/load_or_keep.h"
 
 namespace sges::rl {
@@ -215,14 +216,14 @@ void Trainer::LoadStateUnchecked(const nlohmann::json& state) {
     throw std::invalid_argument("Trainer: state is for " + state.at("env").get<std::string>() + ", not " +
                                 objective_.name());
   }
-  if (state.at("seed").get<std::uint64_t>() != options_.seed) {
+  if (JsonInteger<std::uint64_t>(state.at("seed")) != options_.seed) {
     throw std::invalid_argument("Trainer: state has seed " +
-                                std::to_string(state.at("seed").get<std::uint64_t>()) + ", this run has " +
-                                std::to_string(options_.seed));
+                                std::to_string(JsonInteger<std::uint64_t>(state.at("seed"))) +
+                                ", this run has " + std::to_string(options_.seed));
   }
-  const auto timesteps = state.at("timesteps").get<std::int64_t>();
-  const auto episodes = state.at("episodes").get<std::int64_t>();
-  const auto unstable = state.at("unstable").get<std::int64_t>();
+  const auto timesteps = JsonInteger<std::int64_t>(state.at("timesteps"));
+  const auto episodes = JsonInteger<std::int64_t>(state.at("episodes"));
+  const auto unstable = JsonInteger<std::int64_t>(state.at("unstable"));
   const double seconds = state.at("seconds").get<double>();
   if (timesteps < 0)
     throw std::invalid_argument("Trainer: saved timesteps = " + Str(timesteps) + " must be >= 0");
@@ -252,14 +253,14 @@ Policy Policy::FromJson(const nlohmann::json& doc) {
       throw std::invalid_argument(
           "not an sges policy (no \"format\": \"sges-policy\"; sges train writes "
           "one as policy.json)");
-    if (doc.at("version").get<int>() != 1) {
-      throw std::invalid_argument("policy format version " + Str(doc.at("version").get<int>()) +
+    if (JsonInteger<int>(doc.at("version")) != 1) {
+      throw std::invalid_argument("policy format version " + Str(JsonInteger<int>(doc.at("version"))) +
                                   " is not supported (expected 1)");
     }
     Policy p;
     p.env = doc.at("env").get<std::string>();
-    p.observation_size = doc.at("observation_size").get<int>();
-    p.action_size = doc.at("action_size").get<int>();
+    p.observation_size = JsonInteger<int>(doc.at("observation_size"));
+    p.action_size = JsonInteger<int>(doc.at("action_size"));
     const auto w = doc.at("weights").get<std::vector<double>>();
     if (p.observation_size < 1 || p.action_size < 1 ||
         static_cast<std::int64_t>(w.size()) != std::int64_t{p.observation_size} * p.action_size) {

@@ -541,6 +541,10 @@ TEST(Cmaes, LoadStateRefusesValuesNoRunProduces) {
   for (int t = 0; t < 2; ++t) b.Tell(Values(b.Ask(), f));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   ExpectRefusedAndKept(b, Edited(saved, "/iteration", -5), "Cmaes: saved iteration = -5 must be >= 0");
+  ExpectRefusedAndKept(
+      b, Edited(saved, "/population", 1e300),
+      "Cmaes: malformed state ([json.exception.type_error.302] type must be an integer in [");
+  ExpectRefusedAndKept(b, Edited(saved, "/model/eigen_count", nan), "type must be an integer in [");
   ExpectRefusedAndKept(b, Edited(saved, "/sigma", 0.0), "Cmaes: saved sigma = 0 must be > 0");
   ExpectRefusedAndKept(b, Edited(saved, "/sigma", -0.25), "Cmaes: saved sigma = -0.25 must be > 0");
   ExpectRefusedAndKept(b, Edited(saved, "/sigma", nan), "Cmaes: saved sigma = nan must be > 0");

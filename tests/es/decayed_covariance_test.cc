@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -112,6 +113,12 @@ TEST(DecayedCovariance, LoadStateRefusesSumsAndColumnCountsNoRunProduces) {
                                 "DecayedCovariance: saved trace = -1 must be >= 0");
   testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/dropped", -0.5),
                                 "DecayedCovariance: saved dropped = -0.5 must be >= 0");
+  // Found by fuzz/state_fuzz.cc: a NaN in B was loaded, and every later direction was NaN.
+  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+  testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/basis/17", kNan),
+                                "DecayedCovariance: saved basis[17] = nan must be finite");
+  testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/rotation/3", -INFINITY),
+                                "DecayedCovariance: saved rotation[3] = -inf must be finite");
   b.LoadState(testing::Edited(saved, "/pushes", 5000));  // more pushes than columns: zero estimates
   EXPECT_EQ(b.pushes(), 5000);
   DecayedCovariance fresh(n, 0.9, 1e-3);

@@ -228,6 +228,14 @@ TEST(GradientEs, LoadStateRefusesValuesNoRunProduces) {
   WarmUp(*b, f, 2);  // differs from the saved state everywhere
   const double nan = std::numeric_limits<double>::quiet_NaN();
   ExpectRefusedAndKept(*b, Edited(saved, "/iteration", -5), "GradientEs: saved iteration = -5 must be >= 0");
+  // Integers are read exactly (JsonInteger): get<int>() took 2.5 as 2 and NaN with undefined behaviour.
+  const std::string not_integer =
+      "GradientEs: malformed state ([json.exception.type_error.302] type must be an "
+      "integer in [";
+  ExpectRefusedAndKept(*b, Edited(saved, "/iteration", 6.5), not_integer);
+  ExpectRefusedAndKept(*b, Edited(saved, "/sampler/archive/size", 2.5), not_integer);
+  ExpectRefusedAndKept(*b, Edited(saved, "/sampler/archive/next", 4294967297LL), not_integer);
+  ExpectRefusedAndKept(*b, Edited(saved, "/seed", nan), not_integer);
   ExpectRefusedAndKept(*b, Edited(saved, "/subspace_fraction", 1.5),
                        "GradientEs: saved subspace_fraction = 1.5 must be in [0, 1]");
   ExpectRefusedAndKept(*b, Edited(saved, "/subspace_fraction", nan), "subspace_fraction = nan");

@@ -1,0 +1,50 @@
+// Reading an integer from a saved document: exactly, or not at all.
+#pragma once
+
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+namespace sges {
+
+/// Returns j as an Int if it is an integer in Int's range (an integral float such as 3.0 included);
+/// otherwise throws nlohmann::json::type_error, as j.get<Int>() does for a string or null.
+///
+/// j.get<Int>() alone converts 2.5 to 2, wraps 2^32 + 5 to 5 in an int, and converts NaN or 1e300 with
+/// undefined behaviour; the states and files sges reads are written with integers, so those are someone's
+/// edits, and refused.
+template <std::integral Int>
+Int JsonInteger(const nlohmann::json& j) {
+  constexpr auto kLo = std::numeric_limits<Int>::min();
+  constexpr auto kHi = std::numeric_limits<Int>::max();
+  const auto refuse = [&j, kLo, kHi]() -> Int {
+    throw nlohmann::json::type_error::create(302,
+                                             "type must be an integer in [" + std::to_string(kLo) + ", " +
+                                                 std::to_string(kHi) + "], but is " + j.dump(),
+                                             nullptr);
+  };
+  if (j.is_number_unsigned()) {
+    const auto v = j.get<std::uint64_t>();
+    return std::cmp_less_equal(v, kHi) ? static_cast<Int>(v) : refuse();
+  }
+  if (j.is_number_integer()) {
+    const auto v = j.get<std::int64_t>();
+    return std::in_range<Int>(v) ? static_cast<Int>(v) : refuse();
+  }
+  if (j.is_number_float()) {
+    const double v = j.get<double>();
+    // Int holds exactly the integers in [-2^digits, 2^digits) (signed) or [0, 2^digits) (unsigned).
+    const double past = std::ldexp(1.0, std::numeric_limits<Int>::digits);
+    const double lo = std::is_signed_v<Int> ? -past : 0.0;
+    if (!(v == std::trunc(v) && v >= lo && v < past)) return refuse();
+    return static_cast<Int>(v);
+  }
+  return refuse();  // a string, null, boolean, array or object
+}
+
+}  // namespace sges
