@@ -8,9 +8,11 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sges/core/binary_exponent.h"
+#include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 
 namespace sges {
@@ -29,8 +31,13 @@ void GradientArchive::Push(const Eigen::Ref<const Eigen::VectorXd>& g) {
     throw std::invalid_argument("GradientArchive: estimate has size " + std::to_string(g.size()) +
                                 ", expected " + std::to_string(g_.rows()));
   }
+  const int exponent = LargestEntryExponent(g);
+  // LargestEntryExponent is 0 for a non-finite g, and otherwise only for a largest |entry| in [1/2, 1).
+  if (exponent == 0 && !g.allFinite()) {
+    throw std::invalid_argument("GradientArchive: estimate has non-finite entries");
+  }
   const int s = next_;
-  col_exp_[static_cast<size_t>(s)] = LargestEntryExponent(g);
+  col_exp_[static_cast<size_t>(s)] = exponent;
   if (size_ < capacity()) ++size_;
   next_ = (next_ + 1) % capacity();
   Rescale();
@@ -152,6 +159,17 @@ void GradientArchive::LoadState(const nlohmann::json& state) {
     throw std::invalid_argument("GradientArchive: saved next = " + std::to_string(next) +
                                 " must equal size = " + std::to_string(size) + " until the archive is full");
   }
+  // Push takes finite estimates only, whose Gram matrix at the archive's scale is finite too; a non-finite
+  // entry would make the basis, and every direction drawn from it, NaN.
+  for (const auto& [name, entries] :
+       {std::pair<const char*, const std::vector<double>*>{"columns", &data}, {"gram", &gram}}) {
+    for (std::size_t i = 0; i < entries->size(); ++i) {
+      if (!std::isfinite((*entries)[i])) {
+        throw std::invalid_argument(std::string("GradientArchive: saved ") + name + "[" + std::to_string(i) +
+                                    "] = " + Str((*entries)[i]) + " must be finite");
+      }
+    }
+  }
   g_ = Eigen::Map<const Eigen::MatrixXd>(data.data(), n, k);
   size_ = size;
   next_ = next;
@@ -159,8 +177,7 @@ void GradientArchive::LoadState(const nlohmann::json& state) {
   exponent_ = exponent;
   for (int i = 0; i < k; ++i) {
     const int e = i < size ? LargestEntryExponent(g_.col(i)) : kZeroVectorExponent;
-    col_exp_[static_cast<size_t>(i)] =
-        (e == kZeroVectorExponent || !g_.col(i).allFinite()) ? e : e + exponent;
+    col_exp_[static_cast<size_t>(i)] = e == kZeroVectorExponent ? e : e + exponent;
   }
   RefreshBasis();
 }

@@ -4,6 +4,7 @@
 
 #include <Eigen/QR>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "edited_state.h"
@@ -107,6 +108,35 @@ TEST(GradientArchive, LoadStateRefusesARingPositionNoPushesProduce) {
   EXPECT_EQ(saved.at("next"), 1);
   b.LoadState(saved);
   EXPECT_EQ(b.columns(), a.columns());
+}
+
+// Found by fuzz/state_fuzz.cc: a NaN estimate entry loaded, and every later subspace direction was NaN. Push
+// takes finite estimates only, so no run saves one.
+TEST(GradientArchive, NonFiniteEntriesAreRefused) {
+  using testing::Edited;
+  using testing::ExpectRefusedAndKept;
+  const int n = 6;
+  GradientArchive a(n, 3), b(n, 3);
+  for (int i = 0; i < 3; ++i) a.Push(InitialPoint(i, n));
+  b.Push(InitialPoint(9, n));
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ExpectRefusedAndKept(b, Edited(saved, "/columns/2", nan),
+                       "GradientArchive: saved columns[2] = nan must be finite");
+  ExpectRefusedAndKept(b, Edited(saved, "/gram/4", INFINITY),
+                       "GradientArchive: saved gram[4] = inf must be finite");
+  Eigen::VectorXd g = InitialPoint(5, n);
+  g[3] = nan;
+  const Eigen::MatrixXd before = b.columns();
+  EXPECT_THROW(b.Push(g), std::invalid_argument);
+  g[3] = -INFINITY;
+  EXPECT_THROW(b.Push(g), std::invalid_argument);
+  EXPECT_EQ(b.columns(), before);
+  EXPECT_EQ(b.size(), 1);
+  g.setConstant(0.75);  // finite, with its largest entry in [1/2, 1): binary exponent 0 too
+  b.Push(g);
+  EXPECT_EQ(b.size(), 2);
 }
 
 // Estimates of norm ~1e200 or ~1e-200 have a Gram matrix outside double's range; stored scaled by a

@@ -26,7 +26,8 @@ class GradientArchive {
   /// Creates an empty archive for vectors of length n holding at most capacity of them.
   GradientArchive(int n, int capacity);
 
-  /// Adds g (n), replacing the oldest estimate when full, and refreshes the basis.
+  /// Adds g (n, finite), replacing the oldest estimate when full, and refreshes the basis; throws
+  /// std::invalid_argument (the archive unchanged) if g has another size or a non-finite entry.
   void Push(const Eigen::Ref<const Eigen::VectorXd>& g);
   /// Returns how many estimates are stored.
   int size() const { return size_; }
@@ -57,7 +58,7 @@ class GradientArchive {
   /// Writes the archive (estimates, ring position) to state.
   void SaveState(nlohmann::json* state) const;
   /// Restores what SaveState wrote; throws std::invalid_argument if the sizes differ, the ring position
-  /// does not fit the size or the exponent is out of range.
+  /// does not fit the size, an entry is not finite or the exponent is out of range.
   void LoadState(const nlohmann::json& state);
 
  private:
