@@ -20,6 +20,8 @@ constexpr double kNewDirectionTolerance = 1e-12;
 // B is compacted to Q once it holds more than m + kCompactSlack columns: B's extra columns cost
 // O(n r) each per sample, a compaction O(n m0 m), and a slack near m sqrt(2 / r) balances the two.
 constexpr int kCompactSlack = 16;
+// How far from orthonormal a saved B or R may be: rounding in runs leaves them within 1.2e-14.
+constexpr double kOrthonormalTolerance = 1e-6;
 
 // Grows buf to at least size entries, keeping nothing (callers rewrite it).
 void Reserve(Eigen::VectorXd* buf, Eigen::Index size) {
@@ -295,6 +297,23 @@ void DecayedCovariance::LoadState(const nlohmann::json& state) {
       }
     }
   }
+  // B and R have orthonormal columns (two passes of Gram-Schmidt; R is a product of orthogonal factors) to
+  // rounding: |B^T B - I| and |R^T R - I| stayed below 1.2e-14 in the paper's ASEBO runs (n = 1000, 1e5 and
+  // 1e6 evaluations, all four functions). A state off by more is no run's, and its pushes would break the
+  // sizes' invariants (a push found a direction outside span(R) that R does not have room for).
+  const auto check_orthonormal = [](const char* name, const std::vector<double>& entries, int rows,
+                                    int cols) {
+    if (cols == 0) return;
+    const Eigen::Map<const Eigen::MatrixXd> q(entries.data(), rows, cols);
+    const double off = (q.transpose() * q - Eigen::MatrixXd::Identity(cols, cols)).cwiseAbs().maxCoeff();
+    if (!(off <= kOrthonormalTolerance)) {
+      throw std::invalid_argument(std::string("DecayedCovariance: saved ") + name +
+                                  " is not orthonormal (largest |Q^T Q - I| entry " + Str(off) +
+                                  "; a run keeps it below " + Str(kOrthonormalTolerance) + ")");
+    }
+  };
+  check_orthonormal("basis", basis, n_, m0);
+  check_orthonormal("rotation", rotation, m0, m);
   if (pushes < 0)
     throw std::invalid_argument("DecayedCovariance: saved pushes = " + Str(pushes) + " must be >= 0");
   // A push adds at most one column to B (a failed one adds none, and is not counted).

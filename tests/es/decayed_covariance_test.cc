@@ -119,6 +119,16 @@ TEST(DecayedCovariance, LoadStateRefusesSumsAndColumnCountsNoRunProduces) {
                                 "DecayedCovariance: saved basis[17] = nan must be finite");
   testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/rotation/3", -INFINITY),
                                 "DecayedCovariance: saved rotation[3] = -inf must be finite");
+  // And a finite entry that leaves R not orthonormal: the first push after loading it made a state of more
+  // eigenvalues than B has columns, which LoadState then refused.
+  const double r3 = saved.at("rotation").at(3).get<double>();
+  testing::ExpectRefusedAndKept(
+      b, testing::Edited(saved, "/rotation/3", r3 + 0.5),
+      "DecayedCovariance: saved rotation is not orthonormal (largest |Q^T Q - I| entry");
+  const double b7 = saved.at("basis").at(7).get<double>();
+  testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/basis/7", b7 * (1 + 1e-5)),
+                                "DecayedCovariance: saved basis is not orthonormal");
+  b.LoadState(testing::Edited(saved, "/basis/7", b7 * (1 + 1e-9)));  // within rounding's reach: loads
   b.LoadState(testing::Edited(saved, "/pushes", 5000));  // more pushes than columns: zero estimates
   EXPECT_EQ(b.pushes(), 5000);
   DecayedCovariance fresh(n, 0.9, 1e-3);
