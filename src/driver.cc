@@ -341,8 +341,8 @@ RunResult RunResultFromJson(const nlohmann::json& doc) {
                                                   : doc.at("best_value").get<double>();
     r.final_x = Eig(doc.at("final_x"));
     r.final_loss = Num(doc.at("final_loss"));
-    r.evaluations = JsonInteger<std::int64_t>(doc.at("evaluations"));
-    r.iterations = JsonInteger<std::int64_t>(doc.at("iterations"));
+    r.evaluations = JsonCounter(doc.at("evaluations"));
+    r.iterations = JsonCounter(doc.at("iterations"));
     r.seconds = doc.at("seconds").get<double>();
     if (r.evaluations < 0)
       throw std::invalid_argument("evaluations = " + Str(r.evaluations) + " must be >= 0");
@@ -358,8 +358,8 @@ RunResult RunResultFromJson(const nlohmann::json& doc) {
     for (const auto& row : doc.at("history")) {
       if (!row.is_array() || row.size() != 8) throw std::invalid_argument("history rows must have 8 fields");
       IterationRecord h;
-      h.iteration = JsonInteger<std::int64_t>(row[0]);
-      h.evaluations = JsonInteger<std::int64_t>(row[1]);
+      h.iteration = JsonCounter(row[0]);
+      h.evaluations = JsonCounter(row[1]);
       if (h.iteration < 0 || h.evaluations < 0) {
         throw std::invalid_argument("history row " + Str(static_cast<std::int64_t>(r.history.size())) +
                                     " has iteration = " + Str(h.iteration) +

@@ -171,8 +171,8 @@ void Cmaes::LoadModel(const nlohmann::json& model, std::int64_t iteration) {
       }
     }
   }
-  const auto eigen_iteration = JsonInteger<std::int64_t>(model.at("eigen_iteration"));
-  const auto eigen_count = JsonInteger<std::int64_t>(model.at("eigen_count"));
+  const auto eigen_iteration = JsonCounter(model.at("eigen_iteration"));
+  const auto eigen_count = JsonCounter(model.at("eigen_count"));
   if (eigen_iteration < 0) {
     throw std::invalid_argument(who() + ": saved eigen_iteration = " + Str(eigen_iteration) +
                                 " must be >= 0");

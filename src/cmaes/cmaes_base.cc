@@ -181,7 +181,7 @@ void CmaesBase::LoadStateUnchecked(const nlohmann::json& state) {
   Eigen::VectorXd mean = VectorFromJson(state, "mean", n, who_);
   Eigen::VectorXd p_sigma = VectorFromJson(state, "p_sigma", n, who_);
   Eigen::VectorXd p_c = VectorFromJson(state, "p_c", n, who_);
-  const auto iteration = JsonInteger<std::int64_t>(state.at("iteration"));
+  const auto iteration = JsonCounter(state.at("iteration"));
   if (iteration < 0)
     throw std::invalid_argument(who_ + ": saved iteration = " + Str(iteration) + " must be >= 0");
   // sigma0 > 0 is multiplied by exp(x) with x >= -c_sigma / d_sigma > -1/2 every iteration: sigma never

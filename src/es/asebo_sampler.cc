@@ -234,8 +234,8 @@ void AseboSampler::LoadState(const nlohmann::json& state) {
   if (std::from_chars(text.data(), text.data() + text.size(), a).ec != std::errc()) {
     throw std::invalid_argument("AseboSampler: saved a '" + text + "' is not a number");
   }
-  const auto observed = JsonInteger<std::int64_t>(state.at("observed"));
-  const auto fallbacks = JsonInteger<std::int64_t>(state.at("fallbacks"));
+  const auto observed = JsonCounter(state.at("observed"));
+  const auto fallbacks = JsonCounter(state.at("fallbacks"));
   if (observed < 0) {
     throw std::invalid_argument("AseboSampler: saved observed = " + Str(observed) + " must be >= 0");
   }

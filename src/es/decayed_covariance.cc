@@ -259,7 +259,7 @@ void DecayedCovariance::LoadState(const nlohmann::json& state) {
     values = state.at("eigenvalues").get<std::vector<double>>();
     trace = state.at("trace").get<double>();
     dropped = state.at("dropped").get<double>();
-    pushes = JsonInteger<std::int64_t>(state.at("pushes"));
+    pushes = JsonCounter(state.at("pushes"));
     healthy = state.at("healthy").get<bool>();
     if (state.contains("exponent")) {
       const nlohmann::json& saved = state.at("exponent");

@@ -327,7 +327,7 @@ void GradientEs::LoadStateUnchecked(const nlohmann::json& state) {
                                 ", expected " + Str(dimension()));
   }
   // x and the estimate are not checked: an overflowing run can leave either non-finite (and saves it).
-  const auto iteration = JsonInteger<std::int64_t>(state.at("iteration"));
+  const auto iteration = JsonCounter(state.at("iteration"));
   if (iteration < 0)
     throw std::invalid_argument("GradientEs: saved iteration = " + Str(iteration) + " must be >= 0");
   const double fraction = state.at("subspace_fraction").get<double>();

@@ -172,7 +172,7 @@ void GuidedSampler::SaveState(nlohmann::json* state) const {
 
 void GuidedSampler::LoadState(const nlohmann::json& state) {
   DirectionSampler::LoadState(state);
-  const auto observed = JsonInteger<std::int64_t>(state.at("observed"));
+  const auto observed = JsonCounter(state.at("observed"));
   if (observed < 0) {
     throw std::invalid_argument("GuidedSampler: saved observed = " + Str(observed) + " must be >= 0");
   }

@@ -194,7 +194,7 @@ void SelfGuidedSampler::SaveState(nlohmann::json* state) const {
 void SelfGuidedSampler::LoadState(const nlohmann::json& state) {
   DirectionSampler::LoadState(state);
   const double alpha = state.at("alpha").get<double>();
-  const auto observed = JsonInteger<std::int64_t>(state.at("observed"));
+  const auto observed = JsonCounter(state.at("observed"));
   // alpha starts at alpha0 and moves between alpha_min and alpha_max, all three in (0, 1).
   if (!(alpha > 0.0 && alpha < 1.0)) {
     throw std::invalid_argument("SelfGuidedSampler: saved alpha = " + Str(alpha) + " must be in (0, 1)");

@@ -128,7 +128,7 @@ void StepRule::LoadState(const nlohmann::json& state) {
   if (static_cast<Eigen::Index>(m.size()) != m_.size() || static_cast<Eigen::Index>(v.size()) != v_.size()) {
     throw std::invalid_argument("StepRule: saved moments have the wrong size");
   }
-  const auto steps = JsonInteger<std::int64_t>(state.at("steps"));
+  const auto steps = JsonCounter(state.at("steps"));
   if (steps < 0) throw std::invalid_argument("StepRule: saved steps = " + Str(steps) + " must be >= 0");
   // Averages of finite estimates: m is never NaN (an overflow makes it infinite), v never below 0 or NaN.
   for (size_t i = 0; i < m.size(); ++i) {

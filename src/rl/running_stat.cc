@@ -77,7 +77,7 @@ void RunningStat::LoadState(const nlohmann::json& state) {
     throw std::invalid_argument("RunningStat: saved statistic has length " + std::to_string(mean.size()) +
                                 ", expected " + std::to_string(size()));
   }
-  const auto count = JsonInteger<std::int64_t>(state.at("count"));
+  const auto count = JsonCounter(state.at("count"));
   if (count < 0) throw std::invalid_argument("RunningStat: saved count = " + Str(count) + " must be >= 0");
   // Sums of products of two deviations of the same sign (Welford) and of squares (Chan): never below 0.
   for (int i = 0; i < size(); ++i) {

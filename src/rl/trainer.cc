@@ -221,9 +221,9 @@ void Trainer::LoadStateUnchecked(const nlohmann::json& state) {
                                 std::to_string(JsonInteger<std::uint64_t>(state.at("seed"))) +
                                 ", this run has " + std::to_string(options_.seed));
   }
-  const auto timesteps = JsonInteger<std::int64_t>(state.at("timesteps"));
-  const auto episodes = JsonInteger<std::int64_t>(state.at("episodes"));
-  const auto unstable = JsonInteger<std::int64_t>(state.at("unstable"));
+  const auto timesteps = JsonCounter(state.at("timesteps"));
+  const auto episodes = JsonCounter(state.at("episodes"));
+  const auto unstable = JsonCounter(state.at("unstable"));
   const double seconds = state.at("seconds").get<double>();
   if (timesteps < 0)
     throw std::invalid_argument("Trainer: saved timesteps = " + Str(timesteps) + " must be >= 0");

@@ -49,5 +49,16 @@ TEST(JsonInteger, RefusesAnythingElseWithATypeError) {
   }
 }
 
+// A counter one increment from overflow is refused: a run goes on counting from what it loads.
+TEST(JsonCounter, AcceptsCountsUpTo2To53) {
+  EXPECT_EQ(JsonCounter(json(0)), 0);
+  EXPECT_EQ(JsonCounter(json(-4)), -4);  // left to the caller, whose message names the field
+  EXPECT_EQ(JsonCounter(json(kMaxSavedCount)), kMaxSavedCount);
+  EXPECT_THROW(JsonCounter(json(kMaxSavedCount + 1)), json::type_error);
+  EXPECT_THROW(JsonCounter(json(std::numeric_limits<std::int64_t>::max())), json::type_error);
+  EXPECT_THROW(JsonCounter(json(std::numeric_limits<std::uint64_t>::max())), json::type_error);
+  EXPECT_THROW(JsonCounter(json(0.5)), json::type_error);
+}
+
 }  // namespace
 }  // namespace sges

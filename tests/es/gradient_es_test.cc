@@ -13,6 +13,7 @@
 
 #include "edited_state.h"
 #include "sges/core/format.h"
+#include "sges/core/json_integer.h"
 #include "sges/es/direction_sampler.h"
 #include "sges/es/factories.h"
 #include "sges/es/isotropic_sampler.h"
@@ -236,6 +237,11 @@ TEST(GradientEs, LoadStateRefusesValuesNoRunProduces) {
   ExpectRefusedAndKept(*b, Edited(saved, "/sampler/archive/size", 2.5), not_integer);
   ExpectRefusedAndKept(*b, Edited(saved, "/sampler/archive/next", 4294967297LL), not_integer);
   ExpectRefusedAndKept(*b, Edited(saved, "/seed", nan), not_integer);
+  // Found by fuzz/state_fuzz.cc: a counter at 2^63 - 1 loaded, and the next iteration overflowed it.
+  const std::string too_many = "type must be a count of at most 2^53 = 9007199254740992, but is ";
+  ExpectRefusedAndKept(*b, Edited(saved, "/sampler/observed", std::numeric_limits<std::int64_t>::max()),
+                       too_many + "9223372036854775807");
+  ExpectRefusedAndKept(*b, Edited(saved, "/iteration", kMaxSavedCount + 1), too_many);
   ExpectRefusedAndKept(*b, Edited(saved, "/subspace_fraction", 1.5),
                        "GradientEs: saved subspace_fraction = 1.5 must be in [0, 1]");
   ExpectRefusedAndKept(*b, Edited(saved, "/subspace_fraction", nan), "subspace_fraction = nan");

@@ -47,4 +47,21 @@ Int JsonInteger(const nlohmann::json& j) {
   return refuse();  // a string, null, boolean, array or object
 }
 
+/// The largest count (of iterations, evaluations, pushes, timesteps, ...) JsonCounter accepts: 2^53, which no
+/// run reaches (285 years at a million a second), so that a run can go on counting without overflow.
+inline constexpr std::int64_t kMaxSavedCount = std::int64_t{1} << 53;
+
+/// Returns JsonInteger<std::int64_t>(j) if it is at most kMaxSavedCount; otherwise throws
+/// nlohmann::json::type_error. A negative value is returned, for the caller's message naming its field.
+inline std::int64_t JsonCounter(const nlohmann::json& j) {
+  const auto v = JsonInteger<std::int64_t>(j);
+  if (v > kMaxSavedCount) {
+    throw nlohmann::json::type_error::create(
+        302,
+        "type must be a count of at most 2^53 = " + std::to_string(kMaxSavedCount) + ", but is " + j.dump(),
+        nullptr);
+  }
+  return v;
+}
+
 }  // namespace sges
