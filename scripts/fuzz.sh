@@ -1,5 +1,8 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang (AddressSanitizer + UBSan) and runs each for SECONDS seconds.
+# Builds the libFuzzer targets with clang (AddressSanitizer + UBSan) and runs each for SECONDS seconds:
+# checkpoint_fuzz (the checkpoint decoder), config_fuzz (the JSON config reader) and state_fuzz (the
+# strategies' LoadState on edited saved states; it needs the library's core built the same way, kept in
+# WORKDIR/obj and rebuilt where a source, or any header, is newer).
 # Usage: scripts/fuzz.sh [SECONDS] [WORKDIR]      (CI runs it for a few seconds through ctest)
 set -euo pipefail
 seconds=${1:-60}
@@ -17,10 +20,29 @@ printf '#pragma once\n#define SGES_VERSION "fuzz"\n#define SGES_GIT_COMMIT "fuzz
 core=("$root/src/checkpoint.cc" "$root/src/core/atomic_file.cc" "$root/src/core/format.cc")
 "$cxx" "${flags[@]}" "$root/fuzz/checkpoint_fuzz.cc" "${core[@]}" -o "$work/checkpoint_fuzz"
 "$cxx" "${flags[@]}" "$root/fuzz/config_fuzz.cc" "$root/apps/sges/json_config.cc" -o "$work/config_fuzz"
-for target in checkpoint_fuzz config_fuzz; do
+# The strategies and what they use (not the driver, the evaluators, MuJoCo, MPI or RL), two at a time.
+mkdir -p "$work/obj"
+stamp="$work/obj/built"
+if [ -f "$stamp" ] && [ -n "$(find "$root/include" "$root/src" -name '*.h' -newer "$stamp" -print -quit)" ]; then
+  rm -f "$work"/obj/*.o
+fi
+objects=()
+for src in "$root"/src/strategy.cc "$root"/src/core/*.cc "$root"/src/es/*.cc "$root"/src/cmaes/*.cc \
+           "$root"/src/eval/thread_pool.cc; do
+  obj="$work/obj/$(basename "$(dirname "$src")")_$(basename "$src" .cc).o"
+  objects+=("$obj")
+  if [ ! -f "$obj" ] || [ "$src" -nt "$obj" ]; then
+    "$cxx" "${flags[@]/-fsanitize=fuzzer,/-fsanitize=fuzzer-no-link,}" -I"$root/src" -c "$src" -o "$obj" &
+    if [ "$(jobs -rp | wc -l)" -ge 2 ]; then wait -n; fi
+  fi
+done
+for job in $(jobs -p); do wait "$job"; done  # each one's status, so that a failed compile stops here
+touch "$stamp"
+"$cxx" "${flags[@]}" "$root/fuzz/state_fuzz.cc" "${objects[@]}" -o "$work/state_fuzz"
+for target in checkpoint_fuzz config_fuzz state_fuzz; do
   mkdir -p "$work/corpus_$target"
   echo "fuzz: $target for ${seconds}s"
   "$work/$target" -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$work/" "$work/corpus_$target" 2>&1 | \
-    grep -E "stat::number_of_executed_units|stat::peak_rss_mb|ERROR|SUMMARY|Done" || true
+    grep -E "stat::number_of_executed_units|stat::peak_rss_mb|ERROR|SUMMARY|Done|state_fuzz:" || true
   test "${PIPESTATUS[0]}" -eq 0
 done
