@@ -49,8 +49,7 @@ struct TrainFlags {
   std::optional<double> lr, sigma, alpha0, delta, alpha_min, alpha_max, momentum;
   std::optional<int> pop, elite, k, warmup;
   std::string step = "momentum";
-  StrategyFlags
-      algorithm;  // only its AddAlgorithmSettings flags: Guided ES's, ASEBO's, CMA-ES's, the table's
+  StrategyFlags algorithm;  // only its AddAlgorithmSettings flags (Guided ES, ASEBO, CMA-ES, the table)
   bool fixed_alpha = false;
   bool quiet = false;
   int checkpoint_every = 10;

@@ -38,7 +38,7 @@ Int JsonInteger(const nlohmann::json& j) {
   }
   if (j.is_number_float()) {
     const double v = j.get<double>();
-    // Int holds exactly the integers in [-2^digits, 2^digits) (signed) or [0, 2^digits) (unsigned).
+    // Int's range is [-2^digits, 2^digits) (signed) or [0, 2^digits) (unsigned): powers of two, exact.
     const double past = std::ldexp(1.0, std::numeric_limits<Int>::digits);
     const double lo = std::is_signed_v<Int> ? -past : 0.0;
     if (!(v == std::trunc(v) && v >= lo && v < past)) return refuse();
