@@ -14,6 +14,7 @@
 #include "library_fields.h"
 #include "parallel.h"
 #include "run_paths.h"
+#include "sges/checkpoint.h"
 #include "sges/config.h"
 #include "sges/driver.h"
 #include "sges_git_commit.h"
@@ -102,6 +103,9 @@ int main(int argc, char** argv) {
       std::rethrow_exception(std::move(error));
     } catch (const sges::cli::UsageError& e) {
       return {2, "sges: " + from_file(e.what()) + e.what()};
+    } catch (const sges::CheckpointError& e) {
+      // Bad input too, but not an option: the message starts with the checkpoint's path.
+      return {2, "sges: " + std::string(e.what())};
     } catch (const std::invalid_argument& e) {
       return {2, "sges: " + from_file(e.what()) + "invalid option: " + e.what()};
     } catch (const sges::RunError& e) {

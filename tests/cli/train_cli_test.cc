@@ -441,7 +441,11 @@ TEST_F(TrainCli, AlgorithmSettingsReachTheStrategy) {
   // A setting other than the one recorded is another run.
   o = Sges("train --resume " + old.string() + " --iterations 4 --ges-alpha 0.3 --quiet");
   EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("the checkpoint belongs to another run"), std::string::npos) << o.output;
+  // A checkpoint error, not an option's: the message starts with the checkpoint's path.
+  EXPECT_NE(o.output.find("sges: " + checkpoint + ": the checkpoint belongs to another run"),
+            std::string::npos)
+      << o.output;
+  EXPECT_EQ(o.output.find("invalid option"), std::string::npos) << o.output;
   // CMA-ES's thread count is not part of a run's identity: the results do not depend on it.
   o = Sges("train --resume " + old.string() + " --iterations 4 --cmaes-threads 2 --quiet");
   EXPECT_EQ(o.status, 0) << o.output;
