@@ -2,13 +2,11 @@
 // (std::invalid_argument or a JSON error) or loads a state the strategy can run on: three more iterations
 // on Sphere, whose saved state loads again. Anything else (a crash, a sanitizer report, another exception,
 // a loaded state that cannot be saved and loaded back) is a finding.
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <functional>
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
