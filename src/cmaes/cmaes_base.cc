@@ -7,6 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "sges/core/finite.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 #include "sges/core/load_or_keep.h"
@@ -192,12 +193,8 @@ void CmaesBase::LoadStateUnchecked(const nlohmann::json& state) {
   // The mean is not checked: sigma or C overflowing makes it infinite or NaN, and a run saves it so.
   // p_sigma is a decayed sum of whitened samples, B z or z, with |B| <= 1 and |z| < 15 (the ziggurat's
   // tail): always finite. p_c is a decayed sum of samples y: finite while y was.
-  for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(p_sigma[i])) {
-      throw std::invalid_argument(who_ + ": saved p_sigma[" + Str(i) + "] = " + Str(p_sigma[i]) +
-                                  " must be finite (a decayed sum of finite whitened samples)");
-    }
-  }
+  RequireFinite(who_ + ": saved p_sigma", {p_sigma.data(), static_cast<std::size_t>(n)},
+                " (a decayed sum of finite whitened samples)");
   LoadModel(state.at("model"), iteration);
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(p_c[i]) && SampledFinitely(i)) {

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "sges/core/finite.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 
@@ -288,15 +289,8 @@ void DecayedCovariance::LoadState(const nlohmann::json& state) {
   // B's columns are unit vectors (residuals of finite estimates over their norm) and R's come from the
   // secular solver's eigenvectors, kept only when it succeeded: a run never stores a non-finite entry, and
   // one would make every later direction NaN.
-  for (const auto& [name, entries] :
-       {std::pair<const char*, const std::vector<double>*>{"basis", &basis}, {"rotation", &rotation}}) {
-    for (std::size_t i = 0; i < entries->size(); ++i) {
-      if (!std::isfinite((*entries)[i])) {
-        throw std::invalid_argument(std::string("DecayedCovariance: saved ") + name + "[" +
-                                    std::to_string(i) + "] = " + Str((*entries)[i]) + " must be finite");
-      }
-    }
-  }
+  RequireFinite("DecayedCovariance: saved basis", basis);
+  RequireFinite("DecayedCovariance: saved rotation", rotation);
   // B and R have orthonormal columns (two passes of Gram-Schmidt; R is a product of orthogonal factors) to
   // rounding: |B^T B - I| and |R^T R - I| stayed below 1.2e-14 in the paper's ASEBO runs (n = 1000, 1e5 and
   // 1e6 evaluations, all four functions). A state off by more is no run's, and its pushes would break the

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sges/core/binary_exponent.h"
+#include "sges/core/finite.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 
@@ -161,15 +162,8 @@ void GradientArchive::LoadState(const nlohmann::json& state) {
   }
   // Push takes finite estimates only, whose Gram matrix at the archive's scale is finite too; a non-finite
   // entry would make the basis, and every direction drawn from it, NaN.
-  for (const auto& [name, entries] :
-       {std::pair<const char*, const std::vector<double>*>{"columns", &data}, {"gram", &gram}}) {
-    for (std::size_t i = 0; i < entries->size(); ++i) {
-      if (!std::isfinite((*entries)[i])) {
-        throw std::invalid_argument(std::string("GradientArchive: saved ") + name + "[" + std::to_string(i) +
-                                    "] = " + Str((*entries)[i]) + " must be finite");
-      }
-    }
-  }
+  RequireFinite("GradientArchive: saved columns", data);
+  RequireFinite("GradientArchive: saved gram", gram);
   g_ = Eigen::Map<const Eigen::MatrixXd>(data.data(), n, k);
   size_ = size;
   next_ = next;

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "sges/core/finite.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 #include "sges/core/load_or_keep.h"
@@ -266,11 +267,7 @@ Policy Policy::FromJson(const nlohmann::json& doc) {
         static_cast<std::int64_t>(w.size()) != std::int64_t{p.observation_size} * p.action_size) {
       throw std::invalid_argument("weights must have observation_size x action_size entries");
     }
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      if (!std::isfinite(w[i]))
-        throw std::invalid_argument("weights[" + Str(static_cast<std::int64_t>(i)) + "] = " + Str(w[i]) +
-                                    " must be finite");
-    }
+    RequireFinite("weights", w);
     p.weights = Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size()));
     p.filter = FilterFromJson(doc.at("filter"), p.observation_size);
     return p;
