@@ -6,8 +6,8 @@
 namespace sges::rl {
 
 EpisodeResult RunEpisode(Environment& env, const Eigen::Ref<const Eigen::VectorXd>& theta,
-                         const FilterSnapshot& filter, std::uint64_t seed, int max_steps, RunningStat* observed,
-                         RolloutScratch* scratch) {
+                         const FilterSnapshot& filter, std::uint64_t seed, int max_steps,
+                         RunningStat* observed, RolloutScratch* scratch) {
   const int obs = env.observation_size(), act = env.action_size();
   if (theta.size() != static_cast<Eigen::Index>(obs) * act) {
     throw std::invalid_argument("RunEpisode: policy has " + std::to_string(theta.size()) + " parameters, " +
@@ -16,15 +16,22 @@ EpisodeResult RunEpisode(Environment& env, const Eigen::Ref<const Eigen::VectorX
   scratch->observation.resize(obs);
   scratch->filtered.resize(obs);
   scratch->action.resize(act);
-  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> w(theta.data(), act,
-                                                                                                   obs);
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> w(
+      theta.data(), act, obs);
   EpisodeResult result;
   env.Reset(seed, scratch->observation);
+  if (!scratch->observation.allFinite()) {
+    throw std::runtime_error(env.name() + ": Reset(seed = " + std::to_string(seed) +
+                             ") wrote a non-finite observation");
+  }
   for (int t = 0; t < max_steps; ++t) {
     if (observed) observed->Push(scratch->observation);
     filter.Apply(scratch->observation, scratch->filtered);
     scratch->action.noalias() = w * scratch->filtered;
-    const StepResult step = env.Step(scratch->action, scratch->observation);
+    StepResult step = env.Step(scratch->action, scratch->observation);
+    // A non-finite observation is a diverged simulation whatever the task says: it ends the episode
+    // before the filter or the policy sees it (MuJoCo's tasks flag it themselves).
+    if (!step.unstable && !scratch->observation.allFinite()) step.unstable = step.done = true;
     result.total_return += step.reward;
     ++result.steps;
     if (step.unstable) result.unstable = true;

@@ -240,6 +240,18 @@ void Trainer::LoadStateUnchecked(const nlohmann::json& state) {
   }
   strategy_->LoadState(state.at("strategy"));
   filter_.mutable_stat().LoadState(state.at("filter_stat"));
+  // The filter sees only the observations of steps that did not diverge, which are finite (RunEpisode):
+  // their mean is finite, and their m2 a number (+inf if they are large enough to overflow it).
+  const RunningStat& stat = filter_.stat();
+  RequireFinite("Trainer: saved filter_stat mean",
+                {stat.mean().data(), static_cast<std::size_t>(stat.size())},
+                " (a mean of finite observations)");
+  for (int i = 0; i < stat.size(); ++i) {
+    if (std::isnan(stat.m2()[i])) {
+      throw std::invalid_argument("Trainer: saved filter_stat m2[" + Str(i) +
+                                  "] = nan must be a number (a sum of squares of finite deviations)");
+    }
+  }
   filter_.set_snapshot(
       FilterFromJson(state.at("filter_snapshot"), objective_.environment().observation_size()));
   timesteps_ = timesteps;

@@ -94,6 +94,57 @@ TEST(RunEpisode, ReportsADivergedSimulation) {
   EXPECT_EQ(r.steps, 3);
 }
 
+// Observation (t, 1) at step t, except NaN at step nan_at (0: the reset), which the task does not flag.
+class NanObservationEnv final : public Environment {
+ public:
+  explicit NanObservationEnv(int nan_at) : nan_at_(nan_at) {}
+  std::string name() const override { return "NanObservation"; }
+  int observation_size() const override { return 2; }
+  int action_size() const override { return 1; }
+  int max_episode_steps() const override { return 1000; }
+  void Reset(std::uint64_t, Eigen::Ref<Eigen::VectorXd> obs) override {
+    t_ = 0;
+    Observe(obs);
+  }
+  StepResult Step(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd> obs) override {
+    ++t_;
+    Observe(obs);
+    return StepResult{1.0, false, false};
+  }
+  std::unique_ptr<Environment> Clone() const override { return std::make_unique<NanObservationEnv>(nan_at_); }
+
+ private:
+  void Observe(Eigen::Ref<Eigen::VectorXd> obs) const {
+    obs << (t_ == nan_at_ ? std::numeric_limits<double>::quiet_NaN() : t_), 1.0;
+  }
+  int nan_at_;
+  int t_ = 0;
+};
+
+TEST(RunEpisode, ANonFiniteObservationEndsTheEpisodeAsUnstableBeforeAnyoneSeesIt) {
+  NanObservationEnv env(4);
+  RolloutScratch scratch;
+  RunningStat observed(2);
+  const EpisodeResult r =
+      RunEpisode(env, Eigen::VectorXd::Zero(2), FilterSnapshot::Identity(2), 1, 1000, &observed, &scratch);
+  EXPECT_TRUE(r.unstable);
+  EXPECT_EQ(r.steps, 4);
+  EXPECT_EQ(observed.count(), 4);  // the observations of steps 0 to 3, all finite
+  EXPECT_TRUE(observed.mean().allFinite());
+  EXPECT_DOUBLE_EQ(observed.mean()[0], 1.5);
+}
+
+TEST(RunEpisode, ANonFiniteFirstObservationIsAnError) {
+  NanObservationEnv env(0);
+  RolloutScratch scratch;
+  try {
+    RunEpisode(env, Eigen::VectorXd::Zero(2), FilterSnapshot::Identity(2), 7, 1000, nullptr, &scratch);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "NanObservation: Reset(seed = 7) wrote a non-finite observation");
+  }
+}
+
 TEST(RunEpisode, RejectsAPolicyOfTheWrongSize) {
   ScriptedEnv env(10, -1);
   RolloutScratch scratch;

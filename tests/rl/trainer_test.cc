@@ -169,11 +169,20 @@ TEST(Trainer, LoadStateRefusesValuesNoRunProduces) {
                        "RunningStat: saved count = -1 must be >= 0");
   ExpectRefusedAndKept(b, Edited(saved, "/filter_stat/m2/0", -2.0),
                        "RunningStat: saved m2[0] = -2 must be >= 0");
+  ExpectRefusedAndKept(
+      b, Edited(saved, "/filter_stat/mean/2", nan),
+      "Trainer: saved filter_stat mean[2] = nan must be finite (a mean of finite observations)");
+  ExpectRefusedAndKept(b, Edited(saved, "/filter_stat/mean/0", -INFINITY),
+                       "Trainer: saved filter_stat mean[0] = -inf must be finite");
+  ExpectRefusedAndKept(b, Edited(saved, "/filter_stat/m2/3", nan), "Trainer: saved filter_stat m2[3] = nan");
   ExpectRefusedAndKept(b, Edited(saved, "/filter_snapshot/std/1", 0.0), "filter: std[1] = 0 must be > 0");
-  b.LoadState(Edited(saved, "/unstable", episodes));  // every episode unstable: possible
+  b.LoadState(Edited(saved, "/unstable", episodes));          // every episode unstable: possible
   nlohmann::json back;
   b.SaveState(&back);
   EXPECT_EQ(back.at("unstable"), episodes);
+  b.LoadState(Edited(saved, "/filter_stat/m2/1", INFINITY));  // observations large enough to overflow m2
+  b.SaveState(&back);
+  EXPECT_EQ(back.at("filter_stat").at("m2").at(1), INFINITY);
 }
 
 TEST(Trainer, PolicyJsonRoundTripsAndReplays) {

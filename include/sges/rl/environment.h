@@ -28,9 +28,9 @@ class Environment {
   virtual int action_size() const = 0;
   /// Returns the step limit of one episode (the TimeLimit wrapper's max_episode_steps).
   virtual int max_episode_steps() const = 0;
-  /// Starts an episode with reset noise drawn from seed and writes the first observation.
+  /// Starts an episode with reset noise drawn from seed and writes the first observation (finite).
   virtual void Reset(std::uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) = 0;
-  /// Applies an action for one step and writes the next observation.
+  /// Applies an action for one step and writes the next observation (a non-finite one counts as unstable).
   virtual StepResult Step(const Eigen::Ref<const Eigen::VectorXd>& action,
                           Eigen::Ref<Eigen::VectorXd> observation) = 0;
   /// Returns a new independent instance of the same task that shares read-only data with this one.

@@ -27,7 +27,8 @@ struct RolloutScratch {
 
 /// Runs one episode of the linear policy theta (row-major W, action_size x observation_size) from a
 /// reset with seed, for at most max_steps steps; every observation the policy acts on is pushed to
-/// observed when it is not null.
+/// observed when it is not null. A step that writes a non-finite observation ends the episode as unstable;
+/// a reset that does throws std::runtime_error.
 EpisodeResult RunEpisode(Environment& env, const Eigen::Ref<const Eigen::VectorXd>& theta,
                          const FilterSnapshot& filter, std::uint64_t seed, int max_steps, RunningStat* observed,
                          RolloutScratch* scratch);
