@@ -1,7 +1,11 @@
-// libFuzzer target: a strategy's LoadState, given a saved state with fuzzer-chosen edits, either refuses it
-// (std::invalid_argument or a JSON error) or loads a state the strategy can run on: three more iterations
-// on Sphere, whose saved state loads again. Anything else (a crash, a sanitizer report, another exception,
-// a loaded state that cannot be saved and loaded back) is a finding.
+// libFuzzer target: LoadState, given a saved state with fuzzer-chosen edits, either refuses it
+// (std::invalid_argument or a JSON error) and keeps the state it had, or loads a state that can run on: three
+// more iterations, whose saved state loads again. The subjects are the strategies (on Sphere), an RL trainer
+// of SGES on a toy task (its filter and counters too), and the policy reader (sges eval's input), whose
+// accepted policies must evaluate to a finite return. Anything else (a crash, a sanitizer report, another
+// exception, a refused state that changed the subject, a loaded one that cannot be saved and loaded back) is
+// a finding.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -14,10 +18,13 @@
 #include <string>
 #include <vector>
 
+#include "rl/point_env.h"
 #include "sges/cmaes/cmaes.h"
 #include "sges/cmaes/sep_cmaes.h"
 #include "sges/core/noise_table.h"
 #include "sges/es/factories.h"
+#include "sges/eval/evaluator.h"
+#include "sges/rl/trainer.h"
 #include "sges/strategy.h"
 
 namespace {
@@ -39,9 +46,9 @@ Options EsOptions(sges::StepKind step) {
   return o;
 }
 
-// The strategies under test, each at a point where its state has every part (a full archive, ...).
-std::unique_ptr<sges::Strategy> Make(int which) {
-  const Eigen::VectorXd x0 = Eigen::VectorXd::LinSpaced(kN, -1.0, 2.0);
+// The strategies under test, over n parameters.
+std::unique_ptr<sges::Strategy> MakeStrategy(int which, int n) {
+  const Eigen::VectorXd x0 = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
   switch (which) {
     case 0:
       return sges::MakeVanillaEs(x0, EsOptions<sges::VanillaEsOptions>(sges::StepKind::kAdam), Table());
@@ -97,17 +104,90 @@ void Iterate(sges::Strategy& s, int iterations) {
   }
 }
 
+// What the fuzzer loads states into and runs.
+class Subject {
+ public:
+  virtual ~Subject() = default;
+  virtual void SaveState(nlohmann::json* state) const = 0;
+  virtual void LoadState(const nlohmann::json& state) = 0;
+  virtual void Run(int iterations) = 0;
+};
+
+class StrategySubject final : public Subject {
+ public:
+  explicit StrategySubject(int which) : strategy_(MakeStrategy(which, kN)) {}
+  void SaveState(nlohmann::json* state) const override { strategy_->SaveState(state); }
+  void LoadState(const nlohmann::json& state) override { strategy_->LoadState(state); }
+  void Run(int iterations) override { Iterate(*strategy_, iterations); }
+
+ private:
+  std::unique_ptr<sges::Strategy> strategy_;
+};
+
+// SGES training a 4 x 2 linear policy on the point task: short episodes, an evaluation every other
+// iteration.
+class TrainerSubject final : public Subject {
+ public:
+  TrainerSubject()
+      : trainer_(std::make_unique<sges::rl::testing::PointEnv>(), MakeStrategy(1, 8), Options(),
+                 &evaluator_) {}
+  void SaveState(nlohmann::json* state) const override { trainer_.SaveState(state); }
+  void LoadState(const nlohmann::json& state) override { trainer_.LoadState(state); }
+  void Run(int iterations) override {
+    for (int t = 0; t < iterations; ++t) {
+      try {
+        trainer_.Step();
+      } catch (const sges::NonFiniteUpdate&) {  // as for the strategies: the state is kept
+      }
+    }
+  }
+  const sges::rl::Trainer& trainer() const { return trainer_; }
+
+ private:
+  static sges::rl::TrainerOptions Options() {
+    sges::rl::TrainerOptions o;
+    o.seed = 5;
+    o.max_iterations = 1000000;  // never reached: the fuzzer runs a few iterations
+    o.eval_every = 2;
+    o.eval_episodes = 2;
+    o.episode_steps = 20;
+    return o;
+  }
+  sges::SerialEvaluator evaluator_;
+  sges::rl::Trainer trainer_;
+};
+
+constexpr int kTrainer = kStrategies;     // the subject number of the trainer
+constexpr int kPolicy = kStrategies + 1;  // the policy reader's
+constexpr int kSubjects = kStrategies + 2;
+
+std::unique_ptr<Subject> Make(int which) {
+  if (which == kTrainer) return std::make_unique<TrainerSubject>();
+  return std::make_unique<StrategySubject>(which);
+}
+
+// The saved states (and the trainer's policy file) the edits start from, each at a point where it has every
+// part (a full archive, a filter that has seen observations, ...).
 const nlohmann::json& Saved(int which) {
   static std::vector<nlohmann::json> states = [] {
-    std::vector<nlohmann::json> all(kStrategies);
-    for (int i = 0; i < kStrategies; ++i) {
+    std::vector<nlohmann::json> all(kSubjects);
+    for (int i = 0; i < kPolicy; ++i) {
       auto s = Make(i);
-      Iterate(*s, 12);
+      s->Run(12);
       s->SaveState(&all[static_cast<std::size_t>(i)]);
+      if (i == kTrainer) {
+        all[kPolicy] = static_cast<const TrainerSubject&>(*s).trainer().PolicyJson(nlohmann::json::object());
+      }
     }
     return all;
   }();
   return states[static_cast<std::size_t>(which)];
+}
+
+std::vector<std::uint8_t> Bytes(const Subject& s) {
+  nlohmann::json state;
+  s.SaveState(&state);
+  return nlohmann::json::to_cbor(state);  // bit for bit, NaN included
 }
 
 // The leaves of a JSON value (numbers, strings, booleans, nulls, empty containers) and its containers, as
@@ -146,22 +226,38 @@ struct Reader {
 nlohmann::json Value(Reader& in, const nlohmann::json& old) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   switch (in.Byte() % 16) {
-    case 0: return std::numeric_limits<double>::quiet_NaN();
-    case 1: return kInf;
-    case 2: return -kInf;
-    case 3: return 0.0;
-    case 4: return -1;
-    case 5: return static_cast<std::int64_t>(in.U32()) - (1LL << 31);
-    case 6: return std::numeric_limits<std::int64_t>::max();
-    case 7: return in.Double();
-    case 8: return nullptr;
-    case 9: return std::string("x");
-    case 10: return !old.is_boolean() || !old.get<bool>();
-    case 11: return nlohmann::json::array();
-    case 12: return old.is_number() ? nlohmann::json(old.get<double>() * 1e300) : nlohmann::json(1e300);
-    case 13: return old.is_number() ? nlohmann::json(old.get<double>() + 1) : nlohmann::json(1);
-    case 14: return old.is_number() ? nlohmann::json(-old.get<double>()) : nlohmann::json(-0.0);
-    default: return old.is_number() ? nlohmann::json(old.get<double>() * 0.5) : nlohmann::json(0.5);
+    case 0:
+      return std::numeric_limits<double>::quiet_NaN();
+    case 1:
+      return kInf;
+    case 2:
+      return -kInf;
+    case 3:
+      return 0.0;
+    case 4:
+      return -1;
+    case 5:
+      return static_cast<std::int64_t>(in.U32()) - (1LL << 31);
+    case 6:
+      return std::numeric_limits<std::int64_t>::max();
+    case 7:
+      return in.Double();
+    case 8:
+      return nullptr;
+    case 9:
+      return std::string("x");
+    case 10:
+      return !old.is_boolean() || !old.get<bool>();
+    case 11:
+      return nlohmann::json::array();
+    case 12:
+      return old.is_number() ? nlohmann::json(old.get<double>() * 1e300) : nlohmann::json(1e300);
+    case 13:
+      return old.is_number() ? nlohmann::json(old.get<double>() + 1) : nlohmann::json(1);
+    case 14:
+      return old.is_number() ? nlohmann::json(-old.get<double>()) : nlohmann::json(-0.0);
+    default:
+      return old.is_number() ? nlohmann::json(old.get<double>() * 0.5) : nlohmann::json(0.5);
   }
 }
 
@@ -170,12 +266,40 @@ nlohmann::json Value(Reader& in, const nlohmann::json& old) {
   std::abort();
 }
 
+// Policy::FromJson either refuses the document or returns a policy that evaluates to finite returns on the
+// task it fits (any other sizes are refused by EvaluatePolicy).
+void CheckPolicy(const nlohmann::json& doc) {
+  sges::rl::Policy policy;
+  try {
+    policy = sges::rl::Policy::FromJson(doc);
+  } catch (const std::invalid_argument&) {
+    return;
+  }
+  if (policy.weights.size() != std::int64_t{policy.observation_size} * policy.action_size ||
+      policy.filter.mean.size() != policy.observation_size ||
+      policy.filter.std.size() != policy.observation_size) {
+    Finding("an accepted policy is inconsistent", doc.dump().substr(0, 400));
+  }
+  sges::SerialEvaluator evaluator;
+  sges::rl::ReturnSummary returns;
+  try {
+    returns =
+        sges::rl::EvaluatePolicy(policy, std::make_unique<sges::rl::testing::PointEnv>(), 1, 2, &evaluator);
+  } catch (const std::invalid_argument&) {
+    if (policy.observation_size == 4 && policy.action_size == 2)
+      Finding("an accepted policy of the task's sizes was refused", doc.dump().substr(0, 400));
+    return;
+  }
+  if (!std::isfinite(returns.mean))
+    Finding("an accepted policy's return is not finite", std::to_string(returns.mean));
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const bool verbose = std::getenv("STATE_FUZZ_VERBOSE") != nullptr;  // prints the edits
   Reader in{data, size};
-  const int which = in.Byte() % kStrategies;
+  const int which = in.Byte() % kSubjects;
   nlohmann::json state = Saved(which);
   for (int edit = 0; edit < 4 && !in.empty(); ++edit) {
     std::vector<std::string> paths;
@@ -195,20 +319,31 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     if (verbose) {
       const bool gone = !state.contains(pointer);
-      std::fprintf(stderr, "strategy %d: %s %s %s\n", which, path.c_str(), op == 0 ? "removed" : "->",
+      std::fprintf(stderr, "subject %d: %s %s %s\n", which, path.c_str(), op == 0 ? "removed" : "->",
                    gone ? "" : state[pointer].dump().substr(0, 200).c_str());
     }
   }
+  if (which == kPolicy) {
+    CheckPolicy(state);
+    return 0;
+  }
+  // The subject holds a run's state when the edited one arrives, so that keeping it is visible.
   auto s = Make(which);
+  s->LoadState(Saved(which));
+  const std::vector<std::uint8_t> before = Bytes(*s);
   try {
     s->LoadState(state);
   } catch (const std::invalid_argument&) {
+    if (Bytes(*s) != before)
+      Finding("a refused state changed the subject", "subject " + std::to_string(which));
     return 0;
   } catch (const nlohmann::json::exception&) {
+    if (Bytes(*s) != before)
+      Finding("a refused state changed the subject", "subject " + std::to_string(which));
     return 0;
   }
   try {
-    Iterate(*s, 3);
+    s->Run(3);
     nlohmann::json again;
     s->SaveState(&again);
     auto t = Make(which);

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (AddressSanitizer + UBSan) and runs each for SECONDS seconds:
 # checkpoint_fuzz (the checkpoint decoder), config_fuzz (the JSON config reader) and state_fuzz (the
-# strategies' LoadState on edited saved states; it needs the library's core built the same way, kept in
-# WORKDIR/obj and rebuilt where a source, or any header, is newer).
+# strategies' and the RL trainer's LoadState on edited saved states, and the policy reader; it needs the
+# library's core built the same way, kept in WORKDIR/obj and rebuilt where a source, or any header, is newer).
 # Usage: scripts/fuzz.sh [SECONDS] [WORKDIR]      (CI runs it for a few seconds through ctest)
 set -euo pipefail
 seconds=${1:-60}
@@ -20,7 +20,7 @@ printf '#pragma once\n#define SGES_VERSION "fuzz"\n#define SGES_GIT_COMMIT "fuzz
 core=("$root/src/checkpoint.cc" "$root/src/core/atomic_file.cc" "$root/src/core/format.cc")
 "$cxx" "${flags[@]}" "$root/fuzz/checkpoint_fuzz.cc" "${core[@]}" -o "$work/checkpoint_fuzz"
 "$cxx" "${flags[@]}" "$root/fuzz/config_fuzz.cc" "$root/apps/sges/json_config.cc" -o "$work/config_fuzz"
-# The strategies and what they use (not the driver, the evaluators, MuJoCo, MPI or RL), two at a time.
+# The strategies, the RL trainer and what they use (not the driver, MuJoCo or MPI), two at a time.
 mkdir -p "$work/obj"
 stamp="$work/obj/built"
 if [ -f "$stamp" ] && [ -n "$(find "$root/include" "$root/src" -name '*.h' -newer "$stamp" -print -quit)" ]; then
@@ -28,7 +28,7 @@ if [ -f "$stamp" ] && [ -n "$(find "$root/include" "$root/src" -name '*.h' -newe
 fi
 objects=()
 for src in "$root"/src/strategy.cc "$root"/src/core/*.cc "$root"/src/es/*.cc "$root"/src/cmaes/*.cc \
-           "$root"/src/eval/thread_pool.cc; do
+           "$root"/src/rl/*.cc "$root"/src/eval/*.cc; do
   obj="$work/obj/$(basename "$(dirname "$src")")_$(basename "$src" .cc).o"
   objects+=("$obj")
   if [ ! -f "$obj" ] || [ "$src" -nt "$obj" ]; then
@@ -38,7 +38,7 @@ for src in "$root"/src/strategy.cc "$root"/src/core/*.cc "$root"/src/es/*.cc "$r
 done
 for job in $(jobs -p); do wait "$job"; done  # each one's status, so that a failed compile stops here
 touch "$stamp"
-"$cxx" "${flags[@]}" "$root/fuzz/state_fuzz.cc" "${objects[@]}" -o "$work/state_fuzz"
+"$cxx" "${flags[@]}" -I"$root/tests" "$root/fuzz/state_fuzz.cc" "${objects[@]}" -o "$work/state_fuzz"
 for target in checkpoint_fuzz config_fuzz state_fuzz; do
   mkdir -p "$work/corpus_$target"
   echo "fuzz: $target for ${seconds}s"
