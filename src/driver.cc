@@ -155,7 +155,17 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
     }
   };
 
+  if (previous && previous->iterations != strategy.iteration()) {
+    throw std::invalid_argument("previous result ends at iteration " + Str(previous->iterations) +
+                                ", the strategy is at iteration " + Str(strategy.iteration()));
+  }
+  if (previous && previous->best_x.size() != 0 && previous->best_x.size() != f.dimension()) {
+    throw std::invalid_argument("previous result's best_x has " +
+                                Str(static_cast<std::int64_t>(previous->best_x.size())) +
+                                " entries, the objective's dimension is " + Str(f.dimension()));
+  }
   if (result.history.empty()) {
+    result.iterations = strategy.iteration();  // what a RunError's partial result reports
     IterationRecord row;
     row.iteration = strategy.iteration();
     row.alpha = strategy.info().alpha;
@@ -374,6 +384,35 @@ RunResult RunResultFromJson(const nlohmann::json& doc) {
       r.history.push_back(h);
     }
     if (r.history.empty()) throw std::invalid_argument("history is empty");
+    // Minimize writes one row per iteration from the start, and the counters of the last one; it spends no
+    // evaluation that a row does not count except in a batch that ended the run (a non-finite value).
+    for (std::size_t i = 1; i < r.history.size(); ++i) {
+      const IterationRecord &before = r.history[i - 1], &row = r.history[i];
+      if (row.iteration != before.iteration + 1 || row.evaluations < before.evaluations) {
+        throw std::invalid_argument("history row " + Str(static_cast<std::int64_t>(i)) + " (iteration " +
+                                    Str(row.iteration) + ", evaluations " + Str(row.evaluations) +
+                                    ") does not follow row " + Str(static_cast<std::int64_t>(i - 1)) +
+                                    " (iteration " + Str(before.iteration) + ", evaluations " +
+                                    Str(before.evaluations) + ")");
+      }
+    }
+    const IterationRecord& last = r.history.back();
+    if (r.iterations != last.iteration) {
+      throw std::invalid_argument("iterations = " + Str(r.iterations) +
+                                  " differs from the last history row's " + Str(last.iteration));
+    }
+    if (r.evaluations < last.evaluations) {
+      throw std::invalid_argument("evaluations = " + Str(r.evaluations) +
+                                  " is below the last history row's " + Str(last.evaluations));
+    }
+    // The best is the smallest finite value seen, with its point; +inf and no point until there is one.
+    const bool none_yet = r.best_value == std::numeric_limits<double>::infinity();
+    if (!(none_yet || std::isfinite(r.best_value)) || none_yet != (r.best_x.size() == 0)) {
+      throw std::invalid_argument("best_value = " + Str(r.best_value) + " with " +
+                                  Str(static_cast<std::int64_t>(r.best_x.size())) +
+                                  " entries of best_x: a run has a finite best with its point, or +inf "
+                                  "(null) and none");
+    }
     return r;
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("run result: ") + e.what());

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "edited_state.h"
+#include "sges/core/format.h"
 #include "sges/es/factories.h"
 #include "sges/eval/evaluator.h"
 #include "sges/problems/functions.h"
@@ -150,6 +151,32 @@ TEST(Minimize, ObjectiveExceptionCarriesIterationAndHistory) {
     EXPECT_NE(std::string(e.what()).find("simulator crashed"), std::string::npos);
     EXPECT_EQ(e.result().history.size(), 5u);  // the start and 4 iterations are kept
   }
+}
+
+// A run continues only the result of the run its strategy's state came from: one that ends at another
+// iteration, or whose best point has another size, is refused before anything is evaluated.
+TEST(Minimize, RefusesAPreviousResultThatDoesNotFitTheStrategy) {
+  const Sphere f(10);
+  VanillaEsOptions o;
+  RunOptions run;
+  run.max_iterations = 3;
+  auto strategy = MakeVanillaEs(Eigen::VectorXd::Ones(10), o);
+  SerialEvaluator ev;
+  const RunResult done = Minimize(*strategy, f, ev, run);
+  run.max_iterations = 5;
+  RunResult other = done;
+  other.iterations = 2;
+  try {
+    Minimize(*strategy, f, ev, run, &other);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "previous result ends at iteration 2, the strategy is at iteration 3");
+  }
+  other = done;
+  other.best_x = Eigen::VectorXd::Zero(4);
+  EXPECT_THROW(Minimize(*strategy, f, ev, run, &other), std::invalid_argument);
+  EXPECT_EQ(strategy->iteration(), 3);  // nothing ran
+  EXPECT_EQ(Minimize(*strategy, f, ev, run, &done).history.size(), 6u);
 }
 
 TEST(Minimize, WrongSizedStartOrBadRunOptionsThrow) {
@@ -328,6 +355,7 @@ TEST(RunResultJson, BestValueOfInfinitySurvivesJsonText) {
   const RunResult back = RunResultFromJson(nlohmann::json::parse(ToJson(r).dump()));
   EXPECT_EQ(back.best_value, std::numeric_limits<double>::infinity());
   r.best_value = 2.5;
+  r.best_x = r.final_x = Eigen::VectorXd::Ones(2);
   EXPECT_EQ(RunResultFromJson(nlohmann::json::parse(ToJson(r).dump())).best_value, 2.5);
 }
 
@@ -360,6 +388,30 @@ TEST(RunResultJson, RefusesValuesNoRunProduces) {
             "run result: history row 2 has iteration = 2 and evaluations = -300; both must be >= 0");
   EXPECT_EQ(message(Edited(saved, "/history/1/0", -1)),
             "run result: history row 1 has iteration = -1 and evaluations = 100; both must be >= 0");
+  // Rows follow one another (one iteration each, evaluations never fewer), and the counters end where the
+  // last row does (the evaluations may be more: a batch that held a non-finite value ends a run unrecorded).
+  EXPECT_EQ(message(Edited(saved, "/history/2/0", 1)),
+            "run result: history row 2 (iteration 1, evaluations 200) does not follow row 1 (iteration 1, "
+            "evaluations 100)");
+  EXPECT_EQ(message(Edited(saved, "/history/3/1", 150)),
+            "run result: history row 3 (iteration 3, evaluations 150) does not follow row 2 (iteration 2, "
+            "evaluations 200)");
+  EXPECT_EQ(message(Edited(saved, "/iterations", 4)),
+            "run result: iterations = 4 differs from the last history row's 3");
+  EXPECT_EQ(message(Edited(saved, "/evaluations", 299)),
+            "run result: evaluations = 299 is below the last history row's 300");
+  EXPECT_EQ(message(Edited(saved, "/evaluations", 400)), "");
+  // The best is a finite value with its point, or +inf (null) with none.
+  auto best = [](const std::string& value, int entries) {
+    return "run result: best_value = " + value + " with " + std::to_string(entries) +
+           " entries of best_x: a run has a finite best with its point, or +inf (null) and none";
+  };
+  EXPECT_EQ(message(Edited(saved, "/best_value", std::numeric_limits<double>::quiet_NaN())), best("nan", 10));
+  EXPECT_EQ(message(Edited(saved, "/best_value", -std::numeric_limits<double>::infinity())),
+            best("-inf", 10));
+  EXPECT_EQ(message(Edited(saved, "/best_value", nullptr)), best("inf", 10));
+  EXPECT_EQ(message(Edited(saved, "/best_x", std::vector<double>{})),
+            best(Str(saved.at("best_value").get<double>()), 0));
   run.max_evaluations = 10;  // less than one batch
   const RunResult none = Minimize(f, Eigen::VectorXd::Ones(10), VanillaEsOptions{}, run);
   ASSERT_EQ(none.iterations, 0);

@@ -105,7 +105,7 @@ struct RunResult {
 /// Writes a result (history included) as JSON, every double exact.
 nlohmann::json ToJson(const RunResult& result);
 /// Reads what ToJson wrote; throws std::invalid_argument naming a missing or malformed field, or a negative
-/// count, a time or a best_x size that no run produces.
+/// count, a time, a best_x size, history rows or a best that no run produces.
 RunResult RunResultFromJson(const nlohmann::json& doc);
 
 /// Thrown by Minimize when the objective throws; carries where it happened and the history so far.
@@ -127,7 +127,8 @@ class RunError : public std::runtime_error {
 };
 
 /// Runs strategy on f with ev until a stop rule fires. previous (optional) is the result of the run this
-/// one continues (after the strategy's LoadState): its history and counters are carried on.
+/// one continues (after the strategy's LoadState): its history and counters are carried on, and it must end
+/// at the strategy's iteration (std::invalid_argument otherwise).
 RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const RunOptions& options,
                    const RunResult* previous = nullptr);
 

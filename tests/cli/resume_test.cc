@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -17,6 +18,7 @@
 #include "cli/cli_support.h"
 #include "dead_pid.h"
 #include "scratch_dir.h"
+#include "sges/checkpoint.h"
 
 namespace {
 
@@ -102,6 +104,29 @@ TEST(Resume, RefusesAnotherRunsCheckpointAndACorruptOne) {
   EXPECT_EQ(Sges({"run", "--resume", b.string()}), 2);
   EXPECT_EQ(Sges({"run", "--resume", Dir("none").string()}), 2);          // nothing there
   EXPECT_EQ(Sges(With(small, {"--seed", "1", "--out", a.string()})), 2);  // already holds a run
+}
+
+// A checkpoint whose result and strategy state disagree on the iteration (edited, or put together from two
+// of a run's checkpoints) is refused naming it, and the run is left as it was.
+TEST(Resume, RefusesACheckpointWhoseResultAndStateDisagree) {
+  const fs::path a = Dir("disagree");
+  ASSERT_EQ(Sges({"run", "--dim", "30", "--k", "3", "--budget", "2000", "--seed", "1", "--out", a.string()}),
+            0);
+  const std::string checkpoint = (a / "checkpoint.ckpt").string();
+  nlohmann::json doc = sges::ReadCheckpoint(checkpoint);
+  const std::int64_t iterations = doc.at("result").at("iterations").get<std::int64_t>();
+  doc["result"]["iterations"] = iterations - 1;
+  doc["result"]["history"].erase(doc["result"]["history"].size() - 1);
+  sges::WriteCheckpoint(checkpoint, doc);
+  const std::string before = History(a);
+  const sges_test::Outcome o = sges_test::Sges("run --resume " + a.string() + " --budget 4000");
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("sges: " + checkpoint + ": its result ends at iteration " +
+                          std::to_string(iterations - 1) + ", its strategy state at iteration " +
+                          std::to_string(iterations)),
+            std::string::npos)
+      << o.output;
+  EXPECT_EQ(History(a), before);
 }
 
 // The budget only says where a run stops: a run resumed with a larger one goes on exactly as a run given that
