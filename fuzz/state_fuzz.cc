@@ -1,8 +1,9 @@
 // libFuzzer target: LoadState, given a saved state with fuzzer-chosen edits, either refuses it
 // (std::invalid_argument or a JSON error) and keeps the state it had, or loads a state that can run on: three
 // more iterations, whose saved state loads again. The subjects are the strategies (on Sphere), an RL trainer
-// of SGES on a toy task (its filter and counters too), and the policy reader (sges eval's input), whose
-// accepted policies must evaluate to a finite return. Anything else (a crash, a sanitizer report, another
+// of SGES on a toy task (its filter and counters too), sges run's checkpoint (SGES and the run's result, run
+// on by Minimize), and the policy reader (sges eval's input), whose accepted policies must evaluate to a
+// finite return. Anything else (a crash, a sanitizer report, another
 // exception, a refused state that changed the subject, a loaded one that cannot be saved and loaded back) is
 // a finding.
 #include <cmath>
@@ -14,6 +15,7 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,6 +24,7 @@
 #include "sges/cmaes/cmaes.h"
 #include "sges/cmaes/sep_cmaes.h"
 #include "sges/core/noise_table.h"
+#include "sges/driver.h"
 #include "sges/es/factories.h"
 #include "sges/eval/evaluator.h"
 #include "sges/rl/trainer.h"
@@ -157,12 +160,50 @@ class TrainerSubject final : public Subject {
   sges::rl::Trainer trainer_;
 };
 
+// What sges run checkpoints: SGES's state and the result of Minimize so far (history, best, counters) on
+// Sphere with its gradient (the cosine column) and two variance probes per iteration. LoadState takes both or
+// neither, and refuses a result the strategy cannot continue, as sges run --resume does.
+class RunSubject final : public Subject {
+ public:
+  RunSubject() : strategy_(MakeStrategy(1, kN)) {}
+  void SaveState(nlohmann::json* state) const override {
+    nlohmann::json strategy;
+    strategy_->SaveState(&strategy);
+    *state = {{"strategy", strategy}, {"result", result_ ? sges::ToJson(*result_) : nlohmann::json()}};
+  }
+  void LoadState(const nlohmann::json& state) override {
+    sges::RunResult result = sges::RunResultFromJson(state.at("result"));
+    auto strategy = MakeStrategy(1, kN);
+    strategy->LoadState(state.at("strategy"));
+    sges::CheckContinuation(result, *strategy);
+    strategy_ = std::move(strategy);
+    result_ = std::move(result);
+  }
+  void Run(int iterations) override {
+    const sges::FunctionObjective f(
+        kN, [](const Eigen::Ref<const Eigen::VectorXd>& x) { return x.squaredNorm(); },
+        [](const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> g) { g = 2.0 * x; });
+    sges::RunOptions run;
+    run.max_evaluations = std::numeric_limits<std::int64_t>::max();
+    run.max_iterations = strategy_->iteration() + iterations;
+    run.variance_repeats = 2;
+    sges::SerialEvaluator evaluator;
+    result_ = sges::Minimize(*strategy_, f, evaluator, run, result_ ? &*result_ : nullptr);
+  }
+
+ private:
+  std::unique_ptr<sges::Strategy> strategy_;
+  std::optional<sges::RunResult> result_;
+};
+
 constexpr int kTrainer = kStrategies;     // the subject number of the trainer
-constexpr int kPolicy = kStrategies + 1;  // the policy reader's
-constexpr int kSubjects = kStrategies + 2;
+constexpr int kRun = kStrategies + 1;     // sges run's
+constexpr int kPolicy = kStrategies + 2;  // the policy reader's
+constexpr int kSubjects = kStrategies + 3;
 
 std::unique_ptr<Subject> Make(int which) {
   if (which == kTrainer) return std::make_unique<TrainerSubject>();
+  if (which == kRun) return std::make_unique<RunSubject>();
   return std::make_unique<StrategySubject>(which);
 }
 

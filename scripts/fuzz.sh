@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (AddressSanitizer + UBSan) and runs each for SECONDS seconds:
 # checkpoint_fuzz (the checkpoint decoder), config_fuzz (the JSON config reader) and state_fuzz (the
-# strategies' and the RL trainer's LoadState on edited saved states, and the policy reader; it needs the
+# strategies', the RL trainer's and sges run's saved states, edited, and the policy reader; it needs the
 # library's core built the same way, kept in WORKDIR/obj and rebuilt where a source, or any header, is newer).
 # Usage: scripts/fuzz.sh [SECONDS] [WORKDIR]      (CI runs it for a few seconds through ctest)
 set -euo pipefail
@@ -20,14 +20,14 @@ printf '#pragma once\n#define SGES_VERSION "fuzz"\n#define SGES_GIT_COMMIT "fuzz
 core=("$root/src/checkpoint.cc" "$root/src/core/atomic_file.cc" "$root/src/core/format.cc")
 "$cxx" "${flags[@]}" "$root/fuzz/checkpoint_fuzz.cc" "${core[@]}" -o "$work/checkpoint_fuzz"
 "$cxx" "${flags[@]}" "$root/fuzz/config_fuzz.cc" "$root/apps/sges/json_config.cc" -o "$work/config_fuzz"
-# The strategies, the RL trainer and what they use (not the driver, MuJoCo or MPI), two at a time.
+# The strategies, the driver, the RL trainer and what they use (not MuJoCo or MPI), two at a time.
 mkdir -p "$work/obj"
 stamp="$work/obj/built"
 if [ -f "$stamp" ] && [ -n "$(find "$root/include" "$root/src" -name '*.h' -newer "$stamp" -print -quit)" ]; then
   rm -f "$work"/obj/*.o
 fi
 objects=()
-for src in "$root"/src/strategy.cc "$root"/src/core/*.cc "$root"/src/es/*.cc "$root"/src/cmaes/*.cc \
+for src in "$root"/src/strategy.cc "$root"/src/driver.cc "$root"/src/core/*.cc "$root"/src/es/*.cc "$root"/src/cmaes/*.cc \
            "$root"/src/rl/*.cc "$root"/src/eval/*.cc; do
   obj="$work/obj/$(basename "$(dirname "$src")")_$(basename "$src" .cc).o"
   objects+=("$obj")

@@ -107,6 +107,18 @@ void EvaluateBatch(const Objective& f, Evaluator& ev, const CandidateBatch& batc
 
 }  // namespace
 
+void CheckContinuation(const RunResult& previous, const Strategy& strategy) {
+  if (previous.iterations != strategy.iteration()) {
+    throw std::invalid_argument("the result ends at iteration " + Str(previous.iterations) +
+                                ", the strategy's state at iteration " + Str(strategy.iteration()));
+  }
+  if (previous.best_x.size() != 0 && previous.best_x.size() != strategy.dimension()) {
+    throw std::invalid_argument("the result's best_x has " +
+                                Str(static_cast<std::int64_t>(previous.best_x.size())) +
+                                " entries, the strategy's dimension is " + Str(strategy.dimension()));
+  }
+}
+
 RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const RunOptions& options,
                    const RunResult* previous) {
   std::string why;
@@ -155,15 +167,7 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
     }
   };
 
-  if (previous && previous->iterations != strategy.iteration()) {
-    throw std::invalid_argument("previous result ends at iteration " + Str(previous->iterations) +
-                                ", the strategy is at iteration " + Str(strategy.iteration()));
-  }
-  if (previous && previous->best_x.size() != 0 && previous->best_x.size() != f.dimension()) {
-    throw std::invalid_argument("previous result's best_x has " +
-                                Str(static_cast<std::int64_t>(previous->best_x.size())) +
-                                " entries, the objective's dimension is " + Str(f.dimension()));
-  }
+  if (previous) CheckContinuation(*previous, strategy);
   if (result.history.empty()) {
     result.iterations = strategy.iteration();  // what a RunError's partial result reports
     IterationRecord row;

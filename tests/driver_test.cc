@@ -170,11 +170,16 @@ TEST(Minimize, RefusesAPreviousResultThatDoesNotFitTheStrategy) {
     Minimize(*strategy, f, ev, run, &other);
     ADD_FAILURE() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "previous result ends at iteration 2, the strategy is at iteration 3");
+    EXPECT_STREQ(e.what(), "the result ends at iteration 2, the strategy's state at iteration 3");
   }
   other = done;
   other.best_x = Eigen::VectorXd::Zero(4);
-  EXPECT_THROW(Minimize(*strategy, f, ev, run, &other), std::invalid_argument);
+  try {
+    Minimize(*strategy, f, ev, run, &other);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "the result's best_x has 4 entries, the strategy's dimension is 10");
+  }
   EXPECT_EQ(strategy->iteration(), 3);  // nothing ran
   EXPECT_EQ(Minimize(*strategy, f, ev, run, &done).history.size(), 6u);
 }

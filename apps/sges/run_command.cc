@@ -156,9 +156,10 @@ int Run(const RunFlags& flags) {
     } catch (const nlohmann::json::exception& e) {
       throw CheckpointError(paths.checkpoint + ": " + e.what());
     }
-    if (previous->iterations != strategy->iteration()) {
-      throw CheckpointError(paths.checkpoint + ": its result ends at iteration " + Str(previous->iterations) +
-                            ", its strategy state at iteration " + Str(strategy->iteration()));
+    try {
+      CheckContinuation(*previous, *strategy);
+    } catch (const std::invalid_argument& e) {
+      throw CheckpointError(paths.checkpoint + ": " + e.what());
     }
     const std::string ended = checkpoint.at("result").at("termination").get<std::string>();
     const bool unfinished =

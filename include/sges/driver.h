@@ -126,9 +126,13 @@ class RunError : public std::runtime_error {
   std::shared_ptr<RunResult> partial_;
 };
 
+/// Throws std::invalid_argument if strategy cannot continue previous: the result ends at another iteration,
+/// or its best_x has another size than the strategy's dimension.
+void CheckContinuation(const RunResult& previous, const Strategy& strategy);
+
 /// Runs strategy on f with ev until a stop rule fires. previous (optional) is the result of the run this
-/// one continues (after the strategy's LoadState): its history and counters are carried on, and it must end
-/// at the strategy's iteration (std::invalid_argument otherwise).
+/// one continues (after the strategy's LoadState): its history and counters are carried on, and it must pass
+/// CheckContinuation (std::invalid_argument otherwise).
 RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const RunOptions& options,
                    const RunResult* previous = nullptr);
 

@@ -121,8 +121,8 @@ TEST(Resume, RefusesACheckpointWhoseResultAndStateDisagree) {
   const std::string before = History(a);
   const sges_test::Outcome o = sges_test::Sges("run --resume " + a.string() + " --budget 4000");
   EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("sges: " + checkpoint + ": its result ends at iteration " +
-                          std::to_string(iterations - 1) + ", its strategy state at iteration " +
+  EXPECT_NE(o.output.find("sges: " + checkpoint + ": the result ends at iteration " +
+                          std::to_string(iterations - 1) + ", the strategy's state at iteration " +
                           std::to_string(iterations)),
             std::string::npos)
       << o.output;
