@@ -3,9 +3,8 @@
 // more iterations, whose saved state loads again. The subjects are the strategies (on Sphere), an RL trainer
 // of SGES on a toy task (its filter and counters too), sges run's checkpoint (SGES and the run's result, run
 // on by Minimize), and the policy reader (sges eval's input), whose accepted policies must evaluate to a
-// finite return. Anything else (a crash, a sanitizer report, another
-// exception, a refused state that changed the subject, a loaded one that cannot be saved and loaded back) is
-// a finding.
+// finite return. Anything else (a crash, a sanitizer report, another exception, a refused state that changed
+// the subject, a loaded one that cannot be saved and loaded back) is a finding.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -266,40 +265,27 @@ struct Reader {
 
 nlohmann::json Value(Reader& in, const nlohmann::json& old) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
+  // One line per kind of edit.
+  // clang-format off
   switch (in.Byte() % 16) {
-    case 0:
-      return std::numeric_limits<double>::quiet_NaN();
-    case 1:
-      return kInf;
-    case 2:
-      return -kInf;
-    case 3:
-      return 0.0;
-    case 4:
-      return -1;
-    case 5:
-      return static_cast<std::int64_t>(in.U32()) - (1LL << 31);
-    case 6:
-      return std::numeric_limits<std::int64_t>::max();
-    case 7:
-      return in.Double();
-    case 8:
-      return nullptr;
-    case 9:
-      return std::string("x");
-    case 10:
-      return !old.is_boolean() || !old.get<bool>();
-    case 11:
-      return nlohmann::json::array();
-    case 12:
-      return old.is_number() ? nlohmann::json(old.get<double>() * 1e300) : nlohmann::json(1e300);
-    case 13:
-      return old.is_number() ? nlohmann::json(old.get<double>() + 1) : nlohmann::json(1);
-    case 14:
-      return old.is_number() ? nlohmann::json(-old.get<double>()) : nlohmann::json(-0.0);
-    default:
-      return old.is_number() ? nlohmann::json(old.get<double>() * 0.5) : nlohmann::json(0.5);
+    case 0: return std::numeric_limits<double>::quiet_NaN();
+    case 1: return kInf;
+    case 2: return -kInf;
+    case 3: return 0.0;
+    case 4: return -1;
+    case 5: return static_cast<std::int64_t>(in.U32()) - (1LL << 31);
+    case 6: return std::numeric_limits<std::int64_t>::max();
+    case 7: return in.Double();
+    case 8: return nullptr;
+    case 9: return std::string("x");
+    case 10: return !old.is_boolean() || !old.get<bool>();
+    case 11: return nlohmann::json::array();
+    case 12: return old.is_number() ? nlohmann::json(old.get<double>() * 1e300) : nlohmann::json(1e300);
+    case 13: return old.is_number() ? nlohmann::json(old.get<double>() + 1) : nlohmann::json(1);
+    case 14: return old.is_number() ? nlohmann::json(-old.get<double>()) : nlohmann::json(-0.0);
+    default: return old.is_number() ? nlohmann::json(old.get<double>() * 0.5) : nlohmann::json(0.5);
   }
+  // clang-format on
 }
 
 [[noreturn]] void Finding(const char* what, const std::string& detail) {
