@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "sges/core/binary_exponent.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 
@@ -84,10 +85,22 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The cosine of the angle between a and b; NaN if either is zero or has a non-finite entry.
 double Cosine(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   const double na = a.norm(), nb = b.norm();
-  if (!(na > 0.0) || !(nb > 0.0)) return std::numeric_limits<double>::quiet_NaN();
-  return a.dot(b) / (na * nb);
+  if (na > 0.0 && nb > 0.0) {
+    const double cosine = a.dot(b) / (na * nb);
+    if (std::isfinite(cosine)) return cosine;
+  }
+  // The norms or the dot product left double's range (a gradient of 1e160 at n = 1000, or of 1e-170): each
+  // vector scaled by the power of two that brings its largest entry to [1/2, 1), which is exact. Only then,
+  // so that ordinary runs keep their history bit for bit.
+  const int ea = LargestEntryExponent(a), eb = LargestEntryExponent(b);
+  if (!a.allFinite() || !b.allFinite() || ea == kZeroVectorExponent || eb == kZeroVectorExponent)
+    return std::numeric_limits<double>::quiet_NaN();
+  const Eigen::VectorXd sa = a.unaryExpr([ea](double x) { return std::ldexp(x, -ea); });
+  const Eigen::VectorXd sb = b.unaryExpr([eb](double x) { return std::ldexp(x, -eb); });
+  return sa.dot(sb) / (sa.norm() * sb.norm());
 }
 
 // Evaluates every candidate of batch; turns an objective's exception into a RunError.

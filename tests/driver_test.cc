@@ -100,6 +100,30 @@ TEST(Minimize, HistoryHasTheDocumentedColumns) {
   for (size_t i = 0; i < r.history.size(); ++i) EXPECT_EQ(plain.history[i].loss, r.history[i].loss);
 }
 
+// The cosine column stays a number when the norms leave double's range: on f = s |x|^2 the estimate and the
+// gradient both scale with s, so the first iteration's cosine at s = 1e300 (squared norms overflow to inf)
+// and at s = 1e-300 (they underflow to 0) is that of s = 1, to rounding (1e-12: the values' differences
+// round differently at each scale, in the 16th digit).
+TEST(Minimize, CosineStaysANumberWhenTheGradientsNormLeavesDoublesRange) {
+  const int n = 10;
+  auto first_cosine = [](double scale) {
+    const FunctionObjective f(
+        n, [scale](const Eigen::Ref<const Eigen::VectorXd>& x) { return scale * x.squaredNorm(); },
+        [scale](const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> g) {
+          g = 2.0 * scale * x;
+        });
+    VanillaEsOptions o;
+    o.es.num_directions = 8;
+    RunOptions run;
+    run.max_iterations = 1;
+    return Minimize(f, InitialPoint(3, n), o, run).history.at(1).cosine;
+  };
+  const double plain = first_cosine(1.0);
+  ASSERT_TRUE(std::isfinite(plain));
+  EXPECT_NEAR(first_cosine(1e300), plain, 1e-12);
+  EXPECT_NEAR(first_cosine(1e-300), plain, 1e-12);
+}
+
 TEST(Minimize, NonFiniteValueStopsNamingIterationAndEvaluation) {
   const int n = 10;
   std::atomic<int> calls{0};
