@@ -176,7 +176,7 @@ TEST(Trainer, LoadStateRefusesValuesNoRunProduces) {
                        "Trainer: saved filter_stat mean[0] = -inf must be finite");
   ExpectRefusedAndKept(b, Edited(saved, "/filter_stat/m2/3", nan), "Trainer: saved filter_stat m2[3] = nan");
   ExpectRefusedAndKept(b, Edited(saved, "/filter_snapshot/std/1", 0.0), "filter: std[1] = 0 must be > 0");
-  b.LoadState(Edited(saved, "/unstable", episodes));          // every episode unstable: possible
+  b.LoadState(Edited(saved, "/unstable", episodes));  // every episode unstable: possible
   nlohmann::json back;
   b.SaveState(&back);
   EXPECT_EQ(back.at("unstable"), episodes);
