@@ -19,7 +19,8 @@ else()
   message(STATUS "sges: built without MPI; the MPI tests (label mpi) are not registered")
 endif()
 
-# A short libFuzzer run of the checkpoint and config readers (the longer run's figures are in docs/robustness.md).
+# A short libFuzzer run of the checkpoint and config readers and of the saved-state loaders, built at -O0 to
+# compile faster (the longer runs' figures are in docs/robustness.md).
 find_program(SGES_CLANGXX clang++)
 if(SGES_CLANGXX)
   add_test(NAME fuzz_smoke COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh 10 ${PROJECT_BINARY_DIR}/fuzz)
