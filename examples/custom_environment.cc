@@ -6,6 +6,7 @@
 
 #include "sges/es/factories.h"
 #include "sges/eval/evaluator.h"
+#include "sges/rl/paper_options.h"
 #include "sges/rl/trainer.h"
 
 // A point mass on a plane, pushed by a clipped force towards a goal: observation (position, velocity,
@@ -42,28 +43,20 @@ class PointMass final : public sges::rl::Environment {
 };
 
 int main() {
-  // The RL conventions of the authors' code, as sges train uses them: the best b of P directions, values
-  // divided by their std, unit-norm directions, momentum SGD (docs/algorithms/sges.md).
-  sges::SgesOptions o;
-  o.es.seed = 7;
-  o.es.num_directions = 8;
-  o.es.num_elite = 4;
-  o.es.sigma = 0.2;
-  o.es.normalize_by_std = true;
-  o.es.normalization = sges::Normalization::kExactNorm;
-  o.sampler.subspace_dim = 4;
-  o.sampler.warmup = 8;
-  o.sampler.alpha = sges::AlphaRuleOptions{0.5, 1.05, 0.8, 0.1, true};
-  o.step.kind = sges::StepKind::kMomentum;
-  o.step.learning_rate = 0.2;
+  // This task's own P, b, sigma, eta, k and Tw in a preset of its own, and the RL conventions of the authors'
+  // code on top, as sges train uses them: the best b of P directions, values divided by their std, unit-norm
+  // directions, momentum SGD (sges/rl/paper_options.h, docs/algorithms/sges.md).
   PointMass task;
-  const int n = task.observation_size() * task.action_size();
-
-  sges::rl::TrainerOptions t;
-  t.seed = 7;
-  t.max_iterations = 100;
+  const sges::rl::RlPreset settings{
+      task.name(),     /*learning_rate=*/0.2, /*sigma=*/0.2, /*num_directions=*/8,
+      /*num_elite=*/4, /*subspace_dim=*/4,    /*warmup=*/8,  /*iterations=*/100,
+      /*timesteps=*/0, /*from_paper=*/false,  /*caveat=*/""};
+  const sges::SgesOptions o = sges::rl::PaperSgesOptions(settings, /*seed=*/7);
+  sges::rl::TrainerOptions t = sges::rl::PaperTrainerOptions(settings, /*seed=*/7);
   t.eval_every = 100;
   t.eval_episodes = 10;
+  const int n = task.observation_size() * task.action_size();
+
   std::unique_ptr<sges::Evaluator> evaluator = sges::MakeEvaluator(/*threads=*/2);
   sges::rl::Trainer trainer(task.Clone(), sges::MakeSges(Eigen::VectorXd::Zero(n), o), t, evaluator.get());
   const double before = trainer.Evaluate(t.eval_episodes).mean;  // the zero policy: the mass stays put

@@ -19,6 +19,7 @@
 #include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
+#include "sges/rl/paper_options.h"
 #include "sges/rl/presets.h"
 #include "sges/rl/trainer.h"
 #include "sges_git_commit.h"
@@ -173,34 +174,36 @@ int Train(const TrainFlags& f) {
     std::random_device rd;
     seed = FromOutputRank((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
   }
+  // The authors' settings for the task (rl/paper_options.h): with --preset none our P, b, sigma, eta, k and
+  // Tw stand in for the task's, and the conventions the authors' code uses on every task stay.
+  const SgesOptions paper_options = rl::PaperSgesOptions(preset, seed);
+  const AlphaRuleOptions& paper_alpha = paper_options.sampler.alpha;
   StrategyConfig c;
   c.algo = f.algo;
   c.seed = seed;
-  c.num_directions = f.pop.value_or(paper ? preset.num_directions : 8);
-  c.sigma = f.sigma.value_or(paper ? preset.sigma : 0.02);
-  c.learning_rate = f.lr.value_or(paper ? preset.learning_rate : 0.01);
-  c.num_elite = f.elite.value_or(paper ? preset.num_elite : 0);
-  c.subspace_dim = f.k.value_or(paper ? preset.subspace_dim : 4);
-  c.warmup = f.warmup.value_or(paper ? preset.warmup : 2 * c.subspace_dim);
+  c.num_directions = f.pop.value_or(paper ? paper_options.es.num_directions : 8);
+  c.sigma = f.sigma.value_or(paper ? paper_options.es.sigma : 0.02);
+  c.learning_rate = f.lr.value_or(paper ? paper_options.step.learning_rate : 0.01);
+  c.num_elite = f.elite.value_or(paper ? paper_options.es.num_elite : 0);
+  c.subspace_dim = f.k.value_or(paper ? paper_options.sampler.subspace_dim : 4);
+  c.warmup = f.warmup.value_or(paper ? paper_options.sampler.warmup : 2 * c.subspace_dim);
   c.step = StepKindFromString(f.step);
-  c.momentum = f.momentum.value_or(0.9);
-  // The RL alpha rule and direction scaling of the authors' sges.py (notes.md sections 2 and 5).
-  c.alpha0 = f.alpha0.value_or(0.5);
-  c.delta = f.delta.value_or(1.05);
-  c.alpha_max = f.alpha_max.value_or(0.8);
-  c.alpha_min = f.alpha_min.value_or(0.1);
+  c.momentum = f.momentum.value_or(paper_options.step.momentum);
+  c.alpha0 = f.alpha0.value_or(paper_alpha.alpha0);
+  c.delta = f.delta.value_or(paper_alpha.delta);
+  c.alpha_max = f.alpha_max.value_or(paper_alpha.alpha_max);
+  c.alpha_min = f.alpha_min.value_or(paper_alpha.alpha_min);
   c.adaptive_alpha = !f.fixed_alpha;
-  c.exploration = Exploration::kFullSpace;
-  c.normalization = Normalization::kExactNorm;
-  c.normalize_by_std = true;
+  c.exploration = paper_options.sampler.exploration;
+  c.normalization = paper_options.es.normalization;
+  c.normalize_by_std = paper_options.es.normalize_by_std;
   f.algorithm.ApplyAlgorithmSettings(&c);
   const int n = env->observation_size() * env->action_size();
 
-  rl::TrainerOptions t;
-  t.seed = seed;
+  rl::TrainerOptions t = rl::PaperTrainerOptions(preset, seed);
   t.max_timesteps = WholeNumberFlag(
-      "--timesteps", f.timesteps.value_or(paper ? static_cast<double>(preset.timesteps) : 1e6), 0);
-  t.max_iterations = f.iterations.value_or(paper ? preset.iterations : 0);
+      "--timesteps", f.timesteps.value_or(paper ? static_cast<double>(t.max_timesteps) : 1e6), 0);
+  t.max_iterations = f.iterations.value_or(paper ? t.max_iterations : 0);
   if (t.max_iterations < 0)
     throw UsageError("--iterations: " + Str(t.max_iterations) + " must be >= 0 (0: none)");
   if (t.max_timesteps == 0 && t.max_iterations == 0) {

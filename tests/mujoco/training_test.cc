@@ -1,32 +1,27 @@
-// The RL trainer on the real MuJoCo tasks: determinism across threads and a short Swimmer run.
+// The RL trainer on the real MuJoCo tasks: determinism across threads, a short Swimmer run, and the paper's
+// options of the library against `sges train --preset paper`.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
 
+#include "cli/cli_support.h"
+#include "scratch_dir.h"
 #include "sges/es/factories.h"
 #include "sges/mujoco/environments.h"
+#include "sges/rl/paper_options.h"
 #include "sges/rl/presets.h"
 #include "sges/rl/trainer.h"
 
 namespace sges {
 namespace {
 
-// The paper's RL settings for env (notes.md section 5), as `sges train --preset paper` builds them.
+// The paper's RL settings for env (notes.md section 5), on a smaller noise table than `sges train`'s.
 std::unique_ptr<GradientEs> PaperSges(const std::string& env, int n, std::uint64_t seed) {
-  const rl::RlPreset& p = rl::PresetFor(env);
-  SgesOptions o;
-  o.es.seed = seed;
-  o.es.num_directions = p.num_directions;
-  o.es.num_elite = p.num_elite;
-  o.es.sigma = p.sigma;
-  o.es.normalize_by_std = true;
-  o.es.normalization = Normalization::kExactNorm;
+  SgesOptions o = rl::PaperSgesOptions(rl::PresetFor(env), seed);
   o.es.noise_table_size = std::int64_t{1} << 20;
-  o.sampler.subspace_dim = p.subspace_dim;
-  o.sampler.warmup = p.warmup;
-  o.sampler.alpha = AlphaRuleOptions{0.5, 1.05, 0.8, 0.1, true};
-  o.step.kind = StepKind::kMomentum;
-  o.step.learning_rate = p.learning_rate;
   return MakeSges(Eigen::VectorXd::Zero(n), o);
 }
 
@@ -83,6 +78,38 @@ TEST(MujocoTraining, ShortSwimmerTrainingImprovesItsReturn) {
   EXPECT_EQ(rows.back().timesteps, 80000);
   EXPECT_GT(rows.back().eval.mean, rows[4].eval.mean + 20.0)
       << "from " << rows[4].eval.mean << " to " << rows.back().eval.mean;
+}
+
+// `sges train --preset paper` is rl::PaperSgesOptions (--algo sges) or rl::PaperVanillaEsOptions (--algo es)
+// with rl::PaperTrainerOptions: the command line's policy is bit for bit the library's. Swimmer-v2's preset
+// (P = 1, Tw = 4) over 8 iterations, half of them past SGES's warm-up.
+TEST(MujocoTraining, SgesTrainPresetPaperRunsThePaperOptions) {
+  const rl::RlPreset& preset = rl::PresetFor("Swimmer-v2");
+  for (const std::string algo : {"sges", "es"}) {
+    const std::filesystem::path dir = sges_test::ScratchDir("sges_paper_options") / algo;
+    const sges_test::Outcome cli = sges_test::Sges(
+        "train --env Swimmer-v2 --algo " + algo +
+        " --preset paper --seed 3 --iterations 8 --eval-episodes 0 --threads 2 --quiet --out " +
+        dir.string());
+    ASSERT_EQ(cli.status, 0) << cli.output;
+    const rl::Policy policy =
+        rl::Policy::FromJson(nlohmann::json::parse(sges_test::ReadFile(dir / "policy.json")));
+
+    auto env = mujoco::MakeEnvironment("Swimmer-v2");
+    const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(env->observation_size() * env->action_size());
+    rl::TrainerOptions t = rl::PaperTrainerOptions(preset, 3);
+    t.max_iterations = 8;
+    t.eval_episodes = 0;
+    auto ev = MakeEvaluator(2);
+    rl::Trainer trainer(std::move(env),
+                        algo == "sges" ? MakeSges(x0, rl::PaperSgesOptions(preset, 3))
+                                       : MakeVanillaEs(x0, rl::PaperVanillaEsOptions(preset, 3)),
+                        t, ev.get());
+    while (!trainer.Done()) trainer.Step();
+    EXPECT_EQ(trainer.strategy().iteration(), 8) << algo;
+    EXPECT_EQ(policy.weights, trainer.strategy().current()) << algo;
+    EXPECT_NE(policy.weights, x0) << algo << ": the policy did not move";
+  }
 }
 
 }  // namespace
