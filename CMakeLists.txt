@@ -36,8 +36,8 @@ find_package(nlohmann_json 3 REQUIRED)
 # Warnings only for our own build, never for consumers.
 add_library(sges_warnings INTERFACE)
 target_compile_options(sges_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
-if(SGES_NATIVE)
-  target_compile_options(sges_warnings INTERFACE -march=native -Wno-maybe-uninitialized)
+if(SGES_NATIVE)  # -march=native itself is in sges's interface (src/CMakeLists.txt)
+  target_compile_options(sges_warnings INTERFACE -Wno-maybe-uninitialized)
 endif()
 
 # The commit recorded in every run's config is taken at build time, not at configure time.
@@ -91,5 +91,6 @@ if(SGES_ENABLE_INSTALL)
   write_basic_package_version_file(${PROJECT_BINARY_DIR}/sgesConfigVersion.cmake
                                    COMPATIBILITY SameMinorVersion)
   install(FILES ${PROJECT_BINARY_DIR}/sgesConfig.cmake ${PROJECT_BINARY_DIR}/sgesConfigVersion.cmake
+                ${PROJECT_SOURCE_DIR}/cmake/sgesPruneMissingIncludes.cmake
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sges)
 endif()

@@ -13,6 +13,14 @@ target_include_directories(sges PUBLIC
 target_include_directories(sges PRIVATE ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(sges PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
                            PRIVATE $<BUILD_INTERFACE:sges_warnings>)
+# Eigen's layout and allocation depend on the instruction set (with AVX-512 it aligns its heap blocks to 64
+# bytes by hand, and frees them accordingly): code that passes Eigen objects to or from sges, a consumer of
+# the installed package included, must be compiled for the same one, so -march=native is part of the
+# interface (without it, examples/minimize_sphere.cc built against an installed native sges aborted with
+# "double free or corruption").
+if(SGES_NATIVE)
+  target_compile_options(sges PUBLIC -march=native)
+endif()
 set(SGES_EXPORTED_TARGETS sges)
 
 if(SGES_HAS_MUJOCO AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/CMakeLists.txt)

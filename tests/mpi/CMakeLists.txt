@@ -1,14 +1,7 @@
 # Tests of sges::mpi (label "mpi"), each run by mpirun on 2 ranks; registered only when MPI was found.
-find_program(SGES_MPIEXEC NAMES mpiexec mpirun HINTS ${MPIEXEC_EXECUTABLE})
-if(NOT SGES_MPIEXEC)
+if(NOT SGES_MPI_RUN)  # set in ../CMakeLists.txt
   message(STATUS "sges: no mpiexec/mpirun found; the MPI tests are not registered")
   return()
-endif()
-# Open MPI refuses to run as root without --allow-run-as-root; --oversubscribe lets 2 ranks share 1 core.
-execute_process(COMMAND ${SGES_MPIEXEC} --version OUTPUT_VARIABLE _sges_mpiexec_version ERROR_QUIET)
-set(SGES_MPI_RUN ${SGES_MPIEXEC})
-if(_sges_mpiexec_version MATCHES "Open MPI|OpenRTE")
-  list(APPEND SGES_MPI_RUN --allow-run-as-root --oversubscribe)
 endif()
 
 add_executable(sges_mpi_tests mpi_evaluator_test.cc)
