@@ -1,6 +1,7 @@
 #include "library_fields.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstddef>
 #include <string_view>
 #include <utility>
@@ -99,6 +100,22 @@ std::vector<std::string> FlagsOfFieldsIn(const std::string& message) {
     if (std::find(flags.begin(), flags.end(), flag) == flags.end()) flags.emplace_back(flag);
   }
   return flags;
+}
+
+std::string RefusalPrefix(const std::string& message) {
+  std::string prefix;
+  for (const std::string& flag : FlagsOfFieldsIn(message)) {
+    bool mentioned = false;  // as a whole flag: "--k" in "--k 20" but not in "--k-max"
+    for (std::size_t at = message.find(flag); at != std::string::npos && !mentioned;
+         at = message.find(flag, at + 1)) {
+      const std::size_t end = at + flag.size();
+      mentioned = end == message.size() || !(std::isalnum(static_cast<unsigned char>(message[end])) ||
+                                             message[end] == '-' || message[end] == '_');
+    }
+    if (!mentioned) prefix += (prefix.empty() ? "" : ", ") + flag;
+  }
+  if (!prefix.empty()) return prefix + ": ";
+  return message.starts_with("--") ? "" : "invalid option: ";  // "--cmaes-pop: 1 must be ..." names its flag
 }
 
 }  // namespace sges::cli

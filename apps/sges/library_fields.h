@@ -13,4 +13,9 @@ namespace sges::cli {
 /// --warmup, --k; "step: unknown value 'x' ..." gives --step); fields no flag sets are left out.
 std::vector<std::string> FlagsOfFieldsIn(const std::string& message);
 
+/// Returns what the command line puts before a library refusal: the flags that set the fields message names
+/// and that it does not mention already ("--warmup, --k: "); if there are none, nothing for a message that
+/// starts with its flag ("--cmaes-pop: ...") and "invalid option: " for any other.
+std::string RefusalPrefix(const std::string& message);
+
 }  // namespace sges::cli

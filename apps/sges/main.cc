@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
       // Bad input too, but not an option: the message starts with the checkpoint's path.
       return {2, "sges: " + std::string(e.what())};
     } catch (const std::invalid_argument& e) {
-      return {2, "sges: " + from_file(e.what()) + "invalid option: " + e.what()};
+      return {2, "sges: " + from_file(e.what()) + sges::cli::RefusalPrefix(e.what()) + e.what()};
     } catch (const sges::RunError& e) {
       return {1, std::string("sges: run failed: ") + e.what()};
     } catch (const std::exception& e) {

@@ -239,13 +239,13 @@ TEST(Cli, BadValueInAConfigExitsTwoNamingTheFile) {
     std::string expected;
   };
   int i = 0;
-  for (const Case& c : std::vector<Case>{{R"("dim": "abc")", "Could not convert: --dim = abc"},
-                                         {R"("dim": -3)", "--dim: -3 must be >= 1"},
-                                         {R"("seed": "x")", "--seed: 'x' must be a whole number"},
-                                         {R"("algo": "cmaes", "cmaes-pop": 1, "dim": 5)",
-                                          "invalid option: --cmaes-pop: 1 must be 0 (2 * --pop)"},
-                                         {R"("dim": 10, "k": 3, "variance-repeats": 1)",
-                                          "--variance-repeats: 1 must be 0 (off) or >= 2"}}) {
+  for (const Case& c : std::vector<Case>{
+           {R"("dim": "abc")", "Could not convert: --dim = abc"},
+           {R"("dim": -3)", "--dim: -3 must be >= 1"},
+           {R"("seed": "x")", "--seed: 'x' must be a whole number"},
+           {R"("algo": "cmaes", "cmaes-pop": 1, "dim": 5)", "--cmaes-pop: 1 must be 0 (2 * --pop)"},
+           {R"("dim": 10, "k": 3, "variance-repeats": 1)",
+            "--variance-repeats: 1 must be 0 (off) or >= 2"}}) {
     SCOPED_TRACE(c.options);
     const std::string file = (dir / ("bad" + std::to_string(i++) + ".json")).string();
     std::ofstream(file) << R"({"command": "run", "options": {"budget": 100, )" << c.options << "}}";
@@ -283,8 +283,9 @@ TEST(Cli, BadValueInAConfigExitsTwoNamingTheFile) {
 }
 
 // A config value that only the library refuses (a field the command line passes on without a check of its
-// own, so that the message names the field, not a flag) names the file too: the field is traced to the flag
-// that set it. Such messages named no file; those of values given on the command line still name none.
+// own, so that the library's message names the field, not a flag) names the file and the flag too: the field
+// is traced to the flag that set it. Such messages named neither; those of values given on the command line
+// name the flag and no file.
 TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
   const auto dir = TempDir();
   struct Case {
@@ -292,66 +293,71 @@ TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
     std::string expected;
   };
   int i = 0;
-  for (const Case& c : std::vector<Case>{
-           {R"("sigma": "nan")", "GradientEsOptions: sigma = nan must be a finite number > 0"},
-           {R"("pop": 0)", "GradientEsOptions: num_directions (P) = 0 must be >= 1"},
-           {R"("elite": 60)", "GradientEsOptions: num_elite (b) = 60 must be in [0, num_directions = 50]"},
-           {R"("noise-table": -5)", "NoiseTable: size (-5) must be >= 1"},
-           {R"("noise-table": 5)",
-            "GradientEsOptions: noise_table_size = 5 must be >= the dimension n = 1000"},
-           {R"("normalization": "bogus")", "normalization: unknown value 'bogus'"},
-           {R"("lr": -0.5)", "StepOptions: learning_rate = -0.5 must be a finite number > 0"},
-           {R"("step": "momentum", "momentum": 1.5)", "StepOptions: momentum = 1.5 must be in [0, 1)"},
-           {R"("step": "bogus")", "step: unknown value 'bogus'"},
-           {R"("k": 0)", "SelfGuidedOptions: subspace_dim (k) = 0 must be >= 1"},
-           {R"("dim": 10)", "SelfGuidedOptions: subspace_dim (k) = 20 must be < the dimension n = 10"},
-           {R"("alpha-min": 0.9, "alpha-max": 0.8)",
-            "SelfGuidedOptions: alpha_min (0.9) must be <= alpha_max (0.8)"},
-           {R"("delta": 0.5)", "SelfGuidedOptions: delta = 0.5 must be > 1"},
-           {R"("exploration": "bogus")", "exploration: unknown value 'bogus'"},
-           {R"("algo": "bogus")", "algo: unknown value 'bogus'"},
-           {R"("func": "ackley")", "function: unknown value 'ackley'"},
-           {R"("algo": "ges", "ges-alpha": 2)", "GuidedOptions: alpha (a) = 2 must be in [0, 1]"},
-           {R"("algo": "asebo", "asebo-threshold": 1.5)",
-            "AseboSamplerOptions: threshold = 1.5 must be in (0, 1]"},
-           {R"("algo": "asebo", "asebo-min-components": 0)",
-            "AseboSamplerOptions: min_components = 0 must be >= 1"},
-           {R"("algo": "asebo", "asebo-alpha0": 0)", "AseboSamplerOptions: alpha0 = 0 must be in (0, 1]"},
-           {R"("algo": "asebo", "asebo-truncation": 1)",
-            "AseboSamplerOptions: truncation = 1 must be in [0, 1)"},
-           {R"("algo": "asebo", "asebo-ratio": "bogus")", "asebo ratio: unknown value 'bogus'"},
-           {R"("algo": "asebo", "asebo-complement": "bogus")", "asebo complement: unknown value 'bogus'"},
-           {R"("algo": "asebo", "warmup": 0)", "AseboSamplerOptions: warmup = 0 must be >= 1"},
-           // Refused by the CLI's own check (naming --sigma) since 996ac81; the file is named all the same.
-           {R"("algo": "cmaes", "sigma": -1)", "--sigma: -1 must be a finite number > 0"},
-           {R"("algo": "cmaes", "eigen-gap": -1)",
-            "CmaesOptions: eigen_gap = -1 must be a finite number >= 0"},
-           {R"("algo": "sep-cmaes", "cmaes-threads": 0)",
-            "CmaesOptions: threads = 0 must be between 1 and 4096"},
-           {R"("algo": "cmaes", "cmaes-max-cond": -1)",
-            "CmaesOptions: max_condition = -1 must be 0 (no stop) or a finite number >= 1"},
-           {R"("cmaes-max-cond": 0.5)",  // checked for every algorithm: config.json records it for all
-            "CmaesOptions: max_condition = 0.5 must be 0 (no stop) or a finite number >= 1"}}) {
+  for (
+      const Case& c : std::vector<Case>{
+          {R"("sigma": "nan")", "--sigma: GradientEsOptions: sigma = nan must be a finite number > 0"},
+          {R"("pop": 0)", "--pop: GradientEsOptions: num_directions (P) = 0 must be >= 1"},
+          {R"("elite": 60)",
+           "--elite, --pop: GradientEsOptions: num_elite (b) = 60 must be in [0, num_directions = 50]"},
+          {R"("noise-table": -5)", "--noise-table: NoiseTable: size (-5) must be >= 1"},
+          {R"("noise-table": 5)",
+           "--noise-table, --dim: GradientEsOptions: noise_table_size = 5 must be >= the dimension n = 1000"},
+          {R"("normalization": "bogus")", "--normalization: normalization: unknown value 'bogus'"},
+          {R"("lr": -0.5)", "--lr: StepOptions: learning_rate = -0.5 must be a finite number > 0"},
+          {R"("step": "momentum", "momentum": 1.5)",
+           "--momentum: StepOptions: momentum = 1.5 must be in [0, 1)"},
+          {R"("step": "bogus")", "--step: step: unknown value 'bogus'"},
+          {R"("k": 0)", "--k: SelfGuidedOptions: subspace_dim (k) = 0 must be >= 1"},
+          {R"("dim": 10)",
+           "--k, --dim: SelfGuidedOptions: subspace_dim (k) = 20 must be < the dimension n = 10"},
+          {R"("alpha-min": 0.9, "alpha-max": 0.8)",
+           "--alpha-min, --alpha-max: SelfGuidedOptions: alpha_min (0.9) must be <= alpha_max (0.8)"},
+          {R"("delta": 0.5)", "--delta: SelfGuidedOptions: delta = 0.5 must be > 1"},
+          {R"("exploration": "bogus")", "--exploration: exploration: unknown value 'bogus'"},
+          {R"("algo": "bogus")", "--algo: algo: unknown value 'bogus'"},
+          {R"("func": "ackley")", "--func: function: unknown value 'ackley'"},
+          {R"("algo": "ges", "ges-alpha": 2)", "--ges-alpha: GuidedOptions: alpha (a) = 2 must be in [0, 1]"},
+          {R"("algo": "asebo", "asebo-threshold": 1.5)",
+           "--asebo-threshold: AseboSamplerOptions: threshold = 1.5 must be in (0, 1]"},
+          {R"("algo": "asebo", "asebo-min-components": 0)",
+           "--asebo-min-components: AseboSamplerOptions: min_components = 0 must be >= 1"},
+          {R"("algo": "asebo", "asebo-alpha0": 0)",
+           "--asebo-alpha0: AseboSamplerOptions: alpha0 = 0 must be in (0, 1]"},
+          {R"("algo": "asebo", "asebo-truncation": 1)",
+           "--asebo-truncation: AseboSamplerOptions: truncation = 1 must be in [0, 1)"},
+          {R"("algo": "asebo", "asebo-ratio": "bogus")", "--asebo-ratio: asebo ratio: unknown value 'bogus'"},
+          {R"("algo": "asebo", "asebo-complement": "bogus")",
+           "--asebo-complement: asebo complement: unknown value 'bogus'"},
+          {R"("algo": "asebo", "warmup": 0)", "--warmup: AseboSamplerOptions: warmup = 0 must be >= 1"},
+          // Refused by the CLI's own check (naming --sigma) since 996ac81; the file is named all the same.
+          {R"("algo": "cmaes", "sigma": -1)", "--sigma: -1 must be a finite number > 0"},
+          {R"("algo": "cmaes", "eigen-gap": -1)",
+           "--eigen-gap: CmaesOptions: eigen_gap = -1 must be a finite number >= 0"},
+          {R"("algo": "sep-cmaes", "cmaes-threads": 0)",
+           "--cmaes-threads: CmaesOptions: threads = 0 must be between 1 and 4096"},
+          {R"("algo": "cmaes", "cmaes-max-cond": -1)",
+           "--cmaes-max-cond: CmaesOptions: max_condition = -1 must be 0 (no stop) or a finite number >= 1"},
+          {R"("cmaes-max-cond": 0.5)",  // checked for every algorithm: config.json records it for all
+           "--cmaes-max-cond: CmaesOptions: max_condition = 0.5 must be 0 (no stop) or a finite number >= "
+           "1"}}) {
     SCOPED_TRACE(c.options);
     const std::string file = (dir / ("lib" + std::to_string(i++) + ".json")).string();
     std::ofstream(file) << R"({"command": "run", "options": {"seed": 1, "budget": 100, )" << c.options
                         << "}}";
     const Outcome o = Sges("run --config " + file);
     EXPECT_EQ(o.status, 2) << o.output;
-    EXPECT_NE(o.output.find("sges: --config: '" + file + "': invalid option: " + c.expected),
-              std::string::npos)
-        << o.output;
+    EXPECT_NE(o.output.find("sges: --config: '" + file + "': " + c.expected), std::string::npos) << o.output;
   }
   // The command line's value overrides the file's, and its message names no file; so does one of a field
   // set by the command line that the message names before the file's (warmup, then k).
   const std::string file = (dir / "sigma.json").string();
   std::ofstream(file) << R"({"command": "run", "options": {"seed": 1, "budget": 100, "sigma": -1, "k": 5}})";
   for (const auto& [flags, expected] : std::vector<std::pair<std::string, std::string>>{
-           {"--sigma -2", "sges: invalid option: GradientEsOptions: sigma = -2 must be a finite number > 0"},
+           {"--sigma -2", "sges: --sigma: GradientEsOptions: sigma = -2 must be a finite number > 0"},
            {"--sigma 0.1 --warmup 3",
-            "sges: invalid option: SelfGuidedOptions: warmup (Tw) = 3 must be >= subspace_dim (k) = 5"},
+            "sges: --warmup, --k: SelfGuidedOptions: warmup (Tw) = 3 must be >= subspace_dim (k) = 5"},
            {"--sigma 0.1 --dim 4", "sges: --config: '" + file +
-                                       "': invalid option: SelfGuidedOptions: subspace_dim (k) = 5 must be < "
+                                       "': --k, --dim: SelfGuidedOptions: subspace_dim (k) = 5 must be < "
                                        "the dimension n = 4"}}) {
     SCOPED_TRACE(flags);
     const Outcome o = Sges("run --config " + file + " " + flags);
@@ -371,7 +377,7 @@ TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
   o = Sges("run --resume " + run.string());
   EXPECT_EQ(o.status, 2) << o.output;
   EXPECT_NE(o.output.find("sges: --resume: '" + (run / "config.json").string() +
-                          "': invalid option: StepOptions: learning_rate = -0.5 must be a finite number > 0"),
+                          "': --lr: StepOptions: learning_rate = -0.5 must be a finite number > 0"),
             std::string::npos)
       << o.output;
   // sges compare: its preflight names --algos and --k, which no one gave here.

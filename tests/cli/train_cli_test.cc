@@ -260,18 +260,19 @@ TEST_F(TrainCli, LibraryRefusalOfAConfigValueNamesTheFile) {
   };
   int i = 0;
   for (const Case& c : std::vector<Case>{
-           {R"("lr": -1)", "StepOptions: learning_rate = -1 must be a finite number > 0"},
-           {R"("sigma": "nan")", "GradientEsOptions: sigma = nan must be a finite number > 0"},
+           {R"("lr": -1)", "--lr: StepOptions: learning_rate = -1 must be a finite number > 0"},
+           {R"("sigma": "nan")", "--sigma: GradientEsOptions: sigma = nan must be a finite number > 0"},
            {R"("pop": 2, "elite": 3)",
-            "GradientEsOptions: num_elite (b) = 3 must be in [0, num_directions = 2]"},
-           {R"("momentum": 1)", "StepOptions: momentum = 1 must be in [0, 1)"},
-           {R"("k": 4, "warmup": 1)", "SelfGuidedOptions: warmup (Tw) = 1 must be >= subspace_dim (k) = 4"},
-           {R"("alpha-max": 1)", "SelfGuidedOptions: alpha_max (kappa1) = 1 must be in (0, 1)"},
-           {R"("algo": "bogus")", "algo: unknown value 'bogus'"},
-           {R"("algo": "asebo", "warmup": 0)", "AseboSamplerOptions: warmup = 0 must be >= 1"},
+            "--elite, --pop: GradientEsOptions: num_elite (b) = 3 must be in [0, num_directions = 2]"},
+           {R"("momentum": 1)", "--momentum: StepOptions: momentum = 1 must be in [0, 1)"},
+           {R"("k": 4, "warmup": 1)",
+            "--warmup, --k: SelfGuidedOptions: warmup (Tw) = 1 must be >= subspace_dim (k) = 4"},
+           {R"("alpha-max": 1)", "--alpha-max: SelfGuidedOptions: alpha_max (kappa1) = 1 must be in (0, 1)"},
+           {R"("algo": "bogus")", "--algo: algo: unknown value 'bogus'"},
+           {R"("algo": "asebo", "warmup": 0)", "--warmup: AseboSamplerOptions: warmup = 0 must be >= 1"},
            // Refused by the CLI's own check (naming --sigma) since 996ac81; the file is named all the same.
            {R"("algo": "cmaes", "sigma": -2)", "--sigma: -2 must be a finite number > 0"},
-           {R"("env": "Bogus-v2")", "MakeEnvironment: unknown environment 'Bogus-v2'"}}) {
+           {R"("env": "Bogus-v2")", "--env: MakeEnvironment: unknown environment 'Bogus-v2'"}}) {
     SCOPED_TRACE(c.options);
     const std::string file = (dir / ("lib" + std::to_string(i++) + ".json")).string();
     const bool env = c.options.find(R"("env")") != std::string::npos;
@@ -280,17 +281,14 @@ TEST_F(TrainCli, LibraryRefusalOfAConfigValueNamesTheFile) {
                         << "}}";
     const sges_test::Outcome o = Sges("train --config " + file);
     EXPECT_EQ(o.status, 2) << o.output;
-    EXPECT_NE(o.output.find("sges: --config: '" + file + "': invalid option: " + c.expected),
-              std::string::npos)
-        << o.output;
+    EXPECT_NE(o.output.find("sges: --config: '" + file + "': " + c.expected), std::string::npos) << o.output;
     EXPECT_FALSE(fs::exists(out));
   }
   const std::string file = (dir / "lib0.json").string();
   sges_test::Outcome o = Sges("train --config " + file + " --lr -2");
   EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(
-      o.output.find("sges: invalid option: StepOptions: learning_rate = -2 must be a finite number > 0"),
-      std::string::npos)
+  EXPECT_NE(o.output.find("sges: --lr: StepOptions: learning_rate = -2 must be a finite number > 0"),
+            std::string::npos)
       << o.output;
   EXPECT_EQ(o.output.find(file), std::string::npos) << o.output;
   // The config.json that --resume reads, edited after a short run.
@@ -304,7 +302,7 @@ TEST_F(TrainCli, LibraryRefusalOfAConfigValueNamesTheFile) {
   o = Sges("train --resume " + out.string());
   EXPECT_EQ(o.status, 2) << o.output;
   EXPECT_NE(o.output.find("sges: --resume: '" + (out / "config.json").string() +
-                          "': invalid option: GradientEsOptions: sigma = -0.5 must be a finite number > 0"),
+                          "': --sigma: GradientEsOptions: sigma = -0.5 must be a finite number > 0"),
             std::string::npos)
       << o.output;
 }

@@ -105,8 +105,10 @@ case "$case_name" in
     ;;
   stop-resume)
     # SIGTERM to mpirun mid-run: every rank stops after the same iteration, rank 0 checkpoints, and
-    # resuming on 2 ranks ends exactly where an uninterrupted 1-process run ends.
-    train_flags=(train --env Swimmer-v2 --seed 9 --timesteps 40000 --eval-every 5 --eval-episodes 2 --quiet
+    # resuming on 2 ranks ends exactly where an uninterrupted 1-process run ends. 100 iterations (about 5 s):
+    # on a loaded machine the ranks stopped about 1 s (18 iterations) after the signal (mpirun forwards it),
+    # and a run of 20 iterations (40000 timesteps) had ended uninterrupted in 3 of 4 tries.
+    train_flags=(train --env Swimmer-v2 --seed 9 --timesteps 200000 --eval-every 5 --eval-episodes 2 --quiet
                  --checkpoint-every 3)
     "$sges" "${train_flags[@]}" --out one > one.log 2>&1 || fail "1 process: $(cat one.log)"
     "${mpirun[@]}" -np 2 "$sges" "${train_flags[@]}" --out two > two.log 2>&1 &
@@ -132,7 +134,7 @@ case "$case_name" in
     "${mpirun[@]}" -np 2 "$sges" run --config bad.json > c.log 2>&1
     status=$?
     [[ $status == 2 ]] || fail "config: exit status $status, expected 2: $(cat c.log)"
-    expected="sges: --config: 'bad.json': invalid option: GradientEsOptions: num_directions (P) = 0 must be >= 1"
+    expected="sges: --config: 'bad.json': --pop: GradientEsOptions: num_directions (P) = 0 must be >= 1"
     [[ $(grep -cF -- "$expected" c.log) == 1 ]] || fail "config: not printed exactly once: $(cat c.log)"
     if grep -q "^sges: rank" c.log; then fail "config: the ranks' messages differ: $(cat c.log)"; fi
     ;;
