@@ -423,6 +423,16 @@ int Train(const TrainFlags& f) {
   if (const std::string stopped = trainer.StopReason(); !stopped.empty()) {
     std::printf("sges train: stopped before the budget: %s\n", stopped.c_str());
   }
+  // The first of the two limits to be reached ends a training: say so when the iteration cap came first, so
+  // that a --timesteps that was not reached (given on --resume, say) is not a surprise.
+  if (t.max_iterations > 0 && trainer.strategy().iteration() >= t.max_iterations && t.max_timesteps > 0 &&
+      trainer.timesteps() < t.max_timesteps) {
+    std::printf(
+        "sges train: stopped at the iteration cap (--iterations %lld%s) after %lld of the %lld timesteps "
+        "of --timesteps\n",
+        static_cast<long long>(t.max_iterations), f.iterations ? "" : ", the preset's",
+        static_cast<long long>(trainer.timesteps()), static_cast<long long>(t.max_timesteps));
+  }
   std::printf("sges train: env=%s algo=%s seed=%llu iterations=%lld timesteps=%lld eval_return=%.2f out=%s\n",
               env_name.c_str(), c.algo.c_str(), static_cast<unsigned long long>(seed),
               static_cast<long long>(trainer.strategy().iteration()),

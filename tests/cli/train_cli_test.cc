@@ -468,6 +468,25 @@ TEST_F(TrainCli, ProgressHeaderIsWrittenBeforeTheFirstIteration) {
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;  // the header, and no row yet
 }
 
+// A training that ends on its iteration cap before its --timesteps says so (a larger --timesteps given on
+// --resume would otherwise seem ignored); one that ends on its timesteps does not.
+TEST_F(TrainCli, StoppingAtTheIterationCapBeforeTheTimestepsIsSaid) {
+  const fs::path dir = Dir("iteration_cap");
+  // Swimmer: 2 directions, 2 episodes of 1000 steps each, 4000 timesteps per iteration.
+  const std::string train = "train --env Swimmer-v2 --seed 1 --pop 2 --elite 2 --eval-episodes 0 --quiet";
+  sges_test::Outcome o = Sges(train + " --iterations 2 --timesteps 100000 --out " + dir.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(
+      o.output.find("sges train: stopped at the iteration cap (--iterations 2) after 8000 of the 100000 "
+                    "timesteps of --timesteps"),
+      std::string::npos)
+      << o.output;
+  o = Sges(train + " --iterations 20 --timesteps 8000 --force --out " + dir.string());
+  ASSERT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("iterations=2 timesteps=8000"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("iteration cap"), std::string::npos) << o.output;
+}
+
 // A write to progress.csv that fails (here past a file size limit of 4 KiB: 8 blocks of 512 bytes in
 // /bin/sh's ulimit, as on a full disk) ends the run with status 1 naming the file; it went on with the rows
 // lost, and failed only at its final checkpoint.
