@@ -16,7 +16,9 @@ void StrategyFlags::Add(CLI::App* app, bool with_algo) {
   if (with_algo) app->add_option("--algo", algo, "Algorithm: " + AlgorithmNames())->capture_default_str();
   app->add_option("--pop", pop, "P: antithetic direction pairs per iteration")->capture_default_str();
   app->add_option("--sigma", sigma, "Perturbation scale sigma (default 0.01/sqrt(n))");
-  app->add_option("--lr", lr, "Learning rate eta (default 0.5/n)");
+  app->add_option("--lr", lr,
+                  "Learning rate eta (default 0.5/n, the study's choice on Sphere; docs/blackbox.md has each "
+                  "function's)");
   app->add_option("--step", step, "Step rule: sgd, momentum or adam")->capture_default_str();
   app->add_option("--momentum", momentum, "Momentum beta of --step momentum")->capture_default_str();
   app->add_option("--k", k, "Subspace dimension k (last k estimates)")->capture_default_str();
