@@ -11,26 +11,28 @@
 #include "point_env.h"
 #include "sges/cmaes/sep_cmaes.h"
 #include "sges/es/factories.h"
+#include "sges/rl/paper_options.h"
 
 namespace sges::rl {
 namespace {
 
 using testing::PointEnv;
 
+// The RL conventions of the authors' code (PaperSgesOptions) with settings for the 4 x 2 toy task.
 std::unique_ptr<GradientEs> RlSges(std::uint64_t seed) {
-  SgesOptions o;
-  o.es.seed = seed;
-  o.es.num_directions = 8;
-  o.es.num_elite = 4;
-  o.es.sigma = 0.1;
-  o.es.normalize_by_std = true;
-  o.es.normalization = Normalization::kExactNorm;
+  const RlPreset toy{"Point",
+                     /*learning_rate=*/0.05,
+                     /*sigma=*/0.1,
+                     /*num_directions=*/8,
+                     /*num_elite=*/4,
+                     /*subspace_dim=*/3,
+                     /*warmup=*/4,
+                     /*iterations=*/0,
+                     /*timesteps=*/0,
+                     false,
+                     ""};
+  SgesOptions o = PaperSgesOptions(toy, seed);
   o.es.noise_table_size = NoiseTable::kBlockSize;
-  o.sampler.subspace_dim = 3;
-  o.sampler.warmup = 4;
-  o.sampler.alpha = AlphaRuleOptions{0.5, 1.05, 0.8, 0.1, true};
-  o.step.kind = StepKind::kMomentum;
-  o.step.learning_rate = 0.05;
   return MakeSges(Eigen::VectorXd::Zero(8), o);
 }
 
