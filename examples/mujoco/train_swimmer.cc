@@ -16,9 +16,10 @@ int main() {
   // The authors' settings for the task: P, b, sigma, eta, k and Tw from the preset, and their RL conventions
   // (what `sges train --env Swimmer-v2 --algo sges --preset paper --seed 2016` runs).
   const sges::SgesOptions options = sges::rl::PaperSgesOptions(preset, seed);
-  sges::rl::TrainerOptions t =
-      sges::rl::PaperTrainerOptions(preset, seed);  // stops at 5e5 steps (250 iterations)
-  t.eval_episodes = 5;                              // at the end (and every 10 iterations)
+  // The preset's budget: the run stops at 5e5 steps (250 iterations). Evaluations at the end and every 10
+  // iterations, of 5 episodes each.
+  sges::rl::TrainerOptions t = sges::rl::PaperTrainerOptions(preset, seed);
+  t.eval_episodes = 5;
 
   std::unique_ptr<sges::rl::Environment> env = sges::mujoco::MakeEnvironment(preset.env);
   const int n = env->observation_size() * env->action_size();
