@@ -512,11 +512,15 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--elite", f->elite, "Elite directions b");
   cmd->add_option("--k", f->k, "Subspace dimension k");
   cmd->add_option("--warmup", f->warmup, "Warm-up iterations Tw");
-  cmd->add_option("--momentum", f->momentum, "Momentum beta (default 0.9)");
-  cmd->add_option("--alpha0", f->alpha0, "Initial alpha (default 0.5)");
-  cmd->add_option("--delta", f->delta, "Alpha step factor (default 1.05)");
-  cmd->add_option("--alpha-min", f->alpha_min, "Lower clamp of alpha (default 0.1)");
-  cmd->add_option("--alpha-max", f->alpha_max, "Upper clamp of alpha (default 0.8)");
+  // The defaults are the conventions of the authors' RL code, the same for every task.
+  const SgesOptions conventions = rl::PaperSgesOptions(rl::Presets().front(), 0);
+  const AlphaRuleOptions& alpha = conventions.sampler.alpha;
+  cmd->add_option("--momentum", f->momentum,
+                  "Momentum beta (default " + Str(conventions.step.momentum) + ")");
+  cmd->add_option("--alpha0", f->alpha0, "Initial alpha (default " + Str(alpha.alpha0) + ")");
+  cmd->add_option("--delta", f->delta, "Alpha step factor (default " + Str(alpha.delta) + ")");
+  cmd->add_option("--alpha-min", f->alpha_min, "Lower clamp of alpha (default " + Str(alpha.alpha_min) + ")");
+  cmd->add_option("--alpha-max", f->alpha_max, "Upper clamp of alpha (default " + Str(alpha.alpha_max) + ")");
   cmd->add_flag("--fixed-alpha", f->fixed_alpha, "Keep alpha at --alpha0");
   f->algorithm.AddAlgorithmSettings(cmd);
   cmd->add_flag("--quiet", f->quiet, "No progress line");

@@ -1,5 +1,5 @@
 # Tests of sges::mpi (label "mpi"), each run by mpirun on 2 ranks; registered only when MPI was found.
-if(NOT SGES_MPI_RUN)  # set in ../CMakeLists.txt
+if(NOT SGES_MPI_RUN)  # set in the top-level CMakeLists.txt
   message(STATUS "sges: no mpiexec/mpirun found; the MPI tests are not registered")
   return()
 endif()
