@@ -50,7 +50,7 @@ int main() {
   const sges::rl::RlPreset settings{
       task.name(),     /*learning_rate=*/0.2, /*sigma=*/0.2, /*num_directions=*/8,
       /*num_elite=*/4, /*subspace_dim=*/4,    /*warmup=*/8,  /*iterations=*/100,
-      /*timesteps=*/0, /*from_paper=*/false,  /*caveat=*/""};
+      /*timesteps=*/0, /*from_paper=*/false};
   const sges::SgesOptions o = sges::rl::PaperSgesOptions(settings, /*seed=*/7);
   sges::rl::TrainerOptions t = sges::rl::PaperTrainerOptions(settings, /*seed=*/7);
   t.eval_every = 100;

@@ -50,7 +50,7 @@
                    damping="5" stiffness="10"/>
             <joint name="left_hip_z" type="hinge" axis="0 0 -1" pos="0 0 0" range="-60 35" armature="0.01"
                    damping="5" stiffness="10"/>
-            <joint name="left_hip_y" type="hinge" axis="0 1 0" pos="0 0 0" range="-120 20" armature="0.01"
+            <joint name="left_hip_y" type="hinge" axis="0 1 0" pos="0 0 0" range="-110 20" armature="0.01"
                    damping="5" stiffness="20"/>
             <geom name="left_thigh1" type="capsule" fromto="0 0 0 0 -0.01 -0.34" size="0.06"/>
             <body name="left_shin" pos="0 -0.01 -0.403">

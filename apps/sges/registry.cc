@@ -91,6 +91,9 @@ std::unique_ptr<Strategy> MakeSgesFrom(const StrategyConfig& c, Eigen::VectorXd 
   o.sampler.alpha.alpha_max = c.alpha_max;
   o.sampler.alpha.alpha_min = c.alpha_min;
   o.sampler.alpha.adaptive = c.adaptive_alpha;
+  o.sampler.alpha.empty_group = c.empty_group;
+  o.sampler.mixing = c.mixing;
+  o.sampler.feedback_lag = c.feedback_lag;
   return MakeSges(std::move(x0), o, std::move(t));
 }
 

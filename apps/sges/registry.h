@@ -33,6 +33,9 @@ struct StrategyConfig {
   double alpha_max = 0.7;                                  ///< kappa1.
   double alpha_min = 0.3;                                  ///< kappa2.
   bool adaptive_alpha = true;                              ///< Eq. 3 on or off.
+  EmptyGroup empty_group = EmptyGroup::kFavour;            ///< Alpha's update when a group is empty.
+  Mixing mixing = Mixing::kChoose;                         ///< How an SGES direction uses the subspace.
+  bool feedback_lag = false;                               ///< SGES draws from last iteration's state.
   Exploration exploration = Exploration::kFullSpace;       ///< Non-subspace draws.
   Normalization normalization = Normalization::kGaussian;  ///< Direction scaling.
   bool inverse_covariance = false;                         ///< Sigma^-1 estimator.

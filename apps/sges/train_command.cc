@@ -49,7 +49,9 @@ struct TrainFlags {
   int episode_steps = 0;
   std::optional<double> lr, sigma, alpha0, delta, alpha_min, alpha_max, momentum;
   std::optional<int> pop, elite, k, warmup;
-  std::string step = "momentum";
+  std::optional<std::string> step;
+  bool feedback_lag = false, no_feedback_lag = false;
+  std::optional<std::string> empty_group, pair_resets, mixing;
   StrategyFlags algorithm;  // only its AddAlgorithmSettings flags (Guided ES, ASEBO, CMA-ES, the table)
   bool fixed_alpha = false;
   bool quiet = false;
@@ -124,6 +126,10 @@ nlohmann::json Identity(nlohmann::json options) {
   StrategyFlags{}.ApplyAlgorithmSettings(&defaults);
   nlohmann::json added = AlgorithmSettingsToJson(defaults);
   added["step"] = "momentum";
+  added["feedback-lag"] = false;
+  added["empty-group"] = ToString(EmptyGroup::kFavour);
+  added["pair-resets"] = ToString(rl::PairResets::kShared);
+  added["mixing"] = ToString(Mixing::kChoose);
   for (const auto& [key, value] : added.items()) {
     if (!options.contains(key)) options[key] = value;
   }
@@ -158,15 +164,13 @@ void CheckProgressWritten(const std::ofstream& progress, const std::filesystem::
 int Train(const TrainFlags& f) {
   CheckThreadsFlag(f.threads);
   if (f.save_every < 1) throw UsageError("--save-every: " + Str(f.save_every) + " must be >= 1");
-  if (f.preset != "paper" && f.preset != "none") {
-    throw UsageError("--preset: unknown value '" + f.preset + "' (expected paper or none)");
+  if (f.preset != "paper" && f.preset != "authors-code" && f.preset != "none") {
+    throw UsageError("--preset: unknown value '" + f.preset + "' (expected paper, authors-code or none)");
   }
   auto env = MakeEnv(f.env);
-  const rl::RlPreset& preset = rl::PresetFor(env->name());
-  const bool paper = f.preset == "paper";
-  if (paper && !f.lr && !preset.caveat.empty() && IsOutputRank()) {
-    std::fprintf(stderr, "sges: note: %s\n", preset.caveat.c_str());
-  }
+  const bool paper = f.preset != "none";  // the preset's numbers apply
+  const bool authors = f.preset == "authors-code";
+  const rl::RlPreset preset = authors ? rl::AuthorsCodePreset(env->name()) : rl::PresetFor(env->name());
   std::uint64_t seed;
   if (f.seed) {
     seed = *f.seed;
@@ -175,11 +179,17 @@ int Train(const TrainFlags& f) {
     seed = FromOutputRank((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
   }
   // The authors' settings for the task (rl/paper_options.h): with --preset none our P, b, sigma, eta, k and
-  // Tw stand in for the task's, and the conventions the authors' code uses on every task stay.
-  const SgesOptions paper_options = rl::PaperSgesOptions(preset, seed);
+  // Tw stand in for the task's, and the conventions the authors' code uses on every task stay. ars is Vanilla
+  // ES with ARS V2-t's conventions: Gaussian directions, plain SGD and a reset per rollout.
+  const bool ars = f.algo == "ars";
+  const SgesOptions paper_options =
+      authors ? rl::AuthorsCodeSgesOptions(env->name(), seed) : rl::PaperSgesOptions(preset, seed);
+  const rl::TrainerOptions paper_trainer =
+      authors ? rl::AuthorsCodeTrainerOptions(env->name(), seed) : rl::PaperTrainerOptions(preset, seed);
+  const VanillaEsOptions ars_options = rl::ArsOptions(preset, seed);
   const AlphaRuleOptions& paper_alpha = paper_options.sampler.alpha;
   StrategyConfig c;
-  c.algo = f.algo;
+  c.algo = ars ? "es" : f.algo;
   c.seed = seed;
   c.num_directions = f.pop.value_or(paper ? paper_options.es.num_directions : 8);
   c.sigma = f.sigma.value_or(paper ? paper_options.es.sigma : 0.02);
@@ -187,20 +197,27 @@ int Train(const TrainFlags& f) {
   c.num_elite = f.elite.value_or(paper ? paper_options.es.num_elite : 0);
   c.subspace_dim = f.k.value_or(paper ? paper_options.sampler.subspace_dim : 4);
   c.warmup = f.warmup.value_or(paper ? paper_options.sampler.warmup : 2 * c.subspace_dim);
-  c.step = StepKindFromString(f.step);
+  c.step = f.step ? StepKindFromString(*f.step) : ars ? ars_options.step.kind : paper_options.step.kind;
   c.momentum = f.momentum.value_or(paper_options.step.momentum);
   c.alpha0 = f.alpha0.value_or(paper_alpha.alpha0);
   c.delta = f.delta.value_or(paper_alpha.delta);
   c.alpha_max = f.alpha_max.value_or(paper_alpha.alpha_max);
   c.alpha_min = f.alpha_min.value_or(paper_alpha.alpha_min);
   c.adaptive_alpha = !f.fixed_alpha;
+  c.empty_group = f.empty_group ? EmptyGroupFromString(*f.empty_group) : paper_alpha.empty_group;
+  c.mixing = f.mixing ? MixingFromString(*f.mixing) : paper_options.sampler.mixing;
+  c.feedback_lag = f.feedback_lag || (!f.no_feedback_lag && paper_options.sampler.feedback_lag);
   c.exploration = paper_options.sampler.exploration;
-  c.normalization = paper_options.es.normalization;
+  c.normalization = ars ? ars_options.es.normalization : paper_options.es.normalization;
   c.normalize_by_std = paper_options.es.normalize_by_std;
   f.algorithm.ApplyAlgorithmSettings(&c);
+  const rl::PairResets pair_resets = f.pair_resets ? rl::PairResetsFromString(*f.pair_resets)
+                                     : ars         ? rl::PairResets::kIndependent
+                                                   : paper_trainer.pair_resets;
   const int n = env->observation_size() * env->action_size();
 
-  rl::TrainerOptions t = rl::PaperTrainerOptions(preset, seed);
+  rl::TrainerOptions t = paper_trainer;
+  t.pair_resets = pair_resets;
   t.max_timesteps = WholeNumberFlag(
       "--timesteps", f.timesteps.value_or(paper ? static_cast<double>(t.max_timesteps) : 1e6), 0);
   t.max_iterations = f.iterations.value_or(paper ? t.max_iterations : 0);
@@ -248,7 +265,7 @@ int Train(const TrainFlags& f) {
   const std::string env_name = env->name();
   rl::Trainer trainer(std::move(env), std::move(strategy), t, evaluator.get());
   nlohmann::json options = {{"env", env_name},
-                            {"algo", c.algo},
+                            {"algo", f.algo},
                             {"preset", f.preset},
                             {"seed", seed},
                             {"threads", f.threads},
@@ -271,6 +288,10 @@ int Train(const TrainFlags& f) {
                             {"alpha-max", c.alpha_max},
                             {"fixed-alpha", f.fixed_alpha},
                             {"step", ToString(c.step)},
+                            {"feedback-lag", c.feedback_lag},
+                            {"empty-group", ToString(c.empty_group)},
+                            {"pair-resets", ToString(t.pair_resets)},
+                            {"mixing", ToString(c.mixing)},
                             {"checkpoint-every", f.checkpoint_every}};
   options.update(AlgorithmSettingsToJson(c));
   RequireFiniteNumbers(options);  // after the library's checks, whose messages say more
@@ -364,7 +385,7 @@ int Train(const TrainFlags& f) {
     for (const rl::TrainRecord& r : rows) WriteProgressRow(progress, r);
     CheckProgressWritten(progress, dir);
   });
-  const nlohmann::json meta = {{"algo", c.algo}, {"seed", seed}};
+  const nlohmann::json meta = {{"algo", f.algo}, {"seed", seed}};
   auto save_policy = [&] {
     OnOutputRank(
         [&] { WriteFileAtomically((dir / "policy.json").string(), trainer.PolicyJson(meta).dump() + "\n"); });
@@ -434,7 +455,7 @@ int Train(const TrainFlags& f) {
         static_cast<long long>(trainer.timesteps()), static_cast<long long>(t.max_timesteps));
   }
   std::printf("sges train: env=%s algo=%s seed=%llu iterations=%lld timesteps=%lld eval_return=%.2f out=%s\n",
-              env_name.c_str(), c.algo.c_str(), static_cast<unsigned long long>(seed),
+              env_name.c_str(), f.algo.c_str(), static_cast<unsigned long long>(seed),
               static_cast<long long>(trainer.strategy().iteration()),
               static_cast<long long>(trainer.timesteps()), last_eval, dir.string().c_str());
   return 0;
@@ -487,9 +508,16 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--env", f->env,
                   "Task: HalfCheetah-v2, Swimmer-v2, Ant-v2, Humanoid-v2, Hopper-v2, Walker2d-v2")
       ->required();  // with --resume it comes from the run's config.json
-  cmd->add_option("--algo", f->algo, "Algorithm: es (ARS V2-t), sges, ges, asebo, cmaes or sep-cmaes")
+  cmd->add_option(
+         "--algo", f->algo,
+         "Algorithm: sges, es (Vanilla ES: SGES's estimator and step rule with alpha = 0), ars (ARS V2-t: "
+         "Gaussian directions, plain SGD, a reset per rollout), ges, asebo, cmaes or sep-cmaes")
       ->capture_default_str();
-  cmd->add_option("--preset", f->preset, "paper (the authors' settings; Humanoid-v2's eta is ours) or none")
+  cmd->add_option("--preset", f->preset,
+                  "paper (the paper's algorithm with the authors' settings), authors-code (what the authors' "
+                  "code ran: --feedback-lag, --empty-group skip, --pair-resets independent; Ant-v2 with "
+                  "HalfCheetah-v2's numbers, Humanoid-v2 with Gaussian directions, Swimmer-v2 with --mixing "
+                  "blend) or none (our small defaults)")
       ->capture_default_str();
   cmd->add_option("--seed", f->seed, "Run seed (drawn and printed if absent)")->transform(SeedValidator());
   cmd->add_option("--threads", f->threads, "Rollout worker threads")->capture_default_str();
@@ -506,7 +534,7 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--episode-steps", f->episode_steps, "Episode step cap (0: the task's, 1000)")
       ->capture_default_str();
   cmd->add_option("--lr", f->lr, "Learning rate eta of the step rule");
-  cmd->add_option("--step", f->step, "Step rule: momentum (the paper's), sgd or adam")->capture_default_str();
+  cmd->add_option("--step", f->step, "Step rule: momentum (the paper's; ars: sgd), sgd or adam");
   cmd->add_option("--sigma", f->sigma, "Perturbation scale");
   cmd->add_option("--pop", f->pop, "Directions per iteration P");
   cmd->add_option("--elite", f->elite, "Elite directions b");
@@ -522,6 +550,25 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   cmd->add_option("--alpha-min", f->alpha_min, "Lower clamp of alpha (default " + Str(alpha.alpha_min) + ")");
   cmd->add_option("--alpha-max", f->alpha_max, "Upper clamp of alpha (default " + Str(alpha.alpha_max) + ")");
   cmd->add_flag("--fixed-alpha", f->fixed_alpha, "Keep alpha at --alpha0");
+  auto* lag = cmd->add_flag("--feedback-lag", f->feedback_lag,
+                            "SGES draws with the basis and alpha of one iteration earlier, as the authors' "
+                            "workers did (default: off; on with --preset authors-code)");
+  cmd->add_flag("--no-feedback-lag", f->no_feedback_lag, "Turn --preset authors-code's --feedback-lag off")
+      ->excludes(lag);
+  cmd->add_option(
+         "--empty-group", f->empty_group,
+         "Alpha's update when a group of directions is empty: favour (the empty group counts as better; "
+         "the paper) or skip (no update; the authors' code)")
+      ->check(CLI::IsMember({"favour", "skip"}));
+  cmd->add_option("--pair-resets", f->pair_resets,
+                  "Starts of a pair's two rollouts: shared (one reset seed per pair) or independent (one per "
+                  "rollout: the authors' code, ARS)")
+      ->check(CLI::IsMember({"shared", "independent"}));
+  cmd->add_option(
+         "--mixing", f->mixing,
+         "SGES directions: choose (each from the subspace with probability alpha; the paper) or blend "
+         "(alpha u/|u| + (1 - alpha) v/|v|: the authors' Swimmer runs)")
+      ->check(CLI::IsMember({"choose", "blend"}));
   f->algorithm.AddAlgorithmSettings(cmd);
   cmd->add_flag("--quiet", f->quiet, "No progress line");
   cmd->add_option("--checkpoint-every", f->checkpoint_every,

@@ -2,23 +2,46 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "sges/core/format.h"
 
 namespace sges {
+
+std::string ToString(EmptyGroup rule) {
+  switch (rule) {
+    case EmptyGroup::kFavour:
+      return "favour";
+    case EmptyGroup::kSkip:
+      return "skip";
+  }
+  return InvalidEnumName("EmptyGroup", static_cast<int>(rule));
+}
+
+EmptyGroup EmptyGroupFromString(const std::string& text) {
+  if (text == "favour") return EmptyGroup::kFavour;
+  if (text == "skip") return EmptyGroup::kSkip;
+  throw std::invalid_argument("empty_group: unknown value '" + text + "' (expected favour or skip)");
+}
 
 bool AlphaRuleOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& msg) {
     if (why) *why = msg;
     return false;
   };
-  if (!(alpha_min > 0.0 && alpha_min < 1.0)) return fail("alpha_min (kappa2) = " + Str(alpha_min) + " must be in (0, 1)");
-  if (!(alpha_max > 0.0 && alpha_max < 1.0)) return fail("alpha_max (kappa1) = " + Str(alpha_max) + " must be in (0, 1)");
+  if (!(alpha_min > 0.0 && alpha_min < 1.0))
+    return fail("alpha_min (kappa2) = " + Str(alpha_min) + " must be in (0, 1)");
+  if (!(alpha_max > 0.0 && alpha_max < 1.0))
+    return fail("alpha_max (kappa1) = " + Str(alpha_max) + " must be in (0, 1)");
   if (alpha_min > alpha_max) {
     return fail("alpha_min (" + Str(alpha_min) + ") must be <= alpha_max (" + Str(alpha_max) + ")");
   }
   if (!(delta > 1.0)) return fail("delta = " + Str(delta) + " must be > 1");
   if (!(alpha0 > 0.0 && alpha0 < 1.0)) return fail("alpha0 = " + Str(alpha0) + " must be in (0, 1)");
+  if (empty_group != EmptyGroup::kFavour && empty_group != EmptyGroup::kSkip) {
+    return fail("empty_group = " + Str(static_cast<int>(empty_group)) +
+                " is not an EmptyGroup (favour or skip)");
+  }
   return true;
 }
 
@@ -26,8 +49,18 @@ double UpdateAlpha(double alpha, std::optional<double> subspace_mean, std::optio
                    const AlphaRuleOptions& options) {
   if (!options.adaptive) return alpha;
   if (!subspace_mean && !other_mean) return alpha;
+  if (options.empty_group == EmptyGroup::kSkip &&
+      (!subspace_mean || !other_mean || *subspace_mean == 0.0 || *other_mean == 0.0)) {
+    return alpha;
+  }
   const bool subspace_better = !subspace_mean || (other_mean && *subspace_mean < *other_mean);
   if (subspace_better) return std::min(options.delta * alpha, options.alpha_max);
+  return std::max(alpha / options.delta, options.alpha_min);
+}
+
+double UpdateAlphaOnProgress(double alpha, bool improved, const AlphaRuleOptions& options) {
+  if (!options.adaptive) return alpha;
+  if (improved) return std::min(options.delta * alpha, options.alpha_max);
   return std::max(alpha / options.delta, options.alpha_min);
 }
 

@@ -34,4 +34,40 @@ TrainerOptions PaperTrainerOptions(const RlPreset& preset, std::uint64_t seed) {
   return t;
 }
 
+RlPreset AuthorsCodePreset(const std::string& env) {
+  RlPreset preset = PresetFor(env);
+  if (env == "Ant-v2") {
+    const RlPreset& cheetah = PresetFor("HalfCheetah-v2");
+    preset.learning_rate = cheetah.learning_rate;
+    preset.sigma = cheetah.sigma;
+    preset.num_directions = cheetah.num_directions;
+    preset.num_elite = cheetah.num_elite;
+    preset.subspace_dim = cheetah.subspace_dim;
+    preset.warmup = cheetah.warmup;
+  }
+  return preset;
+}
+
+SgesOptions AuthorsCodeSgesOptions(const std::string& env, std::uint64_t seed) {
+  SgesOptions o = PaperSgesOptions(AuthorsCodePreset(env), seed);
+  o.sampler.feedback_lag = true;
+  o.sampler.alpha.empty_group = EmptyGroup::kSkip;
+  if (env == "Humanoid-v2") o.es.normalization = Normalization::kGaussian;
+  if (env == "Swimmer-v2") o.sampler.mixing = Mixing::kBlend;
+  return o;
+}
+
+TrainerOptions AuthorsCodeTrainerOptions(const std::string& env, std::uint64_t seed) {
+  TrainerOptions t = PaperTrainerOptions(AuthorsCodePreset(env), seed);
+  t.pair_resets = PairResets::kIndependent;
+  return t;
+}
+
+VanillaEsOptions ArsOptions(const RlPreset& preset, std::uint64_t seed) {
+  VanillaEsOptions o = PaperVanillaEsOptions(preset, seed);
+  o.es.normalization = Normalization::kGaussian;
+  o.step.kind = StepKind::kSgd;
+  return o;
+}
+
 }  // namespace sges::rl

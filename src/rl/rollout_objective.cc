@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "sges/core/format.h"
 #include "sges/core/rng.h"
 
 namespace sges::rl {
@@ -18,18 +19,41 @@ void CheckMode(RolloutMode mode, const char* who) {
 
 }  // namespace
 
-RolloutObjective::RolloutObjective(std::unique_ptr<Environment> env, std::uint64_t seed, int max_steps)
-    : RolloutObjective(std::move(env), seed, max_steps, std::make_shared<RolloutBatchState>()) {}
+std::string ToString(PairResets resets) {
+  switch (resets) {
+    case PairResets::kShared:
+      return "shared";
+    case PairResets::kIndependent:
+      return "independent";
+  }
+  return InvalidEnumName("PairResets", static_cast<int>(resets));
+}
+
+PairResets PairResetsFromString(const std::string& text) {
+  if (text == "shared") return PairResets::kShared;
+  if (text == "independent") return PairResets::kIndependent;
+  throw std::invalid_argument("pair_resets: unknown value '" + text + "' (expected shared or independent)");
+}
 
 RolloutObjective::RolloutObjective(std::unique_ptr<Environment> env, std::uint64_t seed, int max_steps,
-                                   std::shared_ptr<RolloutBatchState> batch)
+                                   PairResets pair_resets)
+    : RolloutObjective(std::move(env), seed, max_steps, pair_resets, std::make_shared<RolloutBatchState>()) {}
+
+RolloutObjective::RolloutObjective(std::unique_ptr<Environment> env, std::uint64_t seed, int max_steps,
+                                   PairResets pair_resets, std::shared_ptr<RolloutBatchState> batch)
     : env_(std::move(env)),
       seed_(seed),
       max_steps_(max_steps),
+      pair_resets_(pair_resets),
       batch_(std::move(batch)),
       scratch_(std::make_unique<RolloutScratch>()) {
   if (!env_) throw std::invalid_argument("RolloutObjective: environment is null");
   if (max_steps_ < 0) throw std::invalid_argument("RolloutObjective: max_steps must be >= 0");
+  if (pair_resets_ != PairResets::kShared && pair_resets_ != PairResets::kIndependent) {
+    throw std::invalid_argument(
+        "RolloutObjective: pair_resets = " + std::to_string(static_cast<int>(pair_resets_)) +
+        " is not a PairResets (shared or independent)");
+  }
   if (max_steps_ == 0) max_steps_ = env_->max_episode_steps();
   if (batch_->filter.mean.size() == 0) batch_->filter = FilterSnapshot::Identity(env_->observation_size());
 }
@@ -37,7 +61,8 @@ RolloutObjective::RolloutObjective(std::unique_ptr<Environment> env, std::uint64
 int RolloutObjective::dimension() const { return env_->observation_size() * env_->action_size(); }
 
 std::unique_ptr<Objective> RolloutObjective::Clone() const {
-  return std::unique_ptr<Objective>(new RolloutObjective(env_->Clone(), seed_, max_steps_, batch_));
+  return std::unique_ptr<Objective>(
+      new RolloutObjective(env_->Clone(), seed_, max_steps_, pair_resets_, batch_));
 }
 
 void RolloutObjective::BeginBatch(int size, const FilterSnapshot& filter, RolloutMode mode) {
@@ -64,7 +89,8 @@ double RolloutObjective::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, co
                            " outside the batch begun (" + std::to_string(batch_->records.size()) + ")");
   }
   RolloutRecord& record = batch_->records[key.candidate];
-  const std::uint32_t index = mode == RolloutMode::kTrain ? key.pair : key.candidate;
+  const bool shared = mode == RolloutMode::kTrain && pair_resets_ == PairResets::kShared;
+  const std::uint32_t index = shared ? key.pair : key.candidate;
   record.episode = RunEpisode(*env_, x, batch_->filter, ResetSeed(mode, key.iteration, index), max_steps_,
                               mode == RolloutMode::kTrain ? &record.observed : nullptr, scratch_.get());
   return -record.episode.total_return;

@@ -75,12 +75,16 @@ bool TrainerOptions::IsValid(std::string* why) const {
   if (eval_every < 1) return fail("eval_every = " + Str(eval_every) + " must be >= 1");
   if (eval_episodes < 0) return fail("eval_episodes = " + Str(eval_episodes) + " must be >= 0");
   if (episode_steps < 0) return fail("episode_steps = " + Str(episode_steps) + " must be >= 0");
+  if (pair_resets != PairResets::kShared && pair_resets != PairResets::kIndependent) {
+    return fail("pair_resets = " + Str(static_cast<int>(pair_resets)) +
+                " is not a PairResets (shared or independent)");
+  }
   return true;
 }
 
 Trainer::Trainer(std::unique_ptr<Environment> env, std::unique_ptr<Strategy> strategy,
                  const TrainerOptions& options, Evaluator* evaluator)
-    : objective_(std::move(env), options.seed, options.episode_steps),
+    : objective_(std::move(env), options.seed, options.episode_steps, options.pair_resets),
       strategy_(std::move(strategy)),
       options_(options),
       evaluator_(evaluator),

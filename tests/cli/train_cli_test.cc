@@ -244,7 +244,10 @@ TEST_F(TrainCli, BadBudgetsAndFlagsExitTwoNamingThem) {
   EXPECT_NE(o.output.find("--timesteps: 1e+30 must be a whole number from 0 to 9e18"), std::string::npos)
       << o.output;
   const sges_test::Outcome help = Sges("train --help");
-  EXPECT_NE(help.output.find("es (ARS V2-t), sges, ges, asebo, cmaes or sep-cmaes"), std::string::npos)
+  EXPECT_NE(
+      help.output.find("ars (ARS V2-t: Gaussian directions, plain SGD, a reset per rollout), ges, asebo, "
+                       "cmaes or sep-cmaes"),
+      std::string::npos)
       << help.output;
 }
 
@@ -396,10 +399,9 @@ TEST_F(TrainCli, AlgorithmSettingsReachTheStrategy) {
   };
   // Each pair: the default and a setting of the same algorithm; after the 8 warm-up iterations they differ.
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"--algo ges", "--ges-alpha 0.2"},
-      {"--algo asebo", "--asebo-ratio out-over-in"},
-      {"--algo sges", "--step adam"},
-      {"--algo cmaes", "--eigen-gap 1"}};
+      {"--algo ges", "--ges-alpha 0.2"}, {"--algo asebo", "--asebo-ratio out-over-in"},
+      {"--algo sges", "--step adam"},    {"--algo sges", "--pair-resets independent"},
+      {"--algo sges", "--mixing blend"}, {"--algo cmaes", "--eigen-gap 1"}};
   for (const auto& [algo, setting] : cases) {
     SCOPED_TRACE(algo + " " + setting);
     const fs::path plain = Dir("settings_plain"), set = Dir("settings_set");
@@ -421,9 +423,10 @@ TEST_F(TrainCli, AlgorithmSettingsReachTheStrategy) {
   const fs::path old = Dir("settings_old");
   ASSERT_EQ(Sges(base + "--algo ges --iterations 2 --out " + old.string()).status, 0);
   const std::vector<std::string> added = {
-      "step",        "ges-alpha",        "asebo-threshold", "asebo-min-components",
-      "asebo-ratio", "asebo-complement", "asebo-alpha0",    "asebo-truncation",
-      "cmaes-pop",   "eigen-gap",        "cmaes-threads",   "noise-table"};
+      "step",         "ges-alpha",        "asebo-threshold", "asebo-min-components",
+      "asebo-ratio",  "asebo-complement", "asebo-alpha0",    "asebo-truncation",
+      "cmaes-pop",    "eigen-gap",        "cmaes-threads",   "noise-table",
+      "feedback-lag", "empty-group",      "pair-resets",     "mixing"};
   nlohmann::json config = nlohmann::json::parse(sges_test::ReadFile(old / "config.json"));
   const std::string checkpoint = (old / "checkpoint.ckpt").string();
   nlohmann::json state = sges::ReadCheckpoint(checkpoint);
@@ -447,6 +450,64 @@ TEST_F(TrainCli, AlgorithmSettingsReachTheStrategy) {
   // CMA-ES's thread count is not part of a run's identity: the results do not depend on it.
   o = Sges("train --resume " + old.string() + " --iterations 4 --cmaes-threads 2 --quiet");
   EXPECT_EQ(o.status, 0) << o.output;
+}
+
+// --feedback-lag, --algo ars and --preset authors-code set what they say, and change the run.
+TEST_F(TrainCli, TheAuthorsCodesChoicesAndArsReachTheRun) {
+  const std::string base =
+      "train --env Swimmer-v2 --seed 1 --timesteps 0 --episode-steps 100 --eval-episodes 0 --quiet ";
+  const auto config_of = [](const fs::path& dir) {
+    return nlohmann::json::parse(sges_test::ReadFile(dir / "config.json"));
+  };
+  const auto rows = [](const fs::path& dir) {
+    std::istringstream in(Progress(dir));
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);)
+      lines.push_back(line.substr(0, line.rfind(',', line.rfind(',') - 1)));
+    return lines;  // without the timing columns
+  };
+  // The lag first shows at iteration Tw + 1 = 9 (--preset none: Tw = 8), which it draws in the full space.
+  const fs::path plain = Dir("lag_plain"), lag = Dir("lag_on");
+  ASSERT_EQ(Sges(base + "--preset none --iterations 12 --out " + plain.string()).status, 0);
+  ASSERT_EQ(Sges(base + "--preset none --iterations 12 --feedback-lag --out " + lag.string()).status, 0);
+  EXPECT_EQ(config_of(lag)["options"]["feedback-lag"], true);
+  EXPECT_EQ(config_of(plain)["options"]["feedback-lag"], false);
+  const std::vector<std::string> a = rows(plain), b = rows(lag);
+  ASSERT_EQ(a.size(), 13u);
+  ASSERT_EQ(b.size(), 13u);
+  for (int i = 1; i <= 8; ++i) EXPECT_EQ(a[i], b[i]) << "iteration " << i;
+  EXPECT_NE(a[9], b[9]);
+  // ars: Vanilla ES with Gaussian directions, plain SGD and a reset per rollout.
+  const fs::path ars = Dir("ars"), es = Dir("ars_es");
+  ASSERT_EQ(Sges(base + "--algo ars --iterations 3 --out " + ars.string()).status, 0);
+  ASSERT_EQ(Sges(base + "--algo es --iterations 3 --out " + es.string()).status, 0);
+  const nlohmann::json c = config_of(ars);
+  EXPECT_EQ(c["options"]["algo"], "ars");
+  EXPECT_EQ(c["options"]["step"], "sgd");
+  EXPECT_EQ(c["options"]["pair-resets"], "independent");
+  EXPECT_EQ(c["resolved"]["normalization"], "gaussian");
+  EXPECT_EQ(config_of(es)["resolved"]["normalization"], "exact-norm");
+  EXPECT_NE(rows(ars)[3], rows(es)[3]);
+  // authors-code: the three choices, and on Swimmer the blended directions.
+  const fs::path authors = Dir("authors");
+  ASSERT_EQ(Sges(base + "--preset authors-code --iterations 2 --out " + authors.string()).status, 0);
+  const nlohmann::json o = config_of(authors)["options"];
+  EXPECT_EQ(o["preset"], "authors-code");
+  EXPECT_EQ(o["feedback-lag"], true);
+  EXPECT_EQ(o["empty-group"], "skip");
+  EXPECT_EQ(o["pair-resets"], "independent");
+  EXPECT_EQ(o["mixing"], "blend");
+  EXPECT_EQ(config_of(authors)["resolved"]["normalization"], "exact-norm");
+  // A flag still overrides the preset's choice.
+  const fs::path off = Dir("authors_off");
+  ASSERT_EQ(
+      Sges(base + "--preset authors-code --no-feedback-lag --iterations 2 --out " + off.string()).status, 0);
+  EXPECT_EQ(config_of(off)["options"]["feedback-lag"], false);
+  // Values outside the choices are usage errors naming the flag.
+  const sges_test::Outcome bad =
+      Sges(base + "--empty-group ignore --iterations 2 --out " + Dir("bad").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("--empty-group"), std::string::npos) << bad.output;
 }
 
 // progress.csv has its header from the moment it is created: a run killed during its first iteration (here

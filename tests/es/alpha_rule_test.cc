@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+#include <string>
+
 namespace sges {
 namespace {
 
@@ -51,6 +54,46 @@ TEST(AlphaRule, FixedAlphaNeverMoves) {
   AlphaRuleOptions o;
   o.adaptive = false;
   EXPECT_DOUBLE_EQ(UpdateAlpha(0.5, 0.0, 1.0, o), 0.5);
+}
+
+// The authors' RL code: an empty group, or a group whose mean is exactly 0 (their marker of a missing
+// group), leaves alpha as it is; two non-empty groups update it as kFavour does.
+TEST(AlphaRule, SkipLeavesAlphaWhenAGroupIsEmptyOrItsMeanIsZero) {
+  AlphaRuleOptions o;
+  o.empty_group = EmptyGroup::kSkip;
+  EXPECT_EQ(UpdateAlpha(0.5, std::nullopt, 3.0, o), 0.5);
+  EXPECT_EQ(UpdateAlpha(0.5, 3.0, std::nullopt, o), 0.5);
+  EXPECT_EQ(UpdateAlpha(0.5, 0.0, 3.0, o), 0.5);
+  EXPECT_EQ(UpdateAlpha(0.5, 3.0, 0.0, o), 0.5);
+  EXPECT_EQ(UpdateAlpha(0.5, 1.0, 2.0, o), 0.5 * 1.005);
+  EXPECT_EQ(UpdateAlpha(0.5, 2.0, 1.0, o), 0.5 / 1.005);
+  // kFavour moves alpha in all four of the first cases.
+  o.empty_group = EmptyGroup::kFavour;
+  EXPECT_EQ(UpdateAlpha(0.5, 0.0, 3.0, o), 0.5 * 1.005);
+  EXPECT_EQ(UpdateAlpha(0.5, 3.0, 0.0, o), 0.5 / 1.005);
+}
+
+TEST(AlphaRule, EmptyGroupNamesRoundTripAndOthersAreRefused) {
+  for (EmptyGroup g : {EmptyGroup::kFavour, EmptyGroup::kSkip})
+    EXPECT_EQ(EmptyGroupFromString(ToString(g)), g);
+  EXPECT_EQ(ToString(EmptyGroup::kSkip), "skip");
+  EXPECT_THROW(EmptyGroupFromString("ignore"), std::invalid_argument);
+  AlphaRuleOptions o;
+  o.empty_group = static_cast<EmptyGroup>(5);
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "empty_group = 5 is not an EmptyGroup (favour or skip)");
+}
+
+TEST(AlphaRule, OnProgressRisesOnImprovementAndFallsOtherwise) {
+  const AlphaRuleOptions o{0.5, 1.05, 0.8, 0.1, true};
+  EXPECT_EQ(UpdateAlphaOnProgress(0.5, true, o), 0.5 * 1.05);
+  EXPECT_EQ(UpdateAlphaOnProgress(0.5, false, o), 0.5 / 1.05);
+  EXPECT_EQ(UpdateAlphaOnProgress(0.79, true, o), 0.8);
+  EXPECT_EQ(UpdateAlphaOnProgress(0.101, false, o), 0.1);
+  AlphaRuleOptions fixed = o;
+  fixed.adaptive = false;
+  EXPECT_EQ(UpdateAlphaOnProgress(0.5, true, fixed), 0.5);
 }
 
 TEST(AlphaRule, InvalidOptionsNameTheField) {

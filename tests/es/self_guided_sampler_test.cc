@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <tuple>
@@ -213,6 +214,196 @@ TEST(SelfGuidedSampler, ToStringNamesAnExplorationOutsideTheEnumAsInvalid) {
   for (Exploration e : {Exploration::kFullSpace, Exploration::kComplement}) {
     EXPECT_EQ(ExplorationFromString(ToString(e)), e);
   }
+}
+
+// Observes estimate g after an iteration whose directions were set, with best min(f+, f-) per direction.
+void Feed(SelfGuidedSampler& s, const Eigen::VectorXd& g, const DirectionSet& set,
+          const std::vector<double>& best) {
+  SamplerFeedback fb;
+  fb.directions = &set;
+  fb.best_of_pair = best;
+  fb.estimate = &g;
+  s.Observe(fb);
+}
+
+// Draws count directions of iteration stream from table.
+DirectionSet DrawSet(SelfGuidedSampler& s, const NoiseTable& table, std::uint64_t stream, int count,
+                     Normalization norm = Normalization::kGaussian) {
+  DirectionSet set;
+  SampleRequest req;
+  req.seed = 3;
+  req.stream = stream;
+  req.count = count;
+  req.table = &table;
+  req.normalization = norm;
+  s.Sample(req, &set);
+  return set;
+}
+
+// Residual of v after projection on the span of the columns of a, relative to |v|.
+double OutOfSpan(const Eigen::MatrixXd& a, const Eigen::VectorXd& v) {
+  const Eigen::MatrixXd q = a.householderQr().householderQ() * Eigen::MatrixXd::Identity(a.rows(), a.cols());
+  return (v - q * (q.transpose() * v)).norm() / v.norm();
+}
+
+SelfGuidedOptions LagOptions() {
+  SelfGuidedOptions o;
+  o.subspace_dim = 2;
+  o.warmup = 2;
+  o.alpha = AlphaRuleOptions{0.5, 1.05, 0.8, 0.1, true};
+  o.feedback_lag = true;
+  return o;
+}
+
+// With the lag, iteration Tw + 1 draws only full-space directions and leaves alpha as it was (without it,
+// the same history draws subspace directions, and an empty subspace group would move alpha); from Tw + 2 on,
+// iteration t draws from the span of the estimates up to t - 2.
+TEST(SelfGuidedSampler, FeedbackLagDrawsFromTheStateOfOneIterationEarlier) {
+  const NoiseTable table(5, std::int64_t{1} << 16);
+  SelfGuidedSampler lag(kN, LagOptions());
+  SelfGuidedOptions plain_options = LagOptions();
+  plain_options.feedback_lag = false;
+  SelfGuidedSampler plain(kN, plain_options);
+  const Eigen::VectorXd g1 = InitialPoint(1, kN), g2 = InitialPoint(2, kN), g3 = InitialPoint(3, kN);
+  for (const Eigen::VectorXd* g : {&g1, &g2}) {
+    const DirectionSet set = DrawSet(lag, table, 0, 4);
+    Feed(lag, *g, set, {1, 2, 3, 4});
+    Feed(plain, *g, set, {1, 2, 3, 4});
+  }
+  EXPECT_TRUE(lag.subspace_active());
+  EXPECT_FALSE(lag.drawing_from_subspace());
+  EXPECT_TRUE(plain.drawing_from_subspace());
+  const DirectionSet third = DrawSet(lag, table, 2, 40);
+  for (Origin origin : third.origin) EXPECT_EQ(origin, Origin::kFull);
+  int plain_subspace = 0;
+  for (Origin origin : DrawSet(plain, table, 2, 40).origin) plain_subspace += origin == Origin::kSubspace;
+  EXPECT_GT(plain_subspace, 0);
+  Feed(lag, g3, third, std::vector<double>(40, 1.0));
+  EXPECT_EQ(lag.alpha(), 0.5);  // all directions were full-space ones: no update
+  ASSERT_TRUE(lag.drawing_from_subspace());
+  const DirectionSet fourth = DrawSet(lag, table, 3, 60);
+  Eigen::MatrixXd old_span(kN, 2), new_span(kN, 2);
+  old_span << g1, g2;
+  new_span << g2, g3;  // the latest archive (k = 2)
+  int subspace = 0;
+  double worst_new = 0.0;
+  for (int i = 0; i < fourth.size(); ++i) {
+    if (fourth.origin[i] != Origin::kSubspace) continue;
+    ++subspace;
+    const Eigen::VectorXd d = fourth.scale[i] * fourth.Raw(i, kN);
+    EXPECT_LT(OutOfSpan(old_span, d), 1e-10);
+    worst_new = std::max(worst_new, OutOfSpan(new_span, d));
+  }
+  EXPECT_GT(subspace, 0);
+  EXPECT_GT(worst_new, 1e-3);  // not drawn from the latest archive
+}
+
+// The lagged half of the state is saved: a loaded sampler draws what the original draws, and a lagged count
+// that is not one below the latest is refused.
+TEST(SelfGuidedSampler, FeedbackLagStateRoundTrips) {
+  const NoiseTable table(5, std::int64_t{1} << 16);
+  SelfGuidedSampler a(kN, LagOptions());
+  for (int t = 0; t < 5; ++t) {
+    const DirectionSet set = DrawSet(a, table, t, 6);
+    Feed(a, InitialPoint(10 + t, kN), set, {6, 1, 5, 2, 4, 3});
+  }
+  nlohmann::json state;
+  a.SaveState(&state);
+  ASSERT_TRUE(state.contains("lagged"));
+  EXPECT_EQ(state["lagged"]["observed"], 4);
+  SelfGuidedSampler b(kN, LagOptions());
+  b.LoadState(state);
+  const DirectionSet da = DrawSet(a, table, 9, 12), db = DrawSet(b, table, 9, 12);
+  ASSERT_EQ(da.size(), db.size());
+  for (int i = 0; i < da.size(); ++i) {
+    EXPECT_EQ(da.origin[i], db.origin[i]);
+    EXPECT_EQ(da.scale[i] * da.Raw(i, kN), db.scale[i] * db.Raw(i, kN));
+  }
+  state["lagged"]["observed"] = 2;
+  SelfGuidedSampler c(kN, LagOptions());
+  try {
+    c.LoadState(state);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "SelfGuidedSampler: saved lagged observed = 2 must be one below observed = 5");
+  }
+}
+
+SelfGuidedOptions BlendOptions(double alpha0, double alpha_min) {
+  SelfGuidedOptions o;
+  o.subspace_dim = kK;
+  o.warmup = kK;
+  o.mixing = Mixing::kBlend;
+  o.alpha = AlphaRuleOptions{alpha0, 1.05, 0.8, alpha_min, true};
+  return o;
+}
+
+// Each blended direction is alpha u/|u| + (1 - alpha) v/|v|, with v its table slice and u in the span of
+// the archive, scaled to norm sqrt(n) whatever the request's normalisation.
+TEST(SelfGuidedSampler, BlendMixesAUnitSubspaceAndAUnitFullSpaceDirection) {
+  const NoiseTable table(5, std::int64_t{1} << 16);
+  SelfGuidedSampler s(kN, BlendOptions(0.3, 0.1));
+  Eigen::MatrixXd span(kN, kK);
+  for (int t = 0; t < kK; ++t) {
+    span.col(t) = InitialPoint(20 + t, kN);
+    Feed(s, span.col(t), DrawSet(s, table, t, 3), {1, 2, 3});
+  }
+  ASSERT_TRUE(s.drawing_from_subspace());
+  const double alpha = s.alpha();
+  SampleRequest req;
+  req.seed = 3;
+  req.stream = 7;
+  req.count = 20;
+  req.table = &table;
+  DirectionSet set;
+  s.Sample(req, &set);
+  const TableSlices slices(req, kN);
+  ASSERT_EQ(set.size(), 20);
+  for (int i = 0; i < set.size(); ++i) {
+    EXPECT_EQ(set.origin[i], Origin::kSubspace);
+    const Eigen::VectorXd raw = set.Raw(i, kN);
+    EXPECT_NEAR((set.scale[i] * raw).norm(), std::sqrt(double(kN)), 1e-12);
+    const Eigen::Map<const Eigen::VectorXd> v(slices(static_cast<std::uint64_t>(i)), kN);
+    const Eigen::VectorXd u = raw - (1.0 - alpha) / v.norm() * v;  // alpha u/|u|
+    EXPECT_NEAR(u.norm(), alpha, 1e-12);
+    EXPECT_LT(OutOfSpan(span, u), 1e-10);
+  }
+}
+
+// alpha rises when an iteration's best value beats the previous iteration's and falls otherwise; below
+// alpha = 0.01 the directions are plain full-space ones.
+TEST(SelfGuidedSampler, BlendMovesAlphaWithTheBestValueAndFallsBackBelowOnePercent) {
+  const NoiseTable table(5, std::int64_t{1} << 16);
+  SelfGuidedSampler s(kN, BlendOptions(0.5, 0.005));
+  for (int t = 0; t < kK; ++t) Feed(s, InitialPoint(30 + t, kN), DrawSet(s, table, t, 3), {5, 4, 6});
+  EXPECT_EQ(s.alpha(), 0.5);                                          // no updates in the warm-up
+  Feed(s, InitialPoint(40, kN), DrawSet(s, table, 2, 3), {7, 3, 9});  // best 3 < 4
+  EXPECT_EQ(s.alpha(), 0.5 * 1.05);
+  Feed(s, InitialPoint(41, kN), DrawSet(s, table, 3, 3), {3.5, 8, 9});  // best 3.5 > 3
+  EXPECT_EQ(s.alpha(), 0.5 * 1.05 / 1.05);
+  nlohmann::json state;
+  s.SaveState(&state);
+  EXPECT_EQ(state["previous_best"], 3.5);
+  // Drive alpha below 0.01 with iterations that never improve.
+  for (int t = 0; t < 100; ++t) Feed(s, InitialPoint(50 + t, kN), DrawSet(s, table, 4 + t, 3), {10, 10, 10});
+  ASSERT_LT(s.alpha(), 0.01);
+  for (Origin origin : DrawSet(s, table, 200, 10).origin) EXPECT_EQ(origin, Origin::kFull);
+}
+
+TEST(SelfGuidedSampler, BlendNeedsFullSpaceExplorationAndNamesParse) {
+  SelfGuidedOptions o = BlendOptions(0.5, 0.1);
+  o.exploration = Exploration::kComplement;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(kN, &why));
+  EXPECT_EQ(why,
+            "mixing = blend takes its other part from the full space: exploration = complement must be full");
+  o = BlendOptions(0.5, 0.1);
+  o.mixing = static_cast<Mixing>(4);
+  EXPECT_FALSE(o.IsValid(kN, &why));
+  EXPECT_EQ(why, "mixing = 4 is not a Mixing (choose or blend)");
+  for (Mixing m : {Mixing::kChoose, Mixing::kBlend}) EXPECT_EQ(MixingFromString(ToString(m)), m);
+  EXPECT_THROW(MixingFromString("mix"), std::invalid_argument);
 }
 
 }  // namespace

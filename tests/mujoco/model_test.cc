@@ -119,6 +119,94 @@ TEST_F(ModelTest, HopperAndWalkerStartWithRootzAtItsReference) {
   }
 }
 
+// Gym 0.15.3's joint ranges (its XML compiled by MuJoCo 2.2.2), in the units its files are written in:
+// radians for HalfCheetah, degrees for the others. Root joints are unlimited and not listed.
+struct JointRange {
+  const char* joint;
+  double lo, hi;
+};
+struct ModelRanges {
+  const char* file;
+  bool degrees;
+  std::vector<JointRange> ranges;
+};
+
+const std::vector<ModelRanges>& GymJointRanges() {
+  static const std::vector<ModelRanges> ranges = {
+      {"half_cheetah.xml",
+       false,
+       {{"bthigh", -0.52, 1.05},
+        {"bshin", -0.785, 0.785},
+        {"bfoot", -0.4, 0.785},
+        {"fthigh", -1, 0.7},
+        {"fshin", -1.2, 0.87},
+        {"ffoot", -0.5, 0.5}}},
+      {"swimmer.xml", true, {{"rot2", -100, 100}, {"rot3", -100, 100}}},
+      {"ant.xml",
+       true,
+       {{"hip_1", -30, 30},
+        {"hip_2", -30, 30},
+        {"hip_3", -30, 30},
+        {"hip_4", -30, 30},
+        {"ankle_1", 30, 70},
+        {"ankle_4", 30, 70},
+        {"ankle_2", -70, -30},
+        {"ankle_3", -70, -30}}},
+      {"humanoid.xml",
+       true,
+       {{"abdomen_z", -45, 45},
+        {"abdomen_y", -75, 30},
+        {"abdomen_x", -35, 35},
+        {"right_hip_x", -25, 5},
+        {"left_hip_x", -25, 5},
+        {"right_hip_z", -60, 35},
+        {"left_hip_z", -60, 35},
+        {"right_hip_y", -110, 20},
+        {"left_hip_y", -110, 20},
+        {"right_knee", -160, -2},
+        {"left_knee", -160, -2},
+        {"right_shoulder1", -85, 60},
+        {"right_shoulder2", -85, 60},
+        {"left_shoulder1", -60, 85},
+        {"left_shoulder2", -60, 85},
+        {"right_elbow", -90, 50},
+        {"left_elbow", -90, 50}}},
+      {"hopper.xml", true, {{"thigh_joint", -150, 0}, {"leg_joint", -150, 0}, {"foot_joint", -45, 45}}},
+      {"walker2d.xml",
+       true,
+       {{"thigh_joint", -150, 0},
+        {"leg_joint", -150, 0},
+        {"thigh_left_joint", -150, 0},
+        {"leg_left_joint", -150, 0},
+        {"foot_joint", -45, 45},
+        {"foot_left_joint", -45, 45}}},
+  };
+  return ranges;
+}
+
+TEST_F(ModelTest, EveryJointRangeIsGyms) {
+  constexpr double kPi = 3.14159265358979323846;
+  for (const ModelRanges& model : GymJointRanges()) {
+    SCOPED_TRACE(model.file);
+    ModelPtr m = LoadModelFile(model.file);
+    // Every limited hinge is in the table, and every joint in the table is a limited hinge.
+    int limited_hinges = 0;
+    for (int j = 0; j < m->njnt; ++j) limited_hinges += m->jnt_type[j] == mjJNT_HINGE && m->jnt_limited[j];
+    EXPECT_EQ(limited_hinges, static_cast<int>(model.ranges.size()));
+    for (const JointRange& r : model.ranges) {
+      SCOPED_TRACE(r.joint);
+      const int j = mj_name2id(m.get(), mjOBJ_JOINT, r.joint);
+      ASSERT_GE(j, 0) << "no such joint";
+      EXPECT_EQ(m->jnt_type[j], mjJNT_HINGE);
+      EXPECT_TRUE(m->jnt_limited[j]);
+      // MuJoCo stores hinge ranges in radians; the compiler converts degrees by pi / 180 in double.
+      const double scale = model.degrees ? kPi / 180.0 : 1.0;
+      EXPECT_NEAR(m->jnt_range[2 * j], r.lo * scale, 1e-12);
+      EXPECT_NEAR(m->jnt_range[2 * j + 1], r.hi * scale, 1e-12);
+    }
+  }
+}
+
 TEST_F(ModelTest, LoadModelFileSharesOneModelPerPath) {
   ModelPtr a = LoadModelFile("hopper.xml");
   ModelPtr b = LoadModelFile("hopper.xml");

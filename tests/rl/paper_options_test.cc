@@ -4,13 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 
 namespace sges::rl {
 namespace {
 
 // A preset whose numbers all differ, so that a number put into another field shows.
-RlPreset Distinct() { return {"Test-v0", 0.003, 0.05, 16, 12, 7, 24, 600, 10'000'000, true, ""}; }
+RlPreset Distinct() { return {"Test-v0", 0.003, 0.05, 16, 12, 7, 24, 600, 10'000'000, true}; }
 
 TEST(PaperOptions, SgesTakesEachPresetNumberIntoItsField) {
   const SgesOptions o = PaperSgesOptions(Distinct(), 42);
@@ -77,6 +78,56 @@ TEST(PaperOptions, EveryPresetGivesOptionsTheFactoriesAccept) {
     std::string why;
     EXPECT_TRUE(PaperTrainerOptions(p, 1).IsValid(&why)) << p.env << ": " << why;
   }
+}
+
+// What the authors' code ran: the paper's options plus the feedback lag, the skipped update on an empty
+// group and a reset per rollout; per task, the other settings of the RL issue (d, e, f).
+TEST(AuthorsCodeOptions, AddTheAuthorsChoicesToThePapersOptions) {
+  for (const char* env : {"HalfCheetah-v2", "Swimmer-v2", "Ant-v2", "Humanoid-v2"}) {
+    SCOPED_TRACE(env);
+    const SgesOptions paper = PaperSgesOptions(AuthorsCodePreset(env), 3);
+    const SgesOptions o = AuthorsCodeSgesOptions(env, 3);
+    EXPECT_TRUE(o.sampler.feedback_lag);
+    EXPECT_EQ(o.sampler.alpha.empty_group, EmptyGroup::kSkip);
+    EXPECT_EQ(o.sampler.mixing, std::string(env) == "Swimmer-v2" ? Mixing::kBlend : Mixing::kChoose);
+    EXPECT_EQ(o.es.normalization,
+              std::string(env) == "Humanoid-v2" ? Normalization::kGaussian : Normalization::kExactNorm);
+    EXPECT_EQ(o.es.num_directions, paper.es.num_directions);
+    EXPECT_EQ(o.step.learning_rate, paper.step.learning_rate);
+    EXPECT_EQ(o.sampler.warmup, paper.sampler.warmup);
+    const TrainerOptions t = AuthorsCodeTrainerOptions(env, 3);
+    EXPECT_EQ(t.pair_resets, PairResets::kIndependent);
+    EXPECT_EQ(t.max_timesteps, PresetFor(env).timesteps);
+    EXPECT_EQ(PaperTrainerOptions(PresetFor(env), 3).pair_resets, PairResets::kShared);
+  }
+  EXPECT_FALSE(PaperSgesOptions(PresetFor("HalfCheetah-v2"), 3).sampler.feedback_lag);
+}
+
+// The authors' Ant command lost its settings, so Ant ran HalfCheetah's numbers with Ant's budget.
+TEST(AuthorsCodeOptions, AntRunsHalfCheetahsNumbers) {
+  const RlPreset ant = AuthorsCodePreset("Ant-v2"), cheetah = PresetFor("HalfCheetah-v2");
+  EXPECT_EQ(ant.env, "Ant-v2");
+  EXPECT_EQ(ant.learning_rate, cheetah.learning_rate);
+  EXPECT_EQ(ant.sigma, cheetah.sigma);
+  EXPECT_EQ(ant.num_directions, cheetah.num_directions);
+  EXPECT_EQ(ant.num_elite, cheetah.num_elite);
+  EXPECT_EQ(ant.subspace_dim, cheetah.subspace_dim);
+  EXPECT_EQ(ant.warmup, cheetah.warmup);
+  EXPECT_EQ(ant.timesteps, PresetFor("Ant-v2").timesteps);
+  EXPECT_EQ(ant.iterations, PresetFor("Ant-v2").iterations);
+  EXPECT_EQ(AuthorsCodePreset("HalfCheetah-v2").learning_rate, cheetah.learning_rate);
+  EXPECT_THROW(AuthorsCodePreset("Pendulum-v0"), std::invalid_argument);
+}
+
+TEST(ArsOptions, AreVanillaEsWithGaussianDirectionsAndPlainSgd) {
+  const VanillaEsOptions v = PaperVanillaEsOptions(Distinct(), 4);
+  const VanillaEsOptions a = ArsOptions(Distinct(), 4);
+  EXPECT_EQ(a.es.normalization, Normalization::kGaussian);
+  EXPECT_EQ(a.step.kind, StepKind::kSgd);
+  EXPECT_EQ(a.es.num_elite, v.es.num_elite);
+  EXPECT_TRUE(a.es.normalize_by_std);
+  EXPECT_EQ(a.step.learning_rate, v.step.learning_rate);
+  EXPECT_EQ(a.es.sigma, v.es.sigma);
 }
 
 }  // namespace

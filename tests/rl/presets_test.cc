@@ -10,9 +10,8 @@ namespace sges::rl {
 namespace {
 
 // The authors' settings as ../shared/paper/notes.md records them (its table of the sges.py runs) and the
-// budgets of the paper's Table 2; a preset that drifts from them changes what `--preset paper` means. The
-// one deliberate difference is Humanoid's eta (0.0005 for the authors' 0.075, which did not learn here); its
-// caveat is checked below.
+// budgets of the paper's Table 2; a preset that drifts from them changes what `--preset paper` means.
+// Humanoid's eta is the authors' 0.075 times sigma: their Humanoid estimate is not divided by sigma.
 TEST(Presets, PaperTasksCarryTheAuthorsSettings) {
   struct Row {
     const char* env;
@@ -24,7 +23,7 @@ TEST(Presets, PaperTasksCarryTheAuthorsSettings) {
       {"HalfCheetah-v2", 0.003, 0.05, 16, 12, 12, 24, 600, 10'000'000},
       {"Swimmer-v2", 0.005, 0.15, 1, 1, 1, 4, 400, 500'000},
       {"Ant-v2", 0.001, 0.02, 60, 20, 20, 40, 600, 20'000'000},
-      {"Humanoid-v2", 0.0005, 0.0075, 230, 230, 100, 100, 800, 30'000'000},
+      {"Humanoid-v2", 0.075 * 0.0075, 0.0075, 230, 230, 100, 100, 800, 30'000'000},
   };
   for (const Row& r : rows) {
     const RlPreset& p = PresetFor(r.env);
@@ -37,18 +36,6 @@ TEST(Presets, PaperTasksCarryTheAuthorsSettings) {
     EXPECT_EQ(p.warmup, r.warmup) << r.env;
     EXPECT_EQ(p.iterations, r.iterations) << r.env;
     EXPECT_EQ(p.timesteps, r.timesteps) << r.env;
-  }
-}
-
-// Humanoid's eta departs from the authors' 0.075 (docs/rl_results.md: it did not learn in 8e6 timesteps, and
-// 0.0005 reached 4939, 4731, 1821, 4579 and 4434 at 3e7); the printed caveat must say so and name the
-// authors' value, since `--preset paper` otherwise reads as theirs.
-TEST(Presets, HumanoidCaveatNamesTheAuthorsEta) {
-  const RlPreset& p = PresetFor("Humanoid-v2");
-  EXPECT_NE(p.caveat.find("0.0005"), std::string::npos) << p.caveat;
-  EXPECT_NE(p.caveat.find("--lr 0.075"), std::string::npos) << p.caveat;
-  for (const char* env : {"HalfCheetah-v2", "Swimmer-v2", "Ant-v2"}) {
-    EXPECT_TRUE(PresetFor(env).caveat.empty()) << env;
   }
 }
 

@@ -59,6 +59,41 @@ TEST(RolloutObjective, PairsShareAResetAndEvaluationEpisodesDoNot) {
   EXPECT_NE(f.ResetSeed(RolloutMode::kTrain, 5, 0), f.ResetSeed(RolloutMode::kEvaluate, 5, 0));
 }
 
+// With independent resets the two members of a pair start from different states (their returns under one
+// policy differ), each from the reset seed of its own candidate index; evaluation episodes are unchanged.
+TEST(RolloutObjective, IndependentResetsGiveEachMemberOfAPairItsOwnStart) {
+  RolloutObjective shared(std::make_unique<PointEnv>(), 11);
+  RolloutObjective own(std::make_unique<PointEnv>(), 11, 0, PairResets::kIndependent);
+  EXPECT_EQ(own.pair_resets(), PairResets::kIndependent);
+  const Eigen::VectorXd x = Steer();
+  shared.BeginBatch(4, FilterSnapshot::Identity(4), RolloutMode::kTrain);
+  own.BeginBatch(4, FilterSnapshot::Identity(4), RolloutMode::kTrain);
+  const double a0 = own.Evaluate(x, EvalKey{5, 0, 0});
+  const double a1 = own.Evaluate(x, EvalKey{5, 1, 0});
+  EXPECT_NE(a0, a1);
+  // Candidate c starts where a shared pair of index c does.
+  EXPECT_EQ(a0, shared.Evaluate(x, EvalKey{5, 0, 0}));
+  EXPECT_EQ(a1, shared.Evaluate(x, EvalKey{5, 2, 1}));
+  EXPECT_EQ(own.Evaluate(x, EvalKey{5, 3, 1}), shared.Evaluate(x, EvalKey{5, 0, 3}));
+  own.BeginBatch(2, FilterSnapshot::Identity(4), RolloutMode::kEvaluate);
+  shared.BeginBatch(2, FilterSnapshot::Identity(4), RolloutMode::kEvaluate);
+  EXPECT_EQ(own.Evaluate(x, EvalKey{5, 1, 0}), shared.Evaluate(x, EvalKey{5, 1, 0}));
+  // Clones keep the choice.
+  own.BeginBatch(2, FilterSnapshot::Identity(4), RolloutMode::kTrain);
+  std::unique_ptr<Objective> clone = own.Clone();
+  EXPECT_EQ(clone->Evaluate(x, EvalKey{5, 1, 0}), a1);
+}
+
+TEST(RolloutObjective, PairResetsNamesRoundTrip) {
+  for (PairResets r : {PairResets::kShared, PairResets::kIndependent}) {
+    EXPECT_EQ(PairResetsFromString(ToString(r)), r);
+  }
+  EXPECT_EQ(ToString(PairResets::kIndependent), "independent");
+  EXPECT_THROW(PairResetsFromString("paired"), std::invalid_argument);
+  EXPECT_THROW(RolloutObjective(std::make_unique<PointEnv>(), 1, 0, static_cast<PairResets>(7)),
+               std::invalid_argument);
+}
+
 TEST(RolloutObjective, ClonesWriteTheSharedBatch) {
   RolloutObjective f(std::make_unique<PointEnv>(), 11);
   f.BeginBatch(2, FilterSnapshot::Identity(4), RolloutMode::kTrain);

@@ -29,8 +29,7 @@ std::unique_ptr<GradientEs> RlSges(std::uint64_t seed) {
                      /*warmup=*/4,
                      /*iterations=*/0,
                      /*timesteps=*/0,
-                     false,
-                     ""};
+                     false};
   SgesOptions o = PaperSgesOptions(toy, seed);
   o.es.noise_table_size = NoiseTable::kBlockSize;
   return MakeSges(Eigen::VectorXd::Zero(8), o);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "sges/es/factories.h"
 #include "sges/rl/presets.h"
@@ -23,5 +24,24 @@ VanillaEsOptions PaperVanillaEsOptions(const RlPreset& preset, std::uint64_t see
 /// Returns trainer options with the preset's budget (its timesteps and iteration cap) and seed; evaluation
 /// and episode length keep TrainerOptions' defaults, which are `sges train`'s.
 TrainerOptions PaperTrainerOptions(const RlPreset& preset, std::uint64_t seed);
+
+/// Returns the preset the authors' run script actually ran for env: the paper's, except on Ant-v2, whose
+/// command lost its settings to a missing line continuation and so ran HalfCheetah-v2's eta, sigma, P, b, k
+/// and Tw (with Ant-v2's budget and iteration cap). Throws std::invalid_argument naming env if it has no
+/// preset.
+RlPreset AuthorsCodePreset(const std::string& env);
+
+/// Returns SGES's options as the authors' code ran env: PaperSgesOptions of AuthorsCodePreset(env) with
+/// the sampler's feedback_lag on and EmptyGroup::kSkip; on Humanoid-v2 Gaussian-scaled directions (that
+/// path does not rescale them to norm sqrt(n)); on Swimmer-v2 Mixing::kBlend.
+SgesOptions AuthorsCodeSgesOptions(const std::string& env, std::uint64_t seed);
+
+/// Returns the trainer options of those runs: PaperTrainerOptions with PairResets::kIndependent.
+TrainerOptions AuthorsCodeTrainerOptions(const std::string& env, std::uint64_t seed);
+
+/// Returns ARS V2-t's options (Mania et al. 2018) on preset's task: Gaussian directions, the elite b and
+/// the division by the reward std of the preset, and plain SGD with the preset's eta (ARS's step size is
+/// eta / (2 sigma)). Train it with PairResets::kIndependent, as ARS rolls out.
+VanillaEsOptions ArsOptions(const RlPreset& preset, std::uint64_t seed);
 
 }  // namespace sges::rl

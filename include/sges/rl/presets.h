@@ -19,7 +19,6 @@ struct RlPreset {
   int iterations;          ///< Iteration cap of the authors' runs.
   std::int64_t timesteps;  ///< Budget of the paper's Table 2.
   bool from_paper;         ///< False for tasks the paper did not run (our settings, after ARS).
-  std::string caveat;      ///< What we measured against the preset, printed when it is used; or empty.
 };
 
 /// Returns the presets of the six tasks.

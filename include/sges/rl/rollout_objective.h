@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "sges/objective.h"
@@ -18,9 +19,20 @@ struct RolloutRecord {
 
 /// Whether a batch trains (reset noise per antithetic pair, observations recorded) or evaluates.
 enum class RolloutMode {
-  kTrain,     ///< Reset seed from (seed, iteration, pair): both members of a pair see the same start.
+  kTrain,     ///< Reset seed from (seed, iteration, pair or candidate, as PairResets says); observed.
   kEvaluate,  ///< Reset seed from (seed, iteration, episode) in a separate stream; nothing is recorded.
 };
+
+/// Where the two members of an antithetic pair start in a training batch.
+enum class PairResets {
+  kShared,       ///< One reset seed per pair: theta + sigma eps and theta - sigma eps start alike.
+  kIndependent,  ///< One reset seed per candidate, as the authors' RL code and ARS roll out.
+};
+
+/// Returns "shared" or "independent"; "invalid PairResets (n)" for n outside them.
+std::string ToString(PairResets resets);
+/// Parses "shared" or "independent"; throws std::invalid_argument naming the value otherwise.
+PairResets PairResetsFromString(const std::string& text);
 
 /// The shared, per-batch side of a RolloutObjective: the frozen filter and one record per candidate.
 ///
@@ -36,7 +48,8 @@ struct RolloutBatchState {
 class RolloutObjective final : public Objective {
  public:
   /// Takes a prototype environment; episodes last at most max_steps (0: the task's own limit).
-  RolloutObjective(std::unique_ptr<Environment> env, std::uint64_t seed, int max_steps = 0);
+  RolloutObjective(std::unique_ptr<Environment> env, std::uint64_t seed, int max_steps = 0,
+                   PairResets pair_resets = PairResets::kShared);
   int dimension() const override;
   double Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const EvalKey& key) const override;
   ThreadSafety thread_safety() const override { return ThreadSafety::kNone; }
@@ -58,17 +71,20 @@ class RolloutObjective final : public Objective {
   Environment& environment() const { return *env_; }
   /// Returns the episode step cap.
   int max_steps() const { return max_steps_; }
+  /// Returns where the members of a training pair start.
+  PairResets pair_resets() const { return pair_resets_; }
   /// Returns the reset seed of a training pair or an evaluation episode; throws std::invalid_argument if mode
   /// is no RolloutMode.
   std::uint64_t ResetSeed(RolloutMode mode, std::uint64_t iteration, std::uint32_t index) const;
 
  private:
   RolloutObjective(std::unique_ptr<Environment> env, std::uint64_t seed, int max_steps,
-                   std::shared_ptr<RolloutBatchState> batch);
+                   PairResets pair_resets, std::shared_ptr<RolloutBatchState> batch);
 
   std::unique_ptr<Environment> env_;
   std::uint64_t seed_;
   int max_steps_;
+  PairResets pair_resets_;
   std::shared_ptr<RolloutBatchState> batch_;
   std::unique_ptr<RolloutScratch> scratch_;
 };

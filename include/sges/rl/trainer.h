@@ -23,6 +23,7 @@ struct TrainerOptions {
   int eval_every = 10;              ///< Evaluate every this many iterations (and after the last).
   int eval_episodes = 20;           ///< Evaluation episodes, filter frozen, not counted in timesteps.
   int episode_steps = 0;            ///< Step cap of an episode (0: the task's limit, 1000).
+  PairResets pair_resets = PairResets::kShared;  ///< Where the members of a training pair start.
 
   /// Returns true if usable; otherwise writes the offending field and value to why.
   bool IsValid(std::string* why) const;
