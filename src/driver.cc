@@ -189,6 +189,7 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
     if (options.record_loss) row.loss = monitor(strategy.current());
     consider(row.loss, strategy.current());
     result.history.push_back(row);
+    if (options.on_row) options.on_row(row);
   }
   bool stopped = result.history.size() == 1 && !previous && stops_at_iterate(result.history.back().loss);
 
@@ -198,13 +199,12 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
   std::vector<double> values, probe_values;
   std::vector<Eigen::VectorXd> probes;
 
-  auto snapshot = [&] {
-    RunResult r = result;
-    r.iterations = strategy.iteration();
-    r.final_x = strategy.current();
-    r.final_loss = r.history.back().loss;
-    r.seconds = elapsed();
-    return r;
+  // The result so far, updated in place for a checkpoint (a copy would cost the whole history each time).
+  auto update_so_far = [&] {
+    result.iterations = strategy.iteration();
+    result.final_x = strategy.current();
+    result.final_loss = result.history.back().loss;
+    result.seconds = elapsed();
   };
   while (!stopped) {
     if (options.stop_requested && options.stop_requested->load()) {
@@ -300,6 +300,7 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
     row.seconds = elapsed();
     result.history.push_back(row);
     result.iterations = strategy.iteration();
+    if (options.on_row) options.on_row(row);
     if (options.on_iteration && !options.on_iteration(row, strategy)) {
       result.termination = Termination::kUserStopped;
       break;
@@ -311,7 +312,8 @@ RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const 
     }
     if (options.on_checkpoint && options.checkpoint_every > 0 &&
         row.iteration % options.checkpoint_every == 0) {
-      options.on_checkpoint(snapshot(), strategy);
+      update_so_far();
+      options.on_checkpoint(result, strategy);
     }
   }
   result.iterations = strategy.iteration();
@@ -340,12 +342,7 @@ Eigen::VectorXd Eig(const nlohmann::json& j) {
 }
 }  // namespace
 
-nlohmann::json ToJson(const RunResult& r) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (const IterationRecord& h : r.history) {
-    rows.push_back(
-        {h.iteration, h.evaluations, h.loss, h.alpha, h.subspace_fraction, h.cosine, h.variance, h.seconds});
-  }
+nlohmann::json ToJsonWithoutHistory(const RunResult& r) {
   return {{"termination", ToString(r.termination)},
           {"message", r.message},
           {"best_x", Vec(r.best_x)},
@@ -354,11 +351,56 @@ nlohmann::json ToJson(const RunResult& r) {
           {"final_loss", r.final_loss},
           {"evaluations", r.evaluations},
           {"iterations", r.iterations},
-          {"seconds", r.seconds},
-          {"history", rows}};
+          {"seconds", r.seconds}};
 }
 
+nlohmann::json ToJson(const RunResult& r) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const IterationRecord& h : r.history) {
+    rows.push_back(
+        {h.iteration, h.evaluations, h.loss, h.alpha, h.subspace_fraction, h.cosine, h.variance, h.seconds});
+  }
+  nlohmann::json doc = ToJsonWithoutHistory(r);
+  doc["history"] = std::move(rows);
+  return doc;
+}
+
+namespace {
+
+// Reads the history rows of ToJson.
+std::vector<IterationRecord> HistoryFromJson(const nlohmann::json& rows) {
+  std::vector<IterationRecord> history;
+  for (const auto& row : rows) {
+    if (!row.is_array() || row.size() != 8) throw std::invalid_argument("history rows must have 8 fields");
+    IterationRecord h;
+    h.iteration = JsonCounter(row[0]);
+    h.evaluations = JsonCounter(row[1]);
+    h.loss = Num(row[2]);
+    h.alpha = Num(row[3]);
+    h.subspace_fraction = Num(row[4]);
+    h.cosine = Num(row[5]);
+    h.variance = Num(row[6]);
+    h.seconds = Num(row[7]);
+    history.push_back(h);
+  }
+  return history;
+}
+
+}  // namespace
+
 RunResult RunResultFromJson(const nlohmann::json& doc) {
+  std::vector<IterationRecord> history;
+  try {
+    history = HistoryFromJson(doc.at("history"));
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("run result: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("run result: ") + e.what());
+  }
+  return RunResultFromJson(doc, std::move(history));
+}
+
+RunResult RunResultFromJson(const nlohmann::json& doc, std::vector<IterationRecord> history) {
   try {
     RunResult r;
     r.message = doc.at("message").get<std::string>();
@@ -382,23 +424,14 @@ RunResult RunResultFromJson(const nlohmann::json& doc) {
       throw std::invalid_argument("best_x has " + Str(static_cast<std::int64_t>(r.best_x.size())) +
                                   " entries, final_x " + Str(static_cast<std::int64_t>(r.final_x.size())));
     }
-    for (const auto& row : doc.at("history")) {
-      if (!row.is_array() || row.size() != 8) throw std::invalid_argument("history rows must have 8 fields");
-      IterationRecord h;
-      h.iteration = JsonCounter(row[0]);
-      h.evaluations = JsonCounter(row[1]);
+    r.history = std::move(history);
+    for (std::size_t i = 0; i < r.history.size(); ++i) {
+      const IterationRecord& h = r.history[i];
       if (h.iteration < 0 || h.evaluations < 0) {
-        throw std::invalid_argument("history row " + Str(static_cast<std::int64_t>(r.history.size())) +
+        throw std::invalid_argument("history row " + Str(static_cast<std::int64_t>(i)) +
                                     " has iteration = " + Str(h.iteration) +
                                     " and evaluations = " + Str(h.evaluations) + "; both must be >= 0");
       }
-      h.loss = Num(row[2]);
-      h.alpha = Num(row[3]);
-      h.subspace_fraction = Num(row[4]);
-      h.cosine = Num(row[5]);
-      h.variance = Num(row[6]);
-      h.seconds = Num(row[7]);
-      r.history.push_back(h);
     }
     if (r.history.empty()) throw std::invalid_argument("history is empty");
     // Minimize writes one row per iteration from the start, and the counters of the last one; it spends no

@@ -34,23 +34,42 @@ const char* HistoryCsvHeader() {
   return "iteration,evaluations,loss,alpha,subspace_fraction,cosine,variance,seconds";
 }
 
+namespace {
+
+void WriteRow(std::ostream& out, const IterationRecord& r) {
+  out << r.iteration << ',' << r.evaluations << ',';
+  Field(out, r.loss);
+  out << ',';
+  Field(out, r.alpha);
+  out << ',';
+  Field(out, r.subspace_fraction);
+  out << ',';
+  Field(out, r.cosine);
+  out << ',';
+  Field(out, r.variance);
+  out << ',';
+  Field(out, r.seconds);
+  out << '\n';
+}
+
+}  // namespace
+
 void WriteHistoryCsv(std::ostream& out, const std::vector<IterationRecord>& history) {
   out << HistoryCsvHeader() << '\n';
-  for (const IterationRecord& r : history) {
-    out << r.iteration << ',' << r.evaluations << ',';
-    Field(out, r.loss);
-    out << ',';
-    Field(out, r.alpha);
-    out << ',';
-    Field(out, r.subspace_fraction);
-    out << ',';
-    Field(out, r.cosine);
-    out << ',';
-    Field(out, r.variance);
-    out << ',';
-    Field(out, r.seconds);
-    out << '\n';
-  }
+  for (const IterationRecord& r : history) WriteRow(out, r);
+}
+
+HistoryCsvAppender::HistoryCsvAppender(const std::string& path, const std::vector<IterationRecord>& rows)
+    : path_(path) {
+  WriteHistoryCsvFile(path, rows);
+  out_.open(path, std::ios::app);
+  if (!out_) throw std::runtime_error("cannot write '" + path + "'");
+}
+
+void HistoryCsvAppender::Append(const IterationRecord& row) {
+  WriteRow(out_, row);
+  out_.flush();
+  if (!out_) throw std::runtime_error("cannot write '" + path_ + "'");
 }
 
 void WriteHistoryCsvFile(const std::string& path, const std::vector<IterationRecord>& history) {
@@ -59,7 +78,7 @@ void WriteHistoryCsvFile(const std::string& path, const std::vector<IterationRec
   WriteFileAtomically(path, os.str());
 }
 
-std::vector<IterationRecord> ReadHistoryCsvFile(const std::string& path) {
+std::vector<IterationRecord> ReadHistoryCsvFile(const std::string& path, std::int64_t max_rows) {
   std::istringstream in(ReadFile(path));
   std::string line;
   if (!std::getline(in, line) || line != HistoryCsvHeader()) {
@@ -67,7 +86,7 @@ std::vector<IterationRecord> ReadHistoryCsvFile(const std::string& path) {
   }
   std::vector<IterationRecord> rows;
   int number = 1;
-  while (std::getline(in, line)) {
+  while ((max_rows < 0 || static_cast<std::int64_t>(rows.size()) < max_rows) && std::getline(in, line)) {
     ++number;
     if (line.empty()) continue;
     std::vector<std::string> f;

@@ -376,6 +376,41 @@ TEST(Minimize, ANewObjectiveAtTheSameAddressIsClonedAnew) {
   }
 }
 
+// on_row sees every row as it joins the history, row 0 included, in order; a continued run reports only
+// its new rows. A result written without its history reads back with the history given apart.
+TEST(Minimize, OnRowSeesEachRowOnceAndTheResultReadsBackWithItsHistoryApart) {
+  const Sphere f(10);
+  VanillaEsOptions o;
+  o.es.num_directions = 5;
+  o.es.sigma = 0.01;
+  o.es.noise_table_size = NoiseTable::kBlockSize;
+  o.step.learning_rate = 0.05;
+  RunOptions run;
+  run.max_iterations = 4;
+  std::vector<IterationRecord> seen;
+  run.on_row = [&](const IterationRecord& row) { seen.push_back(row); };
+  auto strategy = MakeVanillaEs(Eigen::VectorXd::Ones(10), o);
+  SerialEvaluator serial;
+  const RunResult first = Minimize(*strategy, f, serial, run);
+  ASSERT_EQ(seen.size(), 5u);
+  for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_TRUE(seen[i].SameAs(first.history[i])) << i;
+  const nlohmann::json doc = ToJsonWithoutHistory(first);
+  EXPECT_FALSE(doc.contains("history"));
+  const RunResult back = RunResultFromJson(nlohmann::json::parse(doc.dump()), first.history);
+  EXPECT_EQ(back.iterations, first.iterations);
+  EXPECT_EQ(back.best_x, first.best_x);
+  ASSERT_EQ(back.history.size(), first.history.size());
+  // The history must fit the counters, as in RunResultFromJson(doc).
+  EXPECT_THROW(RunResultFromJson(doc, {first.history.begin(), first.history.end() - 1}),
+               std::invalid_argument);
+  seen.clear();
+  run.max_iterations = 6;
+  const RunResult second = Minimize(*strategy, f, serial, run, &back);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0].iteration, 5);
+  EXPECT_TRUE(seen[1].SameAs(second.history.back()));
+}
+
 // JSON text writes best_value's +inf (no finite value seen yet) as null; it must read back as +inf, or a
 // resumed run would never record a best.
 TEST(RunResultJson, BestValueOfInfinitySurvivesJsonText) {

@@ -102,5 +102,30 @@ TEST(HistoryCsv, SkipsBlankLines) {
   EXPECT_EQ(rows[1].loss, 0.5);
 }
 
+// The appender writes the rows it starts from, then one flushed line per row, which the reader reads back;
+// the reader stops after max_rows rows, so a line a killed run left half-written after them is not read.
+TEST(HistoryCsv, AppenderWritesRowByRowAndTheReaderCanStopEarly) {
+  const std::string path = (sges_test::ScratchDir("history_csv") / "appended.csv").string();
+  std::vector<IterationRecord> rows(3);
+  for (int i = 0; i < 3; ++i) rows[i] = {i, 10 * i, 1.0 / (i + 1), 0.5, 0.25, 0.125, 2.0, 0.5 * i};
+  {
+    HistoryCsvAppender out(path, {rows[0]});
+    out.Append(rows[1]);
+    // Flushed at once: readable before the appender is gone.
+    EXPECT_EQ(ReadHistoryCsvFile(path).size(), 2u);
+    out.Append(rows[2]);
+  }
+  std::ofstream(path, std::ios::app) << "3,30,0.2";  // half a row
+  EXPECT_THROW(ReadHistoryCsvFile(path), std::runtime_error);
+  const std::vector<IterationRecord> back = ReadHistoryCsvFile(path, 3);
+  ASSERT_EQ(back.size(), 3u);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(back[i].SameAs(rows[i])) << i;
+  EXPECT_EQ(back[2].seconds, 1.0);
+  EXPECT_EQ(ReadHistoryCsvFile(path, 1).size(), 1u);
+  // Starting again from fewer rows truncates the file to them.
+  { HistoryCsvAppender again(path, {rows[0]}); }
+  EXPECT_EQ(ReadHistoryCsvFile(path).size(), 1u);
+}
+
 }  // namespace
 }  // namespace sges

@@ -152,7 +152,21 @@ int Run(const RunFlags& flags) {
     }
     try {
       strategy->LoadState(checkpoint.at("strategy"));
-      previous = RunResultFromJson(checkpoint.at("result"));
+      const nlohmann::json& saved = checkpoint.at("result");
+      if (saved.contains("history")) {
+        previous = RunResultFromJson(saved);  // a checkpoint of a version that kept the history in it
+      } else {
+        // The history file holds the checkpoint's rows (0 to its iteration), and rows of iterations after it
+        // if the run was killed: those are run again.
+        const std::int64_t rows = JsonCounter(saved.at("iterations")) + 1;
+        std::vector<IterationRecord> history;
+        try {
+          history = ReadHistoryCsvFile(paths.history, rows);
+        } catch (const std::runtime_error& e) {
+          throw CheckpointError(paths.checkpoint + ": its history cannot be read: " + e.what());
+        }
+        previous = RunResultFromJson(saved, std::move(history));
+      }
     } catch (const nlohmann::json::exception& e) {
       throw CheckpointError(paths.checkpoint + ": " + e.what());
     }
@@ -213,6 +227,7 @@ int Run(const RunFlags& flags) {
       return true;
     };
   }
+  std::optional<HistoryCsvAppender> history;
   if (!out.empty()) {
     // Rank 0 writes; every rank learns whether it could, and fails with it if not.
     OnOutputRank([&] {
@@ -231,16 +246,21 @@ int Run(const RunFlags& flags) {
       if (!resume || !SameBudget(checkpoint.at("options"), options))
         WriteFileAtomically(paths.config, doc.dump(2) + "\n");
     });
+    // history.csv grows a row per iteration (a killed run keeps every row it completed); the checkpoint holds
+    // the state and the counters, whose size does not grow with the run.
+    OnOutputRank([&] {
+      history.emplace(paths.history, previous ? previous->history : std::vector<IterationRecord>{});
+    });
+    run.on_row = [&](const IterationRecord& row) { OnOutputRank([&] { history->Append(row); }); };
     run.on_checkpoint = [&](const RunResult& so_far, const Strategy& s) {
       OnOutputRank([&] {
         nlohmann::json state;
         s.SaveState(&state);
-        WriteHistoryCsvFile(paths.history, so_far.history);
         WriteCheckpoint(paths.checkpoint, {{"format", "sges-checkpoint"},
                                            {"kind", "run"},
                                            {"options", options},
                                            {"strategy", state},
-                                           {"result", ToJson(so_far)}});
+                                           {"result", ToJsonWithoutHistory(so_far)}});
       });
     };
   }

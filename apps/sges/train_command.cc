@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
+#include <sstream>
 
 #include "commands.h"
 #include "output_lock.h"
@@ -79,19 +80,56 @@ std::string Duration(double seconds) {
   return buf;
 }
 
-// Flushed at once, so that a run killed during its first iteration leaves a progress.csv with its header.
-void WriteProgressHeader(std::ofstream& out) {
-  out << "iteration,timesteps,episodes,train_return_mean,eval_return_mean,eval_return_std,eval_return_min,"
-         "eval_return_max,alpha,unstable_episodes,steps_per_second,seconds\n";
-  out.flush();
-}
+constexpr const char* kProgressHeader =
+    "iteration,timesteps,episodes,train_return_mean,eval_return_mean,eval_return_std,eval_return_min,"
+    "eval_return_max,alpha,unstable_episodes,steps_per_second,seconds";
 
 std::string Num(double v) { return std::isnan(v) ? "" : Str(v); }
 
-nlohmann::json RowToJson(const rl::TrainRecord& r) {
-  return {r.iteration,    r.timesteps, r.episodes, r.train_return_mean, r.eval.mean,        r.eval.std,
-          r.eval.min,     r.eval.max,  r.alpha,    r.unstable_episodes, r.steps_per_second, r.seconds,
-          r.eval.episodes};
+// One line of progress.csv, without its newline.
+std::string ProgressLine(const rl::TrainRecord& r) {
+  return Str(r.iteration) + ',' + Str(r.timesteps) + ',' + Str(r.episodes) + ',' + Num(r.train_return_mean) +
+         ',' + Num(r.eval.mean) + ',' + Num(r.eval.std) + ',' + Num(r.eval.min) + ',' + Num(r.eval.max) +
+         ',' + Num(r.alpha) + ',' + Str(r.unstable_episodes) + ',' + Num(r.steps_per_second) + ',' +
+         Num(r.seconds);
+}
+
+// Returns the first iterations lines of file after its header: the rows of the iterations a checkpoint
+// holds (a run killed after it wrote more). Throws CheckpointError, naming checkpoint, if there are fewer.
+std::vector<std::string> ProgressLines(const std::filesystem::path& file, std::int64_t iterations,
+                                       const std::string& checkpoint) {
+  std::string text;
+  try {
+    text = ReadFile(file.string());
+  } catch (const std::runtime_error& e) {
+    throw CheckpointError(checkpoint + ": its progress cannot be read: " + e.what());
+  }
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line) || line != kProgressHeader)
+    throw CheckpointError(checkpoint + ": " + file.string() + " does not start with the progress header");
+  std::vector<std::string> lines;
+  while (static_cast<std::int64_t>(lines.size()) < iterations && std::getline(in, line)) {
+    if (line.substr(0, line.find(',')) != Str(static_cast<std::int64_t>(lines.size()) + 1)) break;
+    lines.push_back(line);
+  }
+  if (static_cast<std::int64_t>(lines.size()) < iterations) {
+    throw CheckpointError(checkpoint + ": " + file.string() + " has the rows of " +
+                          Str(static_cast<std::int64_t>(lines.size())) + " iterations, the checkpoint " +
+                          Str(iterations));
+  }
+  return lines;
+}
+
+// Returns the eval_return_mean of the last line that has one; NaN if none has.
+double LastEvaluation(const std::vector<std::string>& lines) {
+  for (auto it = lines.rbegin(); it != lines.rend(); ++it) {
+    std::size_t at = 0;
+    for (int field = 0; field < 4; ++field) at = it->find(',', at) + 1;
+    const std::string value = it->substr(at, it->find(',', at) - at);
+    if (!value.empty()) return std::stod(value);
+  }
+  return std::numeric_limits<double>::quiet_NaN();
 }
 
 double Real(const nlohmann::json& j) { return j.is_null() ? std::nan("") : j.get<double>(); }
@@ -146,10 +184,7 @@ bool SameBudget(const nlohmann::json& a, const nlohmann::json& b) {
 }
 
 void WriteProgressRow(std::ofstream& out, const rl::TrainRecord& r) {
-  out << r.iteration << ',' << r.timesteps << ',' << r.episodes << ',' << Num(r.train_return_mean) << ','
-      << Num(r.eval.mean) << ',' << Num(r.eval.std) << ',' << Num(r.eval.min) << ',' << Num(r.eval.max) << ','
-      << Num(r.alpha) << ',' << r.unstable_episodes << ',' << Num(r.steps_per_second) << ',' << Num(r.seconds)
-      << '\n';
+  out << ProgressLine(r) << '\n';
   out.flush();
 }
 
@@ -314,7 +349,7 @@ int Train(const TrainFlags& f) {
                                    {"std-normalize", c.normalize_by_std},
                                    {"parameters", n},
                                    {"noise-table", c.noise_table_size}}}};
-  std::vector<rl::TrainRecord> rows;
+  std::vector<std::string> kept;  // progress.csv's lines of the iterations the checkpoint holds
   if (resume) {
     if (checkpoint.value("kind", "") != "train")
       throw CheckpointError(checkpoint_path + ": not a checkpoint of sges train");
@@ -325,7 +360,11 @@ int Train(const TrainFlags& f) {
     }
     try {
       trainer.LoadState(checkpoint.at("trainer"));
-      for (const auto& r : checkpoint.at("progress")) rows.push_back(RowFromJson(r));
+      if (checkpoint.contains("progress")) {  // a version that kept the rows in the checkpoint
+        for (const auto& r : checkpoint.at("progress")) kept.push_back(ProgressLine(RowFromJson(r)));
+      } else {
+        kept = ProgressLines(dir / "progress.csv", trainer.strategy().iteration(), checkpoint_path);
+      }
     } catch (const nlohmann::json::exception& e) {
       throw CheckpointError(checkpoint_path + ": " + e.what());
     } catch (const std::invalid_argument& e) {
@@ -378,11 +417,13 @@ int Train(const TrainFlags& f) {
     for (const char* name : {"config.json", "policy.json", "checkpoint.ckpt"})
       RemoveStaleTemporaries((dir / name).string());
     if (write_config) WriteFileAtomically((dir / "config.json").string(), config.dump(2) + "\n");
-    // On resume the rows after the checkpoint (if the run was killed) are dropped: the file restarts from it.
-    progress.open(dir / "progress.csv", std::ios::trunc);
-    CheckProgressWritten(progress, dir);
-    WriteProgressHeader(progress);
-    for (const rl::TrainRecord& r : rows) WriteProgressRow(progress, r);
+    // The file grows a row per iteration. On resume the rows after the checkpoint (if the run was killed)
+    // are dropped: the file restarts from it. Written at once, so that a run killed during its first
+    // iteration leaves a progress.csv with its header.
+    std::string text = std::string(kProgressHeader) + "\n";
+    for (const std::string& line : kept) text += line + "\n";
+    WriteFileAtomically((dir / "progress.csv").string(), text);
+    progress.open(dir / "progress.csv", std::ios::app);
     CheckProgressWritten(progress, dir);
   });
   const nlohmann::json meta = {{"algo", f.algo}, {"seed", seed}};
@@ -393,24 +434,18 @@ int Train(const TrainFlags& f) {
 
   auto save_checkpoint = [&] {
     OnOutputRank([&] {
-      nlohmann::json state, progress_rows = nlohmann::json::array();
+      // The state only: progress.csv holds the rows, so a checkpoint's size does not grow with the run.
+      nlohmann::json state;
       trainer.SaveState(&state);
-      for (const rl::TrainRecord& r : rows) progress_rows.push_back(RowToJson(r));
-      WriteCheckpoint(checkpoint_path, {{"format", "sges-checkpoint"},
-                                        {"kind", "train"},
-                                        {"options", options},
-                                        {"trainer", state},
-                                        {"progress", progress_rows}});
+      WriteCheckpoint(
+          checkpoint_path,
+          {{"format", "sges-checkpoint"}, {"kind", "train"}, {"options", options}, {"trainer", state}});
     });
   };
-  double last_eval = std::numeric_limits<double>::quiet_NaN();
-  for (const rl::TrainRecord& r : rows) {
-    if (r.eval.episodes > 0) last_eval = r.eval.mean;
-  }
+  double last_eval = LastEvaluation(kept);
   const std::atomic<bool>* stop = AgreedStop(InstallStopHandlers());
   while (!trainer.Done() && !stop->load()) {
     const rl::TrainRecord row = trainer.Step();
-    rows.push_back(row);
     OnOutputRank([&] {
       WriteProgressRow(progress, row);
       CheckProgressWritten(progress, dir);

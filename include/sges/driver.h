@@ -72,6 +72,9 @@ struct RunOptions {
   bool record_loss = true;   ///< Evaluate f at the iterate after every iteration.
   int variance_repeats = 0;  ///< R > 1 measures the estimator variance from R estimates.
   int variance_every = 1;    ///< Measure the variance every this many iterations.
+  /// Called with every row as it joins the history (row 0 of a run that starts, then one per iteration),
+  /// before on_iteration: where a front end appends it to a file.
+  std::function<void(const IterationRecord&)> on_row;
   /// Called after every iteration with the new row; returning false stops the run (kUserStopped).
   std::function<bool(const IterationRecord&, const Strategy&)> on_iteration;
   /// When set and true at the start of an iteration, the run stops (kUserStopped), e.g. from a signal.
@@ -104,9 +107,15 @@ struct RunResult {
 
 /// Writes a result (history included) as JSON, every double exact.
 nlohmann::json ToJson(const RunResult& result);
+/// Writes a result without its history, for a checkpoint whose history is kept in a file of its own: its
+/// size does not grow with the run.
+nlohmann::json ToJsonWithoutHistory(const RunResult& result);
 /// Reads what ToJson wrote; throws std::invalid_argument naming a missing or malformed field, or a negative
 /// count, a time, a best_x size, history rows or a best that no run produces.
 RunResult RunResultFromJson(const nlohmann::json& doc);
+/// Reads what ToJsonWithoutHistory wrote, with the history that was kept apart; checks them together as
+/// RunResultFromJson does.
+RunResult RunResultFromJson(const nlohmann::json& doc, std::vector<IterationRecord> history);
 
 /// Thrown by Minimize when the objective throws; carries where it happened and the history so far.
 class RunError : public std::runtime_error {

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -116,7 +117,6 @@ TEST(Resume, RefusesACheckpointWhoseResultAndStateDisagree) {
   nlohmann::json doc = sges::ReadCheckpoint(checkpoint);
   const std::int64_t iterations = doc.at("result").at("iterations").get<std::int64_t>();
   doc["result"]["iterations"] = iterations - 1;
-  doc["result"]["history"].erase(doc["result"]["history"].size() - 1);
   sges::WriteCheckpoint(checkpoint, doc);
   const std::string before = History(a);
   const sges_test::Outcome o = sges_test::Sges("run --resume " + a.string() + " --budget 4000");
@@ -127,6 +127,45 @@ TEST(Resume, RefusesACheckpointWhoseResultAndStateDisagree) {
             std::string::npos)
       << o.output;
   EXPECT_EQ(History(a), before);
+}
+
+// The checkpoint holds the state and the counters, not the history: its size does not grow with the run,
+// and history.csv has every completed row even when no checkpoint was asked for and the run was killed. A
+// resume drops the rows a killed run wrote after its checkpoint and runs them again.
+TEST(Resume, HistoryIsAppendedAndTheCheckpointHoldsNoHistory) {
+  const fs::path a = Dir("append_short"), b = Dir("append_long");
+  ASSERT_EQ(Sges({"run", "--dim", "30", "--k", "3", "--budget", "600", "--seed", "1", "--out", a.string()}),
+            0);
+  ASSERT_EQ(Sges({"run", "--dim", "30", "--k", "3", "--budget", "60000", "--seed", "1", "--out", b.string()}),
+            0);
+  const nlohmann::json ca = sges::ReadCheckpoint((a / "checkpoint.ckpt").string());
+  const nlohmann::json cb = sges::ReadCheckpoint((b / "checkpoint.ckpt").string());
+  EXPECT_FALSE(ca.at("result").contains("history"));
+  EXPECT_EQ(cb.at("result").at("iterations"), 600);
+  // 100 times the iterations: the same state and counters, a few bytes more for their larger integers.
+  EXPECT_LT(fs::file_size(b / "checkpoint.ckpt"), fs::file_size(a / "checkpoint.ckpt") + 64);
+  // A run killed with no checkpoint at all keeps the rows it completed.
+  const fs::path killed = Dir("append_killed");
+  const pid_t pid = Spawn({"run", "--algo", "sges", "--func", "rastrigin", "--dim", "100", "--budget",
+                           "600000", "--seed", "9", "--out", killed.string()});
+  for (int i = 0; i < 3000; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (fs::exists(killed / "history.csv") && fs::file_size(killed / "history.csv") > 20000) break;
+  }
+  kill(pid, SIGKILL);
+  Wait(pid);
+  EXPECT_FALSE(fs::exists(killed / "checkpoint.ckpt"));
+  const std::string kept = History(killed);
+  EXPECT_GT(std::count(kept.begin(), kept.end(), '\n'), 100);
+  // The rows after a checkpoint are replaced by those of the resumed run: the history is the uninterrupted
+  // one.
+  const fs::path c = Dir("append_resumed");
+  ASSERT_EQ(Sges({"run", "--dim", "30", "--k", "3", "--budget", "6000", "--seed", "1", "--checkpoint-every",
+                  "20", "--out", c.string()}),
+            0);
+  std::ofstream(c / "history.csv", std::ios::app) << "61,6100,1,,,,,\n";  // a row past the checkpoint
+  ASSERT_EQ(Sges({"run", "--resume", c.string(), "--budget", "60000"}), 0);
+  EXPECT_EQ(History(c), History(b));
 }
 
 // The budget only says where a run stops: a run resumed with a larger one goes on exactly as a run given that

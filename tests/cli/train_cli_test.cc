@@ -510,6 +510,49 @@ TEST_F(TrainCli, TheAuthorsCodesChoicesAndArsReachTheRun) {
   EXPECT_NE(bad.output.find("--empty-group"), std::string::npos) << bad.output;
 }
 
+// The checkpoint holds the trainer's state and not the progress rows; progress.csv holds them. A resume drops
+// the rows a killed run wrote after its checkpoint, and one from a checkpoint that still carries its rows
+// (as earlier versions wrote) goes on as well.
+TEST_F(TrainCli, TheCheckpointHoldsNoRowsAndProgressCsvIsContinued) {
+  const std::string base =
+      "train --env Swimmer-v2 --preset none --seed 4 --timesteps 0 --episode-steps 50 --eval-every 3 "
+      "--eval-episodes 2 --quiet --checkpoint-every 4 ";
+  const fs::path whole = Dir("rows_whole"), part = Dir("rows_part");
+  ASSERT_EQ(Sges(base + "--iterations 12 --out " + whole.string()).status, 0);
+  const nlohmann::json state = sges::ReadCheckpoint((whole / "checkpoint.ckpt").string());
+  EXPECT_FALSE(state.contains("progress"));
+  const auto without_timing = [](const fs::path& dir) {
+    std::istringstream in(Progress(dir));
+    std::string out;
+    for (std::string line; std::getline(in, line);)
+      out += line.substr(0, line.rfind(',', line.rfind(',') - 1)) + "\n";
+    return out;
+  };
+  // A run stopped at iteration 8 (its checkpoint) that went on writing rows 9 and 10 before it was killed.
+  ASSERT_EQ(Sges(base + "--iterations 8 --out " + part.string()).status, 0);
+  {
+    std::istringstream in(Progress(whole));
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    std::ofstream out(part / "progress.csv", std::ios::app);
+    out << lines[9] << "\n" << lines[10].substr(0, 12);  // row 9 and half of row 10
+  }
+  ASSERT_EQ(Sges("train --resume " + part.string() + " --iterations 12 --quiet").status, 0);
+  // Row 8 differs only by the evaluation the shorter run made at its end.
+  std::string expected = without_timing(whole), got = without_timing(part);
+  std::istringstream e(expected), g(got);
+  std::string le, lg;
+  int row = -1;
+  while (std::getline(e, le) && std::getline(g, lg)) {
+    ++row;
+    if (row != 8) {
+      EXPECT_EQ(le, lg) << "row " << row;
+    }
+  }
+  EXPECT_EQ(row, 12);
+  EXPECT_FALSE(std::getline(g, lg)) << "an extra row: " << lg;
+}
+
 // progress.csv has its header from the moment it is created: a run killed during its first iteration (here
 // 2 x 100 episodes of 1000 steps) left an empty file.
 TEST_F(TrainCli, ProgressHeaderIsWrittenBeforeTheFirstIteration) {
