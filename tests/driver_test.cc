@@ -91,7 +91,15 @@ TEST(Minimize, HistoryHasTheDocumentedColumns) {
     EXPECT_GE(row.cosine, -1.0);
     EXPECT_LE(row.cosine, 1.0);
     EXPECT_EQ(std::isfinite(row.variance), (i - 1) % 2 == 0) << i;  // probed every 2nd iteration
-    EXPECT_EQ(row.subspace_fraction > 0, i > 3 && row.subspace_fraction > 0);
+    // Row i is iteration i - 1: the 3 warm-up iterations draw no subspace direction, every later one some
+    // (P = 50 directions, each from the subspace with probability alpha >= alpha_min = 0.3: none in an
+    // iteration has probability at most 0.7^50 = 2e-8).
+    if (i <= 3) {
+      EXPECT_EQ(row.subspace_fraction, 0.0) << i;
+    } else {
+      EXPECT_GT(row.subspace_fraction, 0.0) << i;
+      EXPECT_LE(row.subspace_fraction, 1.0) << i;
+    }
     EXPECT_GE(row.seconds, r.history[i - 1].seconds);
   }
   // The probe does not change the run: same history without it.
@@ -217,11 +225,16 @@ TEST(Minimize, WrongSizedStartOrBadRunOptionsThrow) {
     Minimize(f, Eigen::VectorXd::Zero(10), VanillaEsOptions{}, run);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("max_evaluations = 0"), std::string::npos);
+    EXPECT_STREQ(e.what(), "RunOptions: max_evaluations = 0 must be >= 1");
   }
   run = {};
   run.variance_repeats = 1;
-  EXPECT_THROW(Minimize(f, Eigen::VectorXd::Zero(10), VanillaEsOptions{}, run), std::invalid_argument);
+  try {
+    Minimize(f, Eigen::VectorXd::Zero(10), VanillaEsOptions{}, run);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "RunOptions: variance_repeats = 1 must be 0 (off) or >= 2");
+  }
 }
 
 // A policy cast in from an integer would behave as kSkipPair without saying so.
