@@ -6,7 +6,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,24 +24,56 @@ using sges_test::Sges;
 
 std::filesystem::path TempDir() { return sges_test::ScratchDir("sges_cli_test"); }
 
+// The lines of a command's output.
+std::vector<std::string> Lines(const std::string& output) {
+  std::vector<std::string> lines;
+  std::istringstream in(output);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// Returns whether some line of output is exactly line.
+bool HasLine(const std::string& output, const std::string& line) {
+  for (const std::string& l : Lines(output)) {
+    if (l == line) return true;
+  }
+  return false;
+}
+
+// The flag is named in the error line itself (as a word of it), not merely somewhere in the output.
 TEST(Cli, UnknownFlagExitsTwoNamingIt) {
   const Outcome o = Sges("run --bogus 3");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--bogus"), std::string::npos) << o.output;
+  const std::string error = "sges: The following arguments were not expected: ";
+  bool named = false;
+  for (const std::string& line : Lines(o.output)) {
+    if (line.rfind(error, 0) != 0) continue;
+    std::istringstream words(line.substr(error.size()));
+    for (std::string word; words >> word;) named = named || word == "--bogus";
+  }
+  EXPECT_TRUE(named) << o.output;
 }
 
+// Each refusal is one line that names the flag, the library field behind it and the value.
 TEST(Cli, BadValuesExitTwoNamingFieldAndValue) {
   Outcome o = Sges("run --sigma -1 --seed 1 --dim 10 --k 3 --budget 100");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("sigma = -1"), std::string::npos) << o.output;
+  EXPECT_TRUE(HasLine(o.output, "sges: --sigma: GradientEsOptions: sigma = -1 must be a finite number > 0"))
+      << o.output;
   o = Sges("run --algo nope --seed 1");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("'nope'"), std::string::npos) << o.output;
+  EXPECT_TRUE(
+      HasLine(o.output,
+              "sges: --algo: algo: unknown value 'nope' (expected one of es, sges, ges, asebo, cmaes, "
+              "sep-cmaes)"))
+      << o.output;
   o = Sges("run --k 0 --seed 1 --dim 10 --budget 100");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("subspace_dim (k) = 0"), std::string::npos) << o.output;
+  EXPECT_TRUE(HasLine(o.output, "sges: --k: SelfGuidedOptions: subspace_dim (k) = 0 must be >= 1"))
+      << o.output;
   o = Sges("run --dim abc");
   EXPECT_EQ(o.status, 2);
+  EXPECT_TRUE(HasLine(o.output, "sges: Could not convert: --dim = abc")) << o.output;
   o = Sges("run --dim 0");
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.output.find("--dim: 0 must be >= 1"), std::string::npos) << o.output;
@@ -56,7 +91,11 @@ TEST(Cli, BadValuesExitTwoNamingFieldAndValue) {
       << o.output;
   o = Sges("run --func ackley --seed 1");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("ackley"), std::string::npos) << o.output;
+  EXPECT_TRUE(
+      HasLine(o.output,
+              "sges: --func: function: unknown value 'ackley' (expected sphere, rosenbrock, rastrigin or "
+              "lunacek)"))
+      << o.output;
   // CLI11 alone reads -1 into the unsigned seed as 2^64 - 1.
   o = Sges("run --seed -1 --dim 10 --k 3 --budget 100");
   EXPECT_EQ(o.status, 2);
@@ -394,10 +433,14 @@ TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
 }
 
 TEST(Cli, NonFiniteRunExitsOne) {
-  // Sphere with a learning rate of 1e200 overflows to inf in the first step.
+  // Sphere with a learning rate of 1e200 overflows to inf in the first step: the loss of the iterate after
+  // iteration 1 is inf, and the run stops there, naming it.
   const Outcome o = Sges("run --algo es --func sphere --dim 20 --lr 1e200 --budget 100000 --seed 1");
   EXPECT_EQ(o.status, 1) << o.output;
-  EXPECT_NE(o.output.find("iteration"), std::string::npos) << o.output;
+  EXPECT_TRUE(HasLine(o.output, "sges: run failed: objective returned inf at the iterate after iteration 1"))
+      << o.output;
+  EXPECT_NE(o.output.find(" iterations=1 evaluations=100 final_loss=inf "), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find(" termination=non_finite_value\n"), std::string::npos) << o.output;
 }
 
 // A budget below one iteration's batch (here 2 x 50 evaluations) runs nothing: said, not an error. It ran
@@ -415,11 +458,29 @@ TEST(Cli, BudgetBelowOneIterationSaysNothingRan) {
   EXPECT_EQ(o.output.find("nothing ran"), std::string::npos) << o.output;
 }
 
+// Each name is the first word of its own line in its section ("algorithms (--algo):" or "functions
+// (--func), ..."): a name inside another's line or description (es in sges) does not count.
 TEST(Cli, ListShowsAlgorithmsAndFunctions) {
   const Outcome o = Sges("list");
   EXPECT_EQ(o.status, 0);
-  for (const char* name : {"sges", "es", "sphere", "rosenbrock", "rastrigin", "lunacek"}) {
-    EXPECT_NE(o.output.find(name), std::string::npos) << name;
+  std::map<std::string, std::set<std::string>> entries;  // section heading -> first words of its lines
+  std::string section;
+  for (const std::string& line : Lines(o.output)) {
+    if (line.empty()) continue;
+    if (line[0] != ' ') {
+      section = line.substr(0, line.find(' '));
+      continue;
+    }
+    std::istringstream words(line);
+    std::string first;
+    words >> first;
+    entries[section].insert(first);
+  }
+  for (const char* name : {"es", "sges", "ges", "asebo", "cmaes", "sep-cmaes"}) {
+    EXPECT_EQ(entries["algorithms"].count(name), 1u) << name << "\n" << o.output;
+  }
+  for (const char* name : {"sphere", "rosenbrock", "rastrigin", "lunacek"}) {
+    EXPECT_EQ(entries["functions"].count(name), 1u) << name << "\n" << o.output;
   }
 }
 
