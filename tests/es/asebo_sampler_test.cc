@@ -1,11 +1,12 @@
 #include "sges/es/asebo_sampler.h"
 
 #include <gtest/gtest.h>
-#include <sys/resource.h>
+#include <malloc.h>
 
 #include <Eigen/QR>
-#include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -405,22 +406,22 @@ TEST(AseboSampler, InvalidOptionsThrowNamingFieldAndValue) {
   };
   AseboSamplerOptions o;
   o.threshold = 1.5;
-  EXPECT_NE(message(o).find("threshold = 1.5"), std::string::npos) << message(o);
+  EXPECT_EQ(message(o), "AseboSamplerOptions: threshold = 1.5 must be in (0, 1]");
   o = {};
   o.min_components = 0;
-  EXPECT_NE(message(o).find("min_components = 0"), std::string::npos) << message(o);
+  EXPECT_EQ(message(o), "AseboSamplerOptions: min_components = 0 must be >= 1");
   o = {};
   o.subspace_dim = 0;
-  EXPECT_NE(message(o).find("subspace_dim (k) = 0"), std::string::npos) << message(o);
+  EXPECT_EQ(message(o), "AseboSamplerOptions: subspace_dim (k) = 0 must be >= 1");
   o = {};
   o.warmup = 0;
-  EXPECT_NE(message(o).find("warmup = 0"), std::string::npos) << message(o);
+  EXPECT_EQ(message(o), "AseboSamplerOptions: warmup = 0 must be >= 1");
   o = {};
   o.alpha0 = 0.0;
-  EXPECT_NE(message(o).find("alpha0 = 0"), std::string::npos) << message(o);
+  EXPECT_EQ(message(o), "AseboSamplerOptions: alpha0 = 0 must be in (0, 1]");
   o = {};
   o.truncation = 1.0;
-  EXPECT_NE(message(o).find("truncation = 1"), std::string::npos) << message(o);
+  EXPECT_EQ(message(o), "AseboSamplerOptions: truncation = 1 must be in [0, 1)");
   EXPECT_THROW(AseboRatioFromString("sideways"), std::invalid_argument);
 }
 
@@ -445,37 +446,54 @@ TEST(AseboSampler, RatioAndComplementOutsideTheirEnumsAreRefusedNamingTheValue) 
   EXPECT_EQ(message(o), "");
 }
 
-// n = 200000: an n x n covariance would need 320 GB, so running at all shows none is formed. 20 estimates
-// and 10 sampled iterations take about a second here (the bar is 10 s) and the process's peak
-// resident memory stays below 1.5 GB (the stored basis is n x at most 2 m + 17 doubles, ~80 MB here).
-TEST(AseboSampler, HugeDimensionIsFastAndSmall) {
+// The bytes of heap memory handed out and not yet freed, by every thread: the chunks in use in malloc's
+// arenas and those it mapped on their own (large blocks).
+std::int64_t HeapBytesInUse() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<std::int64_t>(m.uordblks + m.hblkhd);
+}
+
+// n = 200000: an n x n covariance would need 320 GB, so running at all shows none is formed. What the
+// sampler keeps is the factored covariance (DecayedCovariance: the basis B, n x m0 with m0 <= m + 16 for m
+// stored eigenpairs (it is compacted beyond), in storage that grows by doubling, so less than
+// 2 (m + 16) columns, and up to two n-vectors of scratch) and r x count matrices; a sample adds the
+// directions' n x count buffer. So the heap in use, measured after every step beside what it was before the
+// sampler existed, must stay within 8 n (2 (m + 16) + 4) bytes (m the largest rank yet, and two columns
+// for the small matrices), and 8 n count more while the directions exist: 60-120 MB here, where n x n
+// would be 320 GB and even an n x 200 matrix 320 MB.
+TEST(AseboSampler, HugeDimensionHoldsOnlyTheFactoredCovariance) {
   const int n = 200'000;
-  const auto start = std::chrono::steady_clock::now();
   AseboSamplerOptions o = Options(10, 10);
   o.ratio = AseboRatio::kOutOverIn;
-  AseboSampler s(n, o);
   const NoiseTable table(29, std::int64_t{1} << 20);
-  Eigen::VectorXd g = InitialPoint(4, n);
+  Eigen::VectorXd g = InitialPoint(4, n), next(n);
+  const std::int64_t before = HeapBytesInUse();
+  AseboSampler s(n, o);
+  int largest_rank = 0;
+  const auto bound = [&](int count) {
+    largest_rank = std::max(largest_rank, s.covariance().rank());
+    return std::int64_t{8} * n * (2 * (largest_rank + 16) + 4 + count);
+  };
   for (int t = 0; t < 20; ++t) {
-    DirectionSet set;
-    SampleRequest req;
-    req.seed = 5;
-    req.stream = static_cast<std::uint64_t>(t);
-    req.count = s.NumDirections(10);
-    req.table = &table;
-    s.Sample(req, &set);
-    ASSERT_EQ(set.size(), req.count);
-    g = 0.9 * g + 0.1 * InitialPoint(100 + t, n);
+    {
+      DirectionSet set;
+      SampleRequest req;
+      req.seed = 5;
+      req.stream = static_cast<std::uint64_t>(t);
+      req.count = s.NumDirections(10);
+      req.table = &table;
+      s.Sample(req, &set);
+      ASSERT_EQ(set.size(), req.count);
+      EXPECT_LE(HeapBytesInUse() - before, bound(req.count)) << "iteration " << t << ", with the directions";
+    }
+    next = InitialPoint(100 + t, n);
+    g = 0.9 * g + 0.1 * next;
     Feed(s, g);
+    EXPECT_LE(HeapBytesInUse() - before, bound(0)) << "iteration " << t;
+    EXPECT_LE(s.covariance().stored_columns(), s.covariance().rank() + 16) << "iteration " << t;
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(s.mode(), AseboMode::kSubspace);
   EXPECT_GE(s.components(), 10);
-  EXPECT_LE(s.covariance().stored_columns(), 2 * s.covariance().rank() + 17);
-  EXPECT_LT(seconds, 10.0);
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  EXPECT_LT(usage.ru_maxrss, 1'500'000) << "peak RSS in KiB";
 }
 
 // One run in the paper's scale at n = 100 (sigma = 0.01 / sqrt(n), eta = 0.5 / n), P = 10 during the
