@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <utility>
 
 namespace sges {
 namespace {
@@ -44,8 +45,11 @@ void SerialEvaluator::Evaluate(const Objective& f, const CandidateBatch& batch, 
   for (int j = 0; j < batch.size(); ++j) values[j] = EvaluateOne(f, batch, j, point_);
 }
 
-ThreadPoolEvaluator::ThreadPoolEvaluator(int threads, Scheduling scheduling)
-    : pool_(threads), scheduling_(scheduling), points_(static_cast<size_t>(threads)) {
+ThreadPoolEvaluator::ThreadPoolEvaluator(int threads, Scheduling scheduling, Clock clock)
+    : pool_(threads),
+      scheduling_(scheduling),
+      clock_(std::move(clock)),
+      points_(static_cast<size_t>(threads)) {
   if (scheduling != Scheduling::kAdaptive && scheduling != Scheduling::kParallel) {
     throw std::invalid_argument(
         "ThreadPoolEvaluator: scheduling = " + std::to_string(static_cast<int>(scheduling)) +
@@ -114,11 +118,15 @@ void ThreadPoolEvaluator::Evaluate(const Objective& f, const CandidateBatch& bat
   const int count = batch.size();
   if (count == 0) return;
   const auto start = std::chrono::steady_clock::now();
+  const double clock_start = clock_ ? clock_() : 0.0;
+  const auto seconds = [&] {
+    return clock_ ? clock_() - clock_start
+                  : std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   if (RunSerially(count)) {
     const Objective& g = needs_clones ? *clones_[0] : f;
     for (int j = 0; j < count; ++j) values[j] = EvaluateOne(g, batch, j, points_[0]);
-    serial_seconds_.Add(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() /
-                        count);
+    serial_seconds_.Add(seconds() / count);
     ++serial_batches_;
     return;
   }
@@ -126,7 +134,7 @@ void ThreadPoolEvaluator::Evaluate(const Objective& f, const CandidateBatch& bat
     const Objective& g = needs_clones ? *clones_[worker] : f;
     values[j] = EvaluateOne(g, batch, j, points_[worker]);
   });
-  parallel_batch_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  parallel_batch_seconds_ = seconds();
   parallel_seconds_.Add(parallel_batch_seconds_ / count);
   ++parallel_batches_;
 }

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -55,21 +57,68 @@ TEST(ThreadPoolEvaluator, ValuesAreBitIdenticalToSerialInEveryScheduling) {
   EXPECT_EQ(parallel.parallel_batches(), 5);
 }
 
-// 200 batches of 10 evaluations of a 10-D Sphere take well under a microsecond each on one thread, while
-// a pool run of them about 2.3 times as long per candidate (12 against 28 ns on the 2-core VM idle, 18
-// against 37 with the other core busy; medians of 2000). After the first six batches (three each way, in
-// turns) only the re-timing every 64 batches may use the pool (3 of 200), so 194 should run serially; 190
-// leaves room for one burst of interference that slows three serial batches in a row (the serial way is then
-// re-timed after 2 batches). When one time of each way decided, CI saw 135 of 200 run serially; with the
-// turns and a margin but the median of three times, 12 of 2000 processes here ran 138-179 serially, an
-// interrupted serial batch (25 us instead of 0.16) sending the next batches to the pool for up to 64.
+// The clock of the evaluators below: fake time that only evaluations move, so that what a batch measures
+// depends on the work in it and not on the machine or what else runs on it.
+class FakeClock {
+ public:
+  void Advance(std::int64_t nanoseconds) { nanoseconds_.fetch_add(nanoseconds); }
+  double Seconds() const { return 1e-9 * static_cast<double>(nanoseconds_.load()); }
+  ThreadPoolEvaluator::Clock AsClock() const {
+    return [this] { return Seconds(); };
+  }
+
+ private:
+  std::atomic<std::int64_t> nanoseconds_{0};
+};
+
+// A cheap objective on the fake clock: an evaluation costs 100 ns on the thread that asked for the batch
+// and 300 ns on a pool helper (its point and direction must travel between the cores' caches), so a batch
+// on the pool costs at least as much per candidate as on the calling thread, whoever takes its candidates.
+// It records which threads evaluated.
+class CheapOnTheCaller final : public Objective {
+ public:
+  CheapOnTheCaller(FakeClock* clock, std::thread::id caller) : clock_(clock), caller_(caller) {}
+  int dimension() const override { return 10; }
+  double Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const EvalKey&) const override {
+    const bool on_caller = std::this_thread::get_id() == caller_;
+    clock_->Advance(on_caller ? 100 : 300);
+    if (!on_caller) elsewhere_.fetch_add(1);
+    return x.squaredNorm();
+  }
+  // Returns how many evaluations ran on another thread than the caller's.
+  int elsewhere() const { return elsewhere_.load(); }
+
+ private:
+  FakeClock* clock_;
+  std::thread::id caller_;
+  mutable std::atomic<int> elsewhere_{0};
+};
+
+// Batches that the pool does not run faster run on the calling thread, but for the timings the schedule
+// documented in evaluator.h asks for. With the fake clock every pool run takes 1-3 us, under the 2 ms that
+// keeps the pool, and at least the serial time, so the pool is never 20% faster: batches 0-5 take turns
+// (pool, serial, pool, ...) until each way has three times, then every batch runs serially but the pool's
+// re-timings, every 64 batches from the first decision at batch 6 (batches 70, 134 and 198): 194 of 200
+// batches run serially, and every evaluation of those on the calling thread.
 TEST(ThreadPoolEvaluator, RunsCheapBatchesOnTheCallingThread) {
-  const Sphere f(10);
+  FakeClock clock;
+  const CheapOnTheCaller f(&clock, std::this_thread::get_id());
   Batch b(10, 10);
-  ThreadPoolEvaluator e(2);
-  for (int i = 0; i < 200; ++i) Values(e, f, b.batch);
-  EXPECT_GE(e.serial_batches(), 190);
-  EXPECT_EQ(e.serial_batches() + e.parallel_batches(), 200);
+  ThreadPoolEvaluator e(2, Scheduling::kAdaptive, clock.AsClock());
+  std::vector<int> pool_batches;
+  for (int i = 0; i < 200; ++i) {
+    const std::int64_t serial_before = e.serial_batches();
+    const int elsewhere_before = f.elsewhere();
+    Values(e, f, b.batch);
+    if (e.serial_batches() > serial_before) {
+      EXPECT_EQ(f.elsewhere(), elsewhere_before) << "batch " << i << " ran serially on other threads";
+    } else {
+      pool_batches.push_back(i);
+    }
+  }
+  EXPECT_EQ(pool_batches, (std::vector<int>{0, 2, 4, 70, 134, 198}));
+  EXPECT_EQ(e.serial_batches(), 194);
+  EXPECT_EQ(e.parallel_batches(), 6);
 }
 
 // An evaluation that sleeps 1.5 ms: a batch of 4 on 2 threads takes at least 3 ms on the pool, over the

@@ -1,6 +1,7 @@
 // Evaluators compute the values of a whole candidate batch: serially, on threads, or across MPI ranks.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -74,8 +75,13 @@ enum class Scheduling {
 /// way re-timed every 64 batches (sooner after a move to the pool). Values never depend on the choice.
 class ThreadPoolEvaluator final : public Evaluator {
  public:
+  /// A time in seconds from a fixed origin.
+  using Clock = std::function<double()>;
+
   /// Starts a pool of threads workers (threads >= 1); throws std::invalid_argument on an unknown scheduling.
-  explicit ThreadPoolEvaluator(int threads, Scheduling scheduling = Scheduling::kAdaptive);
+  /// kAdaptive times the batches with clock, or with std::chrono::steady_clock if it is empty; a test's
+  /// clock makes the choice between the ways deterministic.
+  explicit ThreadPoolEvaluator(int threads, Scheduling scheduling = Scheduling::kAdaptive, Clock clock = {});
   void Evaluate(const Objective& f, const CandidateBatch& batch, std::span<double> values) override;
   int concurrency() const override { return pool_.size(); }
   void ResetClones() override;
@@ -107,6 +113,7 @@ class ThreadPoolEvaluator final : public Evaluator {
 
   ThreadPool pool_;
   Scheduling scheduling_;
+  Clock clock_;                                    // empty: std::chrono::steady_clock
   RecentTimes serial_seconds_, parallel_seconds_;  // per candidate
   double parallel_batch_seconds_ = 0.0;            // the last pool run
   std::int64_t serial_batches_ = 0;
