@@ -6,13 +6,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "cli/cli_support.h"
@@ -43,31 +41,88 @@ std::string History(const fs::path& dir) {
   return out.str();
 }
 
-// Waits until the run has written a checkpoint, then signals it.
-void SignalAfterCheckpoint(pid_t pid, const fs::path& dir, int sig) {
-  for (int i = 0; i < 3000 && !fs::exists(dir / "checkpoint.ckpt"); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ASSERT_TRUE(fs::exists(dir / "checkpoint.ckpt"));
-  kill(pid, sig);
-}
-
-// About a second of work: 6000 iterations, a checkpoint every 200.
-const std::vector<std::string> kRun = {
-    "run",      "--algo", "sges",   "--func", "rastrigin",          "--dim", "100",
-    "--budget", "600000", "--seed", "9",      "--checkpoint-every", "200"};
+// 6000 iterations, a checkpoint every 200, and a progress report on stderr after every iteration.
+const std::vector<std::string> kRun = {"run",       "--algo",     "sges", "--func",
+                                       "rastrigin", "--dim",      "100",  "--budget",
+                                       "600000",    "--seed",     "9",    "--checkpoint-every",
+                                       "200",       "--progress", "1"};
 
 std::vector<std::string> With(std::vector<std::string> a, const std::vector<std::string>& more) {
   a.insert(a.end(), more.begin(), more.end());
   return a;
 }
 
+// A run whose stderr, where it reports every iteration, is a pipe read by the test: while the test does
+// not read, the run can go on only until the pipe is full, and then waits in its next report.
+struct ReportingRun {
+  pid_t pid = -1;
+  int reports = -1;  // the read end of the pipe
+};
+
+ReportingRun SpawnReporting(const std::vector<std::string>& args) {
+  ReportingRun run;
+  int fds[2];
+  EXPECT_EQ(pipe2(fds, O_CLOEXEC), 0);
+  std::string bin = SGES_CLI_PATH;
+  std::vector<std::string> a = args;
+  std::vector<char*> argv{bin.data()};
+  for (std::string& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], 2);
+  EXPECT_EQ(posix_spawn(&run.pid, bin.c_str(), &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fds[1]);
+  run.reports = fds[0];
+  return run;
+}
+
+// Reads the run's reports until the one of the given iteration; returns false if the run ended before.
+bool ReadReportsUntil(int fd, int iteration) {
+  const std::string wanted =
+      "iter " + std::string(6 - std::to_string(iteration).size(), ' ') + std::to_string(iteration) + " ";
+  std::string text;
+  char buf[4096];
+  for (;;) {
+    const ssize_t got = read(fd, buf, sizeof(buf));
+    if (got <= 0) return false;
+    text.append(buf, static_cast<size_t>(got));
+    if (text.find("\n" + wanted) != std::string::npos || text.rfind(wanted, 0) == 0) return true;
+    text.erase(0, text.size() > 200 ? text.size() - 200 : 0);  // keep what a split line needs
+  }
+}
+
+// Reads and drops the reports until the run closes its end.
+void DrainReports(int fd) {
+  char buf[4096];
+  while (read(fd, buf, sizeof(buf)) > 0) {
+  }
+}
+
+// Signals the run once it is past its first checkpoint (iteration 200, written before the report of
+// iteration 201 is printed), at a point where it cannot have finished: the test stops reading there, so
+// the run goes on for at most a pipe's capacity of reports, and the 5799 reports it still has to make, of
+// over 50 bytes each, are more than the pipe holds. For SIGINT the reports are then read again, so that the
+// run can reach the end of its iteration, checkpoint and exit.
+void SignalAfterFirstCheckpoint(const ReportingRun& run, const fs::path& dir, int sig) {
+  ASSERT_TRUE(ReadReportsUntil(run.reports, 201)) << "the run ended before iteration 201";
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.ckpt"));
+  const int capacity = fcntl(run.reports, F_GETPIPE_SZ);
+  ASSERT_GT(capacity, 0);
+  ASSERT_LT(capacity, (6000 - 201) * 50) << "the run could finish within the pipe's capacity";
+  ASSERT_EQ(kill(run.pid, sig), 0);
+  if (sig != SIGKILL) DrainReports(run.reports);
+  close(run.reports);
+}
+
 TEST(Resume, KilledRunResumesBitIdentically) {
   const fs::path full = Dir("full"), killed = Dir("killed");
   ASSERT_EQ(Sges(With(kRun, {"--out", full.string()})), 0);
-  const pid_t pid = Spawn(With(kRun, {"--out", killed.string()}));
-  SignalAfterCheckpoint(pid, killed, SIGKILL);
-  EXPECT_EQ(Wait(pid), 128 + SIGKILL);
+  const ReportingRun run = SpawnReporting(With(kRun, {"--out", killed.string()}));
+  SignalAfterFirstCheckpoint(run, killed, SIGKILL);
+  EXPECT_EQ(Wait(run.pid), 128 + SIGKILL);
   ASSERT_EQ(Sges({"run", "--resume", killed.string(), "--threads", "2"}), 0);
   EXPECT_EQ(History(killed), History(full));
 }
@@ -75,9 +130,9 @@ TEST(Resume, KilledRunResumesBitIdentically) {
 TEST(Resume, SigintCheckpointsExitsCleanlyAndResumes) {
   const fs::path full = Dir("full2"), stopped = Dir("stopped");
   ASSERT_EQ(Sges(With(kRun, {"--out", full.string()})), 0);
-  const pid_t pid = Spawn(With(kRun, {"--out", stopped.string()}));
-  SignalAfterCheckpoint(pid, stopped, SIGINT);
-  EXPECT_EQ(Wait(pid), 128 + SIGINT);
+  const ReportingRun run = SpawnReporting(With(kRun, {"--out", stopped.string()}));
+  SignalAfterFirstCheckpoint(run, stopped, SIGINT);
+  EXPECT_EQ(Wait(run.pid), 128 + SIGINT);
   const std::string partial = History(stopped);
   EXPECT_LT(partial.size(), History(full).size());  // it stopped early, and wrote what it had
   EXPECT_EQ(Sges({"run", "--resume", stopped.string(), "--budget", "100"}), 2);  // below what it has spent
