@@ -15,7 +15,9 @@ int main() {
   options.sampler.subspace_dim = 5;
   options.sampler.warmup = 5;
   options.step.learning_rate = 1e-3;
-  auto strategy = sges::MakeSges(sges::InitialPoint(1, n), options);
+  const Eigen::VectorXd x0 = sges::InitialPoint(1, n);
+  const double start = f.Evaluate(x0, {});
+  auto strategy = sges::MakeSges(x0, options);
   std::vector<double> values;
   Eigen::VectorXd x(n);
   for (int t = 0; t < 200; ++t) {
@@ -27,7 +29,9 @@ int main() {
     }
     strategy->Tell(values);
   }
-  std::cout << "f after 200 iterations: " << f.Evaluate(strategy->current(), {}) << ", alpha "
+  const double end = f.Evaluate(strategy->current(), {});
+  std::cout << "f from " << start << " to " << end << " after 200 iterations, alpha "
             << strategy->info().alpha << "\n";
-  return 0;
+  // Exit status 1 unless the loop brought f at least 10% below its start (it takes it from 498 to 360).
+  return end < 0.9 * start ? 0 : 1;
 }

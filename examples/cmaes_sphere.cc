@@ -19,4 +19,7 @@ int main() {
   const sges::RunResult result = sges::Minimize(cma, f, *evaluator, run);
   std::printf("%s\nsigma = %g, eigendecompositions = %lld\n", result.BriefReport().c_str(), cma.sigma(),
               static_cast<long long>(cma.eigen_count()));
+  // CMA-ES converges linearly on the Sphere: exit status 1 unless the budget took f below 1e-6 of its start
+  // (it reaches about 1e-16).
+  return result.final_loss < 1e-6 * result.history.front().loss ? 0 : 1;
 }

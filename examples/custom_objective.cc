@@ -21,5 +21,7 @@ int main() {
   run.max_evaluations = 40000;
   const sges::RunResult r = sges::Minimize(f, Eigen::VectorXd::Zero(n), options, run, /*threads=*/2);
   std::cout << r.BriefReport() << "\n";
-  return 0;
+  // Exit status 1 unless the run took f = |x - target|_1 below a tenth of its start, sum |target| = 100.5 at
+  // x = 0 (it reaches about 0.8).
+  return r.final_loss < 0.1 * r.history.front().loss ? 0 : 1;
 }
