@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -52,17 +53,85 @@ TEST(StepRule, AdamFirstStepIsLearningRateTimesSign) {
   EXPECT_NEAR(x[1], 0.01, 1e-9);
 }
 
+// Three Adam steps worked by hand (Kingma & Ba 2015, Algorithm 1, with bias correction) with
+// beta1 = 1/2, beta2 = 3/4 and lr = 1, for which every moment is a short binary fraction. Coordinate 0
+// sees the gradients 1, -2, 3:
+//   t = 1: m = 1/2,   v = 1/4;     m^ = (1/2) / (1/2) = 1,     v^ = (1/4) / (1/4) = 1
+//   t = 2: m = -3/4,  v = 19/16;   m^ = (-3/4) / (3/4) = -1,   v^ = (19/16) / (7/16) = 19/7
+//   t = 3: m = 9/8,   v = 201/64;  m^ = (9/8) / (7/8) = 9/7,   v^ = (201/64) / (37/64) = 201/37
+// and each step moves x by -m^ / (sqrt(v^) + eps). Coordinate 1 sees -4 every time: m^ = -4 and v^ = 16 at
+// every t, so it moves by 4 / (4 + eps) each step. The bound is a few ulp of the values (|x| < 4).
+TEST(StepRule, AdamFollowsTheHandComputedStepsWithBiasCorrection) {
+  StepOptions o;
+  o.kind = StepKind::kAdam;
+  o.learning_rate = 1.0;
+  o.beta1 = 0.5;
+  o.beta2 = 0.75;
+  o.epsilon = 1e-3;  // large enough that a misplaced epsilon shows
+  const double eps = o.epsilon;
+  StepRule r(2, o);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(2), g(2);
+  const double expected0[] = {-1 / (1 + eps), 1 / (std::sqrt(19.0 / 7) + eps),
+                              -(9.0 / 7) / (std::sqrt(201.0 / 37) + eps)};
+  const double gradients0[] = {1, -2, 3};
+  double x0 = 0, x1 = 0;
+  for (int t = 0; t < 3; ++t) {
+    g << gradients0[t], -4;
+    r.Apply(g, x);
+    x0 += expected0[t];
+    x1 += 4 / (4 + eps);
+    EXPECT_NEAR(x[0], x0, 1e-14) << "step " << t + 1;
+    EXPECT_NEAR(x[1], x1, 1e-14) << "step " << t + 1;
+  }
+  EXPECT_EQ(r.steps(), 3);
+}
+
+// Over 200 steps with the default betas and gradients that change in size and sign, the rule follows the
+// same formulas written out here: m <- b1 m + (1 - b1) g, v <- b2 v + (1 - b2) g^2,
+// x <- x - lr (m / (1 - b1^t)) / (sqrt(v / (1 - b2^t)) + eps). The bound is 1e-12 relative to the
+// largest |x|: the two round the same expressions in a different order, by about 1e-16 a step.
+TEST(StepRule, AdamMatchesTheFormulasOverManySteps) {
+  StepOptions o;
+  o.kind = StepKind::kAdam;
+  o.learning_rate = 0.05;
+  StepRule r(3, o);
+  const double b1 = o.beta1, b2 = o.beta2;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(3), g(3);
+  double xe[3] = {0, 0, 0}, m[3] = {0, 0, 0}, v[3] = {0, 0, 0};
+  for (int t = 1; t <= 200; ++t) {
+    g << std::sin(0.3 * t) * 10, (t % 7 == 0 ? -50.0 : 0.5), std::exp(-0.02 * t) * (t % 2 ? 1 : -3);
+    r.Apply(g, x);
+    for (int i = 0; i < 3; ++i) {
+      m[i] = b1 * m[i] + (1 - b1) * g[i];
+      v[i] = b2 * v[i] + (1 - b2) * g[i] * g[i];
+      const double m_hat = m[i] / (1 - std::pow(b1, t)), v_hat = v[i] / (1 - std::pow(b2, t));
+      xe[i] -= o.learning_rate * m_hat / (std::sqrt(v_hat) + o.epsilon);
+    }
+    const double scale = std::max({1.0, std::fabs(xe[0]), std::fabs(xe[1]), std::fabs(xe[2])});
+    for (int i = 0; i < 3; ++i) ASSERT_NEAR(x[i], xe[i], 1e-12 * scale) << "step " << t << ", entry " << i;
+  }
+}
+
 TEST(StepRule, InvalidOptionsNameTheField) {
   std::string why;
   StepOptions o;
   o.learning_rate = 0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("learning_rate = 0"), std::string::npos);
+  EXPECT_EQ(why, "learning_rate = 0 must be a finite number > 0");
   o = {};
   o.momentum = 1.0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("momentum = 1"), std::string::npos);
-  EXPECT_THROW(StepKindFromString("rmsprop"), std::invalid_argument);
+  EXPECT_EQ(why, "momentum = 1 must be in [0, 1)");
+  o = {};
+  o.beta2 = -0.5;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "beta2 = -0.5 must be in [0, 1)");
+  try {
+    StepKindFromString("rmsprop");
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "step: unknown value 'rmsprop' (expected sgd, momentum or adam)");
+  }
 }
 
 // Moments and a step count no sequence of finite estimates produces are refused, and the rule is kept.
@@ -156,7 +225,7 @@ TEST(StepRule, KindOutsideTheEnumIsRefusedNamingTheValue) {
   }
   o.kind = static_cast<StepKind>(-1);
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("kind = -1"), std::string::npos) << why;
+  EXPECT_EQ(why, "kind = -1 is not a StepKind (sgd, momentum or adam)");
   for (StepKind kind : {StepKind::kSgd, StepKind::kMomentum, StepKind::kAdam}) {
     o.kind = kind;
     EXPECT_TRUE(o.IsValid(&why)) << ToString(kind);
