@@ -100,24 +100,24 @@ TEST(GradientEs, SgesEstimateHasMeanSigmaTimesGradient) {
   ExpectMean(Probes(*es, f, 3000), sigma * a);
 }
 
-TEST(GradientEs, InverseCovarianceEstimateIsUnbiasedAndHasTheVarianceOfEq6) {
-  // f(x) = a^T x + |x|^2 / 2 at theta: the antithetic difference is exactly linear, so with Sigma^-1 the
-  // estimate is unbiased for grad f(theta) and its total variance is Omega / P (paper's Eq. 6, P
-  // directions averaged). The mean check uses 5 standard errors per coordinate; the variance check
-  // uses 5 standard errors of the mean squared error, estimated from the 4000 repeats.
+// The mean and total variance of SGES's estimate with Sigma^-1 at the state after the warm-up, on
+// f(x) = a^T x + |x|^2 / 2: the antithetic difference is exactly linear, so the estimate is unbiased for
+// grad f(theta), and its total variance is Omega / P (P = 5 directions averaged) for Omega the variance of
+// one direction's estimate, given as a function of the basis U and the gradient. The mean check uses 5
+// standard errors per coordinate; the variance check uses 5 standard errors of the mean squared error,
+// estimated from the 4000 repeats. Returns Omega.
+double ExpectUnbiasedWithVarianceOmega(
+    Exploration exploration, double alpha,
+    const std::function<double(const Eigen::MatrixXd&, const Eigen::VectorXd&)>& omega_of) {
   const Eigen::VectorXd a = InitialPoint(3, kN);
   const FunctionObjective f = Linear(a, /*quadratic=*/true);
-  const double alpha = 0.3;
-  auto es = MakeSges(InitialPoint(8, kN), SmallSges(Exploration::kComplement, true, alpha), Table());
+  auto es = MakeSges(InitialPoint(8, kN), SmallSges(exploration, true, alpha), Table());
   WarmUp(*es, f, 4);
   const Eigen::VectorXd grad = a + es->current();
   const auto& s = dynamic_cast<const SelfGuidedSampler&>(es->sampler());
-  ASSERT_TRUE(s.subspace_active());
+  EXPECT_TRUE(s.subspace_active());
   const Eigen::MatrixXd u = s.archive().Basis();
-  const int k = static_cast<int>(u.cols());
-  const double in = (u.transpose() * grad).squaredNorm();
-  const double out = grad.squaredNorm() - in;
-  const double omega = (k + 2) / alpha * in + (kN - k + 2) / (1 - alpha) * out - grad.squaredNorm();
+  const double omega = omega_of(u, grad);
   const int repeats = 4000;
   const Eigen::MatrixXd g = Probes(*es, f, repeats);
   ExpectMean(g, grad);
@@ -125,8 +125,46 @@ TEST(GradientEs, InverseCovarianceEstimateIsUnbiasedAndHasTheVarianceOfEq6) {
   const double var = sq.mean();
   const double se = std::sqrt((sq - var).square().sum() / (repeats - 1) / repeats);
   EXPECT_NEAR(var, omega / 5.0, 5 * se);
+  return omega;
+}
+
+// Complement exploration: Omega is the paper's Eq. 6.
+TEST(GradientEs, InverseCovarianceEstimateIsUnbiasedAndHasTheVarianceOfEq6) {
+  const double alpha = 0.3;
+  double vanilla = 0;
+  const double omega = ExpectUnbiasedWithVarianceOmega(
+      Exploration::kComplement, alpha, [&](const Eigen::MatrixXd& u, const Eigen::VectorXd& grad) {
+        const int k = static_cast<int>(u.cols());
+        const double in = (u.transpose() * grad).squaredNorm();
+        const double out = grad.squaredNorm() - in;
+        vanilla = (kN + 1) * grad.squaredNorm();
+        return (k + 2) / alpha * in + (kN - k + 2) / (1 - alpha) * out - grad.squaredNorm();
+      });
   // And the variance reduction is real here: Vanilla ES's (n + 1)|grad|^2 / P is larger.
-  EXPECT_LT(omega, (kN + 1) * grad.squaredNorm());
+  EXPECT_LT(omega, vanilla);
+}
+
+// Full-space exploration (the default): a direction is sqrt(n/k) U z (z ~ N(0, I_k)) with probability
+// alpha, else e ~ N(0, I_n), so Sigma = alpha (n/k) U U^T + (1 - alpha) I, with eigenvalue
+// l1 = alpha n/k + 1 - alpha on span(U) and l2 = 1 - alpha off it. One direction's estimate is
+// Sigma^-1 eps eps^T grad, and E|Sigma^-1 eps eps^T grad|^2 = E[(eps^T grad)^2 eps^T Sigma^-2 eps] is, by
+// the Gaussian moments E[(z^T h)^2 |z|^2] = (k + 2)|h|^2 and E[(e^T g)^2 e^T M e] = tr(M)|g|^2 + 2 g^T M g,
+//   alpha (n/k)^2 (k + 2) |U^T grad|^2 / l1^2
+//   + (1 - alpha) [(k / l1^2 + (n - k) / l2^2) |grad|^2 + 2 (|U^T grad|^2 / l1^2 + |grad_out|^2 / l2^2)],
+// and Omega is that minus |grad|^2 (for alpha = 0 it is Vanilla ES's (n + 1)|grad|^2).
+TEST(GradientEs, InverseCovarianceEstimateIsUnbiasedWithFullSpaceExploration) {
+  const double alpha = 0.3;
+  ExpectUnbiasedWithVarianceOmega(
+      Exploration::kFullSpace, alpha, [&](const Eigen::MatrixXd& u, const Eigen::VectorXd& grad) {
+        const double k = static_cast<double>(u.cols()), n = kN;
+        const double in = (u.transpose() * grad).squaredNorm();
+        const double all = grad.squaredNorm(), out = all - in;
+        const double cs = n / k, l1 = alpha * cs + 1 - alpha, l2 = 1 - alpha;
+        const double second = alpha * cs * cs * (k + 2) * in / (l1 * l1) +
+                              (1 - alpha) * ((k / (l1 * l1) + (n - k) / (l2 * l2)) * all +
+                                             2 * (in / (l1 * l1) + out / (l2 * l2)));
+        return second - all;
+      });
 }
 
 TEST(GradientEs, EliteKeepsTheBestPairsAndStdNormalizes) {
@@ -368,20 +406,20 @@ TEST(GradientEs, InvalidOptionsThrowNamingFieldAndValue) {
   };
   GradientEsOptions o;
   o.sigma = 0.0;
-  EXPECT_NE(message(o).find("sigma = 0"), std::string::npos);
+  EXPECT_EQ(message(o), "GradientEsOptions: sigma = 0 must be a finite number > 0");
   o = {};
   o.sigma = -1.0;
-  EXPECT_NE(message(o).find("sigma = -1"), std::string::npos);
+  EXPECT_EQ(message(o), "GradientEsOptions: sigma = -1 must be a finite number > 0");
   o = {};
   o.num_directions = 0;
-  EXPECT_NE(message(o).find("num_directions (P) = 0"), std::string::npos);
+  EXPECT_EQ(message(o), "GradientEsOptions: num_directions (P) = 0 must be >= 1");
   o = {};
   o.num_elite = 51;
-  EXPECT_NE(message(o).find("num_elite (b) = 51"), std::string::npos);
+  EXPECT_EQ(message(o), "GradientEsOptions: num_elite (b) = 51 must be in [0, num_directions = 50]");
   StepOptions s;
   s.learning_rate = -0.1;
-  EXPECT_NE(message({}, s).find("learning_rate = -0.1"), std::string::npos);
-  EXPECT_NE(message({}, {}, Eigen::VectorXd()).find("x0 is empty"), std::string::npos);
+  EXPECT_EQ(message({}, s), "StepOptions: learning_rate = -0.1 must be a finite number > 0");
+  EXPECT_EQ(message({}, {}, Eigen::VectorXd()), "GradientEs: x0 is empty");
 }
 
 // A normalization cast in from an integer would scale directions as Gaussian ones while ToString named it
