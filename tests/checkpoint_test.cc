@@ -7,6 +7,7 @@
 
 #include <csignal>
 #include <filesystem>
+#include <string>
 
 #include "scratch_dir.h"
 #include "sges/core/atomic_file.h"
@@ -53,7 +54,10 @@ TEST(Checkpoint, OtherVersionIsRejectedNamingIt) {
     DecodeCheckpoint(bytes);
     FAIL();
   } catch (const CheckpointError& e) {
-    EXPECT_NE(std::string(e.what()).find("version 7"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(": checkpoint format version 7, this sges reads version " +
+                                         std::to_string(kCheckpointVersion)),
+              std::string::npos)
+        << e.what();
   }
 }
 

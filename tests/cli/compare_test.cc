@@ -220,7 +220,10 @@ TEST_F(CompareTest, RefusesAPreviousComparisonWithoutForce) {
   ASSERT_EQ(second_->status, 0) << second_->output;
   Outcome o = Sges(TinyGrid(*two_, 2));
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--force"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("sges: --out: '" + two_->string() +
+                          "' already holds a comparison (pass --force to replace it)\n"),
+            std::string::npos)
+      << o.output;
   EXPECT_TRUE(fs::exists(*two_ / "summary.csv"));  // untouched
   o = Sges(TinyGrid(*two_, 2, "sphere") + " --force");
   EXPECT_EQ(o.status, 0) << o.output;
@@ -260,7 +263,7 @@ TEST(Compare, UsageErrorsExitTwoNamingTheProblem) {
   }
   const Outcome o = Sges("compare --dim 20");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--out"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("sges: --out: an output directory is required\n"), std::string::npos) << o.output;
   fs::remove_all(out.parent_path());
 }
 
@@ -410,7 +413,11 @@ TEST(Compare, ResumeRefusesOtherOptionsAndMissingComparisons) {
   ASSERT_EQ(Sges(TinyGrid(dir, 1, "sphere")).status, 0);
   o = Sges("compare --resume " + dir.string() + " --budget 4000");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("budget"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("sges: --resume: the comparison in '" + dir.string() +
+                          "' was started with other options (budget differ); resume it with the options in " +
+                          (dir / "compare.json").string() + "\n"),
+            std::string::npos)
+      << o.output;
   o = Sges("compare --resume " + dir.string() + " --out " + dir.string());
   EXPECT_EQ(o.status, 2);
   const std::string report = sges_test::ReadFile(dir / "report.md");

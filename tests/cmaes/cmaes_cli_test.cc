@@ -139,10 +139,13 @@ TEST(CmaesCliErrors, BadOptionsExitTwoNamingTheField) {
   EXPECT_EQ(o.output.find("floor(3 ln n)"), std::string::npos) << o.output;
   o = Sges("run --algo sep-cmaes --eigen-gap -3 --seed 1 --dim 5 --budget 100");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("eigen_gap = -3"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("sges: --eigen-gap: CmaesOptions: eigen_gap = -3 must be "), std::string::npos)
+      << o.output;
   o = Sges("run --algo cmaes --cmaes-threads 0 --seed 1 --dim 5 --budget 100");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("threads = 0"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("sges: --cmaes-threads: CmaesOptions: threads = 0 must be between 1 and 4096"),
+            std::string::npos)
+      << o.output;
   for (const char* bad : {"-1", "0.5", "inf", "nan"}) {
     o = Sges(std::string("run --algo sep-cmaes --cmaes-max-cond ") + bad + " --seed 1 --dim 5 --budget 100");
     EXPECT_EQ(o.status, 2) << bad;

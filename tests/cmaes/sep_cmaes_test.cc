@@ -148,7 +148,7 @@ TEST(SepCmaes, InvalidOptionsThrowNamingTheField) {
     SepCmaes sep(Eigen::VectorXd::Zero(3), o);
     ADD_FAILURE() << "no throw";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("sigma0 = -1"), std::string::npos) << e.what();
+    EXPECT_STREQ(e.what(), "CmaesOptions: sigma0 = -1 must be a finite number > 0 (or 0 for 0.01 / sqrt(n))");
   }
   o = CmaesOptions{};
   o.eigen_gap = -2.0;  // unused by SepCmaes, but still validated

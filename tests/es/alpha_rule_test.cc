@@ -53,24 +53,30 @@ TEST(AlphaRule, FixedAlphaNeverMoves) {
   EXPECT_DOUBLE_EQ(UpdateAlpha(0.5, 0.0, 1.0, o), 0.5);
 }
 
-TEST(AlphaRule, InvalidOptionsNameTheField) {
+// The whole reason is checked: the field, its value and the bound, not a field name that any message about
+// alpha could contain.
+TEST(AlphaRule, InvalidOptionsNameTheFieldAndValue) {
   std::string why;
   AlphaRuleOptions o;
-  o.alpha_min = 0.8;
+  o.alpha_min = 0.8;  // above alpha_max = 0.7
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("alpha_min"), std::string::npos);
+  EXPECT_EQ(why, "alpha_min (0.8) must be <= alpha_max (0.7)");
   o = {};
   o.delta = 1.0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("delta"), std::string::npos);
+  EXPECT_EQ(why, "delta = 1 must be > 1");
   o = {};
   o.alpha_max = 1.0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("alpha_max"), std::string::npos);
+  EXPECT_EQ(why, "alpha_max (kappa1) = 1 must be in (0, 1)");
   o = {};
   o.alpha_min = 0.0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("alpha_min"), std::string::npos);
+  EXPECT_EQ(why, "alpha_min (kappa2) = 0 must be in (0, 1)");
+  o = {};
+  o.alpha0 = 1.5;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "alpha0 = 1.5 must be in (0, 1)");
 }
 
 }  // namespace

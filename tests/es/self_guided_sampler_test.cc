@@ -173,18 +173,18 @@ TEST(SelfGuidedSampler, InvalidOptionsThrowNamingTheField) {
   };
   SelfGuidedOptions o;
   o.subspace_dim = 0;
-  EXPECT_NE(message(o, 100).find("subspace_dim (k) = 0"), std::string::npos);
+  EXPECT_EQ(message(o, 100), "SelfGuidedOptions: subspace_dim (k) = 0 must be >= 1");
   o = {};
-  EXPECT_NE(message(o, 20).find("subspace_dim (k) = 20"), std::string::npos);  // k >= n
+  EXPECT_EQ(message(o, 20), "SelfGuidedOptions: subspace_dim (k) = 20 must be < the dimension n = 20");
   o = {};
   o.warmup = 5;
-  EXPECT_NE(message(o, 100).find("warmup (Tw) = 5"), std::string::npos);
+  EXPECT_EQ(message(o, 100), "SelfGuidedOptions: warmup (Tw) = 5 must be >= subspace_dim (k) = 20");
   o = {};
   o.alpha.alpha_min = 0.9;
-  EXPECT_NE(message(o, 100).find("alpha_min"), std::string::npos);
+  EXPECT_EQ(message(o, 100), "SelfGuidedOptions: alpha_min (0.9) must be <= alpha_max (0.7)");
   o = {};
   o.alpha.delta = 0.99;
-  EXPECT_NE(message(o, 100).find("delta = 0.99"), std::string::npos);
+  EXPECT_EQ(message(o, 100), "SelfGuidedOptions: delta = 0.99 must be > 1");
 }
 
 // An exploration cast in from an integer would draw full-space directions while ToString named it complement.

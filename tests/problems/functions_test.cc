@@ -65,7 +65,7 @@ TEST(Functions, UnknownNameThrowsNamingIt) {
     MakeBenchmarkFunction("ackley", 3);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("ackley"), std::string::npos);
+    EXPECT_EQ(std::string(e.what()).rfind("function: unknown value 'ackley' (expected ", 0), 0u) << e.what();
   }
 }
 

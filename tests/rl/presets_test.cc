@@ -77,7 +77,7 @@ TEST(Presets, UnknownTaskIsNamed) {
     PresetFor("Pendulum-v0");
     ADD_FAILURE() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("'Pendulum-v0'"), std::string::npos) << e.what();
+    EXPECT_STREQ(e.what(), "preset: no preset for env 'Pendulum-v0'");
   }
 }
 
