@@ -1,4 +1,4 @@
-// The shared Reset/Step machinery of the Gym v2 MuJoCo tasks.
+// MujocoEnv: building a task from its spec, Reset and Step.
 #include "sges/mujoco/mujoco_env.h"
 
 #include <cmath>
@@ -6,7 +6,11 @@
 #include <string>
 #include <utility>
 
+#include "healthy.h"
+#include "observation.h"
+#include "reward.h"
 #include "sges/mujoco/engine.h"
+#include "spec_check.h"
 
 namespace sges::mujoco {
 namespace {
@@ -14,14 +18,6 @@ namespace {
 double Draw(Rng& rng, ResetNoise::Kind kind, double scale) {
   if (kind == ResetNoise::Kind::kNormal) return scale * rng.Normal();
   return scale * (2.0 * rng.Uniform() - 1.0);
-}
-
-// Throws std::invalid_argument naming the task, the field and the value unless kind is a ResetNoise::Kind.
-void CheckKind(const std::string& task, const char* field, ResetNoise::Kind kind) {
-  if (kind != ResetNoise::Kind::kUniform && kind != ResetNoise::Kind::kNormal) {
-    throw std::invalid_argument(task + ": " + field + " = " + std::to_string(static_cast<int>(kind)) +
-                                " is not a ResetNoise::Kind (uniform or normal)");
-  }
 }
 
 bool AllFinite(const double* x, int n) {
@@ -33,19 +29,23 @@ bool AllFinite(const double* x, int n) {
 
 }  // namespace
 
+// Copies spec: moving it could happen before LoadModelFile reads spec.model_file.
+MujocoEnv::MujocoEnv(TaskSpec spec) : MujocoEnv(LoadModelFile(spec.model_file), spec) {}
+
 MujocoEnv::MujocoEnv(ModelPtr model, TaskSpec spec) : model_(std::move(model)), spec_(std::move(spec)) {
   if (model_ == nullptr) throw std::invalid_argument(spec_.name + ": the model is null");
-  CheckKind(spec_.name, "noise.qpos_kind", spec_.noise.qpos_kind);
-  CheckKind(spec_.name, "noise.qvel_kind", spec_.noise.qvel_kind);
   const mjModel* m = model_.get();
-  if (m->nq != spec_.nq || m->nv != spec_.nv || m->nu != spec_.nu || m->nbody != spec_.nbody) {
-    throw std::invalid_argument(spec_.name + " needs a model with nq=" + std::to_string(spec_.nq) +
-                                " nv=" + std::to_string(spec_.nv) + " nu=" + std::to_string(spec_.nu) +
-                                " nbody=" + std::to_string(spec_.nbody) +
-                                ", got nq=" + std::to_string(m->nq) + " nv=" + std::to_string(m->nv) +
-                                " nu=" + std::to_string(m->nu) + " nbody=" + std::to_string(m->nbody));
+  internal::CheckTaskSpec(spec_, m);
+  observation_size_ = ObservationSize(spec_);
+  if (spec_.forward.kind == ForwardCoordinate::Kind::kBodyOrigin) {
+    forward_body_ = mj_name2id(m, mjOBJ_BODY, spec_.forward.body.c_str());
   }
+  for (int b = 0; b < m->nbody; ++b) total_mass_ += m->body_mass[b];
   data_ = MakeData(m);
+}
+
+std::unique_ptr<rl::Environment> MujocoEnv::Clone() const {
+  return std::make_unique<MujocoEnv>(model_, spec_);
 }
 
 void MujocoEnv::CheckSize(const char* what, Eigen::Index size, int expected) const {
@@ -56,7 +56,7 @@ void MujocoEnv::CheckSize(const char* what, Eigen::Index size, int expected) con
 }
 
 void MujocoEnv::Reset(std::uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) {
-  CheckSize("observation", observation.size(), spec_.observation_size);
+  CheckSize("observation", observation.size(), observation_size_);
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   ready_ = false;
@@ -68,7 +68,7 @@ void MujocoEnv::Reset(std::uint64_t seed, Eigen::Ref<Eigen::VectorXd> observatio
   // Counters were cleared by mj_resetData: anything now set was raised by the reset's mj_forward.
   for (int w = 0; w < mjNWARNING; ++w) stats_.warnings[w] = d->warning[w].number;
   ready_ = true;
-  WriteObservation(observation.data());
+  internal::WriteObservation(spec_.observation, m, d, observation.data());
 }
 
 void MujocoEnv::DrawResetState(std::uint64_t seed, Eigen::Ref<Eigen::VectorXd> qpos,
@@ -86,7 +86,7 @@ void MujocoEnv::DrawResetState(std::uint64_t seed, Eigen::Ref<Eigen::VectorXd> q
 rl::StepResult MujocoEnv::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
                                Eigen::Ref<Eigen::VectorXd> observation) {
   CheckSize("action", action.size(), spec_.nu);
-  CheckSize("observation", observation.size(), spec_.observation_size);
+  CheckSize("observation", observation.size(), observation_size_);
   if (!ready_) throw std::logic_error(spec_.name + ": Step called before Reset (or after an engine error)");
   const mjModel* m = model_.get();
   mjData* d = data_.get();
@@ -103,7 +103,14 @@ rl::StepResult MujocoEnv::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
   }
 
   rl::StepResult result;
-  result.reward = Reward(position_before, action.data());
+  const internal::StepQuantities quantities = {.x_before = position_before,
+                                               .x_after = ForwardPosition(),
+                                               .dt = dt(),
+                                               .action = action.data(),
+                                               .action_size = spec_.nu,
+                                               .cfrc_ext = d->cfrc_ext,
+                                               .cfrc_ext_size = 6 * m->nbody};
+  result.reward = internal::StepReward(spec_.reward, quantities);
   bool warned = false;
   for (int w = 0; w < mjNWARNING; ++w) {
     const int after = d->warning[w].number;
@@ -120,9 +127,9 @@ rl::StepResult MujocoEnv::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
   result.done = result.unstable || Terminated();
 
   double* obs = observation.data();
-  WriteObservation(obs);
+  internal::WriteObservation(spec_.observation, m, d, obs);
   if (result.unstable) {
-    for (int i = 0; i < spec_.observation_size; ++i) {
+    for (int i = 0; i < observation_size_; ++i) {
       if (!std::isfinite(obs[i])) obs[i] = 0.0;
     }
     stats_.unstable = true;
@@ -133,8 +140,25 @@ rl::StepResult MujocoEnv::Step(const Eigen::Ref<const Eigen::VectorXd>& action,
 }
 
 void MujocoEnv::Observe(Eigen::Ref<Eigen::VectorXd> observation) const {
-  CheckSize("observation", observation.size(), spec_.observation_size);
-  WriteObservation(observation.data());
+  CheckSize("observation", observation.size(), observation_size_);
+  internal::WriteObservation(spec_.observation, model_.get(), data_.get(), observation.data());
+}
+
+bool MujocoEnv::Healthy() const { return internal::Healthy(spec_, data_.get()); }
+
+bool MujocoEnv::Terminated() const { return spec_.terminate_when_unhealthy && !Healthy(); }
+
+double MujocoEnv::ForwardPosition() const {
+  const ForwardCoordinate& forward = spec_.forward;
+  switch (forward.kind) {
+    case ForwardCoordinate::Kind::kQpos:
+      return data_->qpos[forward.qpos_index];
+    case ForwardCoordinate::Kind::kBodyOrigin:
+      return data_->xpos[3 * forward_body_];
+    case ForwardCoordinate::Kind::kCenterOfMass:
+      return internal::CenterOfMassX(model_.get(), data_.get(), total_mass_);
+  }
+  return 0.0;
 }
 
 }  // namespace sges::mujoco

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "mujoco_test_support.h"
-#include "sges/mujoco/half_cheetah.h"
+#include "sges/mujoco/gym_tasks.h"
 
 namespace sges::mujoco {
 namespace {
@@ -190,39 +190,25 @@ TEST_P(ResetTest, CloneIsAnIndependentInstanceOverTheSameModel) {
 INSTANTIATE_TEST_SUITE_P(AllTasks, ResetTest, ::testing::ValuesIn(testing::AllTaskNames()),
                          testing::TaskTestName);
 
-// A task over HalfCheetah's model with the spec given: only the construction is of interest.
-class SpecOnlyEnv final : public MujocoEnv {
- public:
-  explicit SpecOnlyEnv(TaskSpec spec)
-      : MujocoEnv(LoadModelFile(HalfCheetahEnv::kModelFile), std::move(spec)) {}
-  std::unique_ptr<rl::Environment> Clone() const override { return nullptr; }
-  bool Terminated() const override { return false; }
-
- protected:
-  double ForwardPosition() const override { return 0.0; }
-  double Reward(double, const double*) const override { return 0.0; }
-  void WriteObservation(double* observation) const override {}
-};
-
 // A kind cast in from an integer would be drawn as uniform noise without saying so.
 TEST(ResetNoise, KindOutsideTheEnumIsRefusedNamingTheTaskFieldAndValue) {
   auto message = [](TaskSpec spec) {
     try {
-      SpecOnlyEnv env(std::move(spec));
+      MujocoEnv env(std::move(spec));
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
     return std::string();
   };
-  TaskSpec spec = HalfCheetahEnv::Spec();
+  TaskSpec spec = GymTaskSpec("HalfCheetah-v2");
   spec.noise.qpos_kind = static_cast<ResetNoise::Kind>(7);
   EXPECT_EQ(message(spec),
             "HalfCheetah-v2: noise.qpos_kind = 7 is not a ResetNoise::Kind (uniform or normal)");
-  spec = HalfCheetahEnv::Spec();
+  spec = GymTaskSpec("HalfCheetah-v2");
   spec.noise.qvel_kind = static_cast<ResetNoise::Kind>(-2);
   EXPECT_EQ(message(spec),
             "HalfCheetah-v2: noise.qvel_kind = -2 is not a ResetNoise::Kind (uniform or normal)");
-  EXPECT_EQ(message(HalfCheetahEnv::Spec()), "");
+  EXPECT_EQ(message(GymTaskSpec("HalfCheetah-v2")), "");
 }
 
 }  // namespace

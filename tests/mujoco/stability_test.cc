@@ -10,7 +10,7 @@
 
 #include "mujoco_test_support.h"
 #include "sges/mujoco/error.h"
-#include "sges/mujoco/half_cheetah.h"
+#include "sges/mujoco/gym_tasks.h"
 
 namespace sges::mujoco {
 namespace {
@@ -103,7 +103,7 @@ TEST_F(EngineErrorTest, AnEngineErrorInMjStepThrowsErrorInsteadOfExiting) {
 }
 
 TEST_F(EngineErrorTest, AnEnvironmentNeedsAResetAfterAnEngineError) {
-  HalfCheetahEnv env(BrokenModel());
+  MujocoEnv env(BrokenModel(), GymTaskSpec("HalfCheetah-v2"));
   Eigen::VectorXd obs(env.observation_size());
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(env.action_size());
   env.Reset(1, obs);  // mj_forward does not look at the integrator.

@@ -1,4 +1,4 @@
-// The common machinery of the Gym v2 MuJoCo tasks (gym 0.15.3 mujoco_env.MujocoEnv).
+// The one Gym-style MuJoCo task class: it runs any TaskSpec (gym 0.15.3 mujoco_env.MujocoEnv and its tasks).
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -11,32 +11,10 @@
 #include "sges/core/rng.h"
 #include "sges/mujoco/data.h"
 #include "sges/mujoco/model.h"
+#include "sges/mujoco/task_spec.h"
 #include "sges/rl/environment.h"
 
 namespace sges::mujoco {
-
-/// The distribution of one reset-noise term: c * U(-1, 1) or c * N(0, 1) per coordinate.
-struct ResetNoise {
-  /// The family of the draw.
-  enum class Kind { kUniform, kNormal };
-  Kind qpos_kind = Kind::kUniform;  ///< Noise added to qpos0 (all nq coordinates, quaternions included).
-  double qpos_scale = 0.0;          ///< c for qpos: half-width of the uniform or standard deviation.
-  Kind qvel_kind = Kind::kUniform;  ///< Noise that becomes qvel (all nv coordinates).
-  double qvel_scale = 0.0;          ///< c for qvel.
-};
-
-/// The fixed description of one task.
-struct TaskSpec {
-  std::string name;              ///< Gym id, for example "HalfCheetah-v2".
-  int frame_skip = 1;            ///< mj_step calls per environment step.
-  int observation_size = 0;      ///< Length of the observation vector.
-  int nq = 0;                    ///< Expected model nq (checked at construction).
-  int nv = 0;                    ///< Expected model nv.
-  int nu = 0;                    ///< Expected model nu (the action size).
-  int nbody = 0;                 ///< Expected model nbody (world included).
-  ResetNoise noise;              ///< Reset noise.
-  int max_episode_steps = 1000;  ///< The TimeLimit of gym's registry.
-};
 
 /// What one episode did so far (cleared by Reset).
 struct EpisodeStats {
@@ -46,7 +24,7 @@ struct EpisodeStats {
   bool unstable = false;                      ///< A step was reported unstable.
 };
 
-/// A Gym-style MuJoCo task: one mjData per instance over a shared read-only model.
+/// A Gym-style MuJoCo task described by a TaskSpec: one mjData per instance over a shared read-only model.
 ///
 /// Step writes the raw action to d->ctrl (MuJoCo clamps it to ctrlrange internally), calls mj_step
 /// frame_skip times with no mj_forward afterwards, and builds the observation and reward from mjData
@@ -56,17 +34,22 @@ struct EpisodeStats {
 /// MuJoCo resets the state by itself) returns unstable = done = true, and so does every later step of
 /// the episode; non-finite observation entries of such steps are replaced by 0. An engine error throws Error
 /// and the instance needs a Reset.
-class MujocoEnv : public rl::Environment {
+class MujocoEnv final : public rl::Environment {
  public:
+  /// Loads spec.model_file (one compiled model per path in the process) and builds the task over it.
+  explicit MujocoEnv(TaskSpec spec);
+  /// Builds the task over model; throws std::invalid_argument if the model does not fit spec or spec is
+  /// invalid.
+  MujocoEnv(ModelPtr model, TaskSpec spec);
   ~MujocoEnv() override = default;
 
   /// Returns the Gym id of the task.
   std::string name() const override { return spec_.name; }
   /// Returns the length of an observation vector.
-  int observation_size() const override { return spec_.observation_size; }
+  int observation_size() const override { return observation_size_; }
   /// Returns the number of actuators (nu).
   int action_size() const override { return spec_.nu; }
-  /// Returns 1000, the TimeLimit of every Gym v2 MuJoCo task. Step does not enforce it.
+  /// Returns the spec's step limit (1000 for every Gym v2 MuJoCo task). Step does not enforce it.
   int max_episode_steps() const override { return spec_.max_episode_steps; }
   /// Resets the data, sets qpos = qpos0 + noise and qvel = noise from Rng(seed, kEnvReset), calls
   /// mj_forward and writes the first observation.
@@ -74,6 +57,8 @@ class MujocoEnv : public rl::Environment {
   /// Applies the action for frame_skip physics steps and writes the next observation.
   rl::StepResult Step(const Eigen::Ref<const Eigen::VectorXd>& action,
                       Eigen::Ref<Eigen::VectorXd> observation) override;
+  /// Returns a fresh instance sharing this one's model (it needs a Reset before stepping).
+  std::unique_ptr<rl::Environment> Clone() const override;
 
   /// Writes the state Reset(seed) sets before its mj_forward: qpos0 + noise (nq) and noise (nv).
   ///
@@ -81,8 +66,10 @@ class MujocoEnv : public rl::Environment {
   /// Reset the quaternion in data()->qpos (and in the first observation) has unit norm.
   void DrawResetState(std::uint64_t seed, Eigen::Ref<Eigen::VectorXd> qpos,
                       Eigen::Ref<Eigen::VectorXd> qvel) const;
-  /// Returns whether the current state ends the episode by the task's termination rule.
-  virtual bool Terminated() const = 0;
+  /// Returns whether the current state is healthy by the spec's ranges (and finiteness test).
+  bool Healthy() const;
+  /// Returns whether the current state ends the episode: unhealthy, if the spec terminates then.
+  bool Terminated() const;
   /// Writes the observation of the current state (as Step would) without stepping.
   void Observe(Eigen::Ref<Eigen::VectorXd> observation) const;
 
@@ -103,24 +90,17 @@ class MujocoEnv : public rl::Environment {
   /// Returns the statistics of the current episode.
   const EpisodeStats& episode_stats() const { return stats_; }
 
- protected:
-  /// Builds an instance over model; throws std::invalid_argument if its sizes do not match spec or a reset
-  /// noise kind is no ResetNoise::Kind.
-  MujocoEnv(ModelPtr model, TaskSpec spec);
-
-  /// Returns the coordinate whose change over a step, divided by dt, is the forward-progress reward.
-  virtual double ForwardPosition() const = 0;
-  /// Returns the reward of the step just simulated from the position before it and the raw action.
-  virtual double Reward(double position_before, const double* action) const = 0;
-  /// Writes observation_size() values describing the current state.
-  virtual void WriteObservation(double* observation) const = 0;
-
  private:
   void CheckSize(const char* what, Eigen::Index size, int expected) const;
+  // The x of the forward-velocity reward in the current state.
+  double ForwardPosition() const;
 
   ModelPtr model_;
   DataPtr data_;
   TaskSpec spec_;
+  int observation_size_ = 0;
+  int forward_body_ = -1;    // The body of a kBodyOrigin forward coordinate.
+  double total_mass_ = 0.0;  // Sum of body_mass, world included (for kCenterOfMass).
   EpisodeStats stats_;
   bool ready_ = false;  // Reset succeeded and no engine error happened since.
 };
