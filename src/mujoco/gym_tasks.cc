@@ -1,15 +1,12 @@
 // The six Gym v2 locomotion tasks as data (gym 0.15.3 half_cheetah.py, swimmer.py, ant.py, humanoid.py,
 // hopper.py and walker2d.py).
 //
-// What every field means is in sges/mujoco/task_spec.h; in short:
-//   model_file, frame_skip     the MJCF file and the mj_step calls per environment step (dt = timestep *
-//   frame_skip); timestep, nq, nv, nu, nbody  what the model must have (checked when a task is built);
-//   observation                mjData arrays concatenated in order, `skip` leading entries left out, clipped;
-//   forward                    the x whose velocity the kForwardVelocity term pays;
-//   reward                     terms added in this order (the order fixes the last bit of the sum);
-//   healthy, healthy_needs_finite_state, terminate_when_unhealthy  the termination rule;
-//   noise                      qpos = qpos0 + noise, qvel = noise, uniform c * U(-1, 1) or normal c * N(0,
-//   1).
+// Every field is documented in sges/mujoco/task_spec.h. In short: model_file and frame_skip give the physics
+// (dt = timestep * frame_skip); timestep, nq, nv, nu and nbody are what the model must have; observation
+// lists mjData arrays in order, each without its first `skip` entries and clipped; forward is the x whose
+// velocity the kForwardVelocity term pays; reward's terms are added in this order (which fixes the last bit
+// of the sum); healthy, healthy_needs_finite_state and terminate_when_unhealthy are the termination rule;
+// noise gives qpos = qpos0 + noise and qvel = noise, uniform c * U(-1, 1) or normal c * N(0, 1).
 #include "sges/mujoco/gym_tasks.h"
 
 #include <stdexcept>
@@ -25,41 +22,47 @@ using Term = RewardTerm::Kind;
 // Observation (17): qpos[1:] (all but rootx), qvel. Reward: dx/dt - 0.1 |a|^2 with x = qpos[0] (rootx).
 // Never terminates. Euler 0.01 x 5.
 TaskSpec HalfCheetah() {
-  return {
-      .name = "HalfCheetah-v2",
-      .model_file = "half_cheetah.xml",
-      .frame_skip = 5,
-      .timestep = 0.01,
-      .nq = 9,
-      .nv = 9,
-      .nu = 6,
-      .nbody = 8,
-      .observation = {{.field = Field::kQpos, .skip = 1}, {.field = Field::kQvel}},
-      .forward = {.kind = Position::kQpos, .qpos_index = 0},
-      .reward = {{.kind = Term::kForwardVelocity, .weight = 1.0},
-                 {.kind = Term::kControlCost, .weight = 0.1}},
-      .noise = {
-          .qpos_kind = Noise::kUniform, .qpos_scale = 0.1, .qvel_kind = Noise::kNormal, .qvel_scale = 0.1}};
+  return {.name = "HalfCheetah-v2",
+          .model_file = "half_cheetah.xml",
+          .frame_skip = 5,
+          .timestep = 0.01,
+          .nq = 9,
+          .nv = 9,
+          .nu = 6,
+          .nbody = 8,
+          .observation = {{.field = Field::kQpos, .skip = 1}, {.field = Field::kQvel}},
+          .forward = {.kind = Position::kQpos, .qpos_index = 0},
+          .reward = {{.kind = Term::kForwardVelocity, .weight = 1.0},
+                     {.kind = Term::kControlCost, .weight = 0.1}},
+          .noise = {
+              .qpos_kind = Noise::kUniform,
+              .qpos_scale = 0.1,
+              .qvel_kind = Noise::kNormal,
+              .qvel_scale = 0.1,
+          }};
 }
 
 // Observation (8): qpos[2:] (the joint angles), qvel. Reward: dx/dt - 1e-4 |a|^2 with x = qpos[0].
 // Never terminates. RK4 0.01 x 4.
 TaskSpec Swimmer() {
-  return {
-      .name = "Swimmer-v2",
-      .model_file = "swimmer.xml",
-      .frame_skip = 4,
-      .timestep = 0.01,
-      .nq = 5,
-      .nv = 5,
-      .nu = 2,
-      .nbody = 4,
-      .observation = {{.field = Field::kQpos, .skip = 2}, {.field = Field::kQvel}},
-      .forward = {.kind = Position::kQpos, .qpos_index = 0},
-      .reward = {{.kind = Term::kForwardVelocity, .weight = 1.0},
-                 {.kind = Term::kControlCost, .weight = 1e-4}},
-      .noise = {
-          .qpos_kind = Noise::kUniform, .qpos_scale = 0.1, .qvel_kind = Noise::kUniform, .qvel_scale = 0.1}};
+  return {.name = "Swimmer-v2",
+          .model_file = "swimmer.xml",
+          .frame_skip = 4,
+          .timestep = 0.01,
+          .nq = 5,
+          .nv = 5,
+          .nu = 2,
+          .nbody = 4,
+          .observation = {{.field = Field::kQpos, .skip = 2}, {.field = Field::kQvel}},
+          .forward = {.kind = Position::kQpos, .qpos_index = 0},
+          .reward = {{.kind = Term::kForwardVelocity, .weight = 1.0},
+                     {.kind = Term::kControlCost, .weight = 1e-4}},
+          .noise = {
+              .qpos_kind = Noise::kUniform,
+              .qpos_scale = 0.1,
+              .qvel_kind = Noise::kUniform,
+              .qvel_scale = 0.1,
+          }};
 }
 
 // Observation (111): qpos[2:] (z, quaternion, 8 joints), qvel, clip(cfrc_ext, -1, 1). Reward: dx/dt - 0.5
@@ -67,27 +70,30 @@ TaskSpec Swimmer() {
 // - 0.5e-3 |clip(cfrc_ext, -1, 1)|^2 + 1 with x = xpos[torso][0]. Healthy: finite state and 0.2 <= z <= 1.
 // RK4 0.01 x 5. The noise also hits the free joint's quaternion (mj_forward normalises it).
 TaskSpec Ant() {
-  return {
-      .name = "Ant-v2",
-      .model_file = "ant.xml",
-      .frame_skip = 5,
-      .timestep = 0.01,
-      .nq = 15,
-      .nv = 14,
-      .nu = 8,
-      .nbody = 14,
-      .observation = {{.field = Field::kQpos, .skip = 2},
-                      {.field = Field::kQvel},
-                      {.field = Field::kCfrcExt, .clip = 1.0}},
-      .forward = {.kind = Position::kBodyOrigin, .body = "torso"},
-      .reward = {{.kind = Term::kForwardVelocity, .weight = 1.0},
-                 {.kind = Term::kControlCost, .weight = 0.5},
-                 {.kind = Term::kContactCost, .weight = 0.5e-3, .clip = 1.0},
-                 {.kind = Term::kAliveBonus, .weight = 1.0}},
-      .healthy = {{.first = 2, .low = 0.2, .high = 1.0, .closed = true}},
-      .healthy_needs_finite_state = true,
-      .noise = {
-          .qpos_kind = Noise::kUniform, .qpos_scale = 0.1, .qvel_kind = Noise::kNormal, .qvel_scale = 0.1}};
+  return {.name = "Ant-v2",
+          .model_file = "ant.xml",
+          .frame_skip = 5,
+          .timestep = 0.01,
+          .nq = 15,
+          .nv = 14,
+          .nu = 8,
+          .nbody = 14,
+          .observation = {{.field = Field::kQpos, .skip = 2},
+                          {.field = Field::kQvel},
+                          {.field = Field::kCfrcExt, .clip = 1.0}},
+          .forward = {.kind = Position::kBodyOrigin, .body = "torso"},
+          .reward = {{.kind = Term::kForwardVelocity, .weight = 1.0},
+                     {.kind = Term::kControlCost, .weight = 0.5},
+                     {.kind = Term::kContactCost, .weight = 0.5e-3, .clip = 1.0},
+                     {.kind = Term::kAliveBonus, .weight = 1.0}},
+          .healthy = {{.first = 2, .low = 0.2, .high = 1.0, .closed = true}},
+          .healthy_needs_finite_state = true,
+          .noise = {
+              .qpos_kind = Noise::kUniform,
+              .qpos_scale = 0.1,
+              .qvel_kind = Noise::kNormal,
+              .qvel_scale = 0.1,
+          }};
 }
 
 // Observation (376): qpos[2:], qvel, cinert, cvel, qfrc_actuator, cfrc_ext. Reward: 1.25 dc/dt
@@ -115,10 +121,12 @@ TaskSpec Humanoid() {
                      {.kind = Term::kContactCost, .weight = 0.5e-6, .max = 10.0},
                      {.kind = Term::kAliveBonus, .weight = 5.0}},
           .healthy = {{.first = 2, .low = 1.0, .high = 2.0, .closed = true}},
-          .noise = {.qpos_kind = Noise::kUniform,
-                    .qpos_scale = 0.01,
-                    .qvel_kind = Noise::kUniform,
-                    .qvel_scale = 0.01}};
+          .noise = {
+              .qpos_kind = Noise::kUniform,
+              .qpos_scale = 0.01,
+              .qvel_kind = Noise::kUniform,
+              .qvel_scale = 0.01,
+          }};
 }
 
 // Observation (11): qpos[1:], clip(qvel, -10, 10). Reward: dx/dt + 1 - 1e-3 |a|^2 with x = qpos[0]. Healthy:
@@ -141,10 +149,12 @@ TaskSpec Hopper() {
                       {.first = 1, .low = 0.7},
                       {.first = 2, .low = -0.2, .high = 0.2}},
           .healthy_needs_finite_state = true,
-          .noise = {.qpos_kind = Noise::kUniform,
-                    .qpos_scale = 0.005,
-                    .qvel_kind = Noise::kUniform,
-                    .qvel_scale = 0.005}};
+          .noise = {
+              .qpos_kind = Noise::kUniform,
+              .qpos_scale = 0.005,
+              .qvel_kind = Noise::kUniform,
+              .qvel_scale = 0.005,
+          }};
 }
 
 // Observation (17): qpos[1:], clip(qvel, -10, 10). Reward: dx/dt + 1 - 1e-3 |a|^2 with x = qpos[0]. Healthy:
@@ -164,10 +174,12 @@ TaskSpec Walker2d() {
                      {.kind = Term::kAliveBonus, .weight = 1.0},
                      {.kind = Term::kControlCost, .weight = 1e-3}},
           .healthy = {{.first = 1, .low = 0.8, .high = 2.0}, {.first = 2, .low = -1.0, .high = 1.0}},
-          .noise = {.qpos_kind = Noise::kUniform,
-                    .qpos_scale = 0.005,
-                    .qvel_kind = Noise::kUniform,
-                    .qvel_scale = 0.005}};
+          .noise = {
+              .qpos_kind = Noise::kUniform,
+              .qpos_scale = 0.005,
+              .qvel_kind = Noise::kUniform,
+              .qvel_scale = 0.005,
+          }};
 }
 
 }  // namespace
