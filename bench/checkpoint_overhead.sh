@@ -26,5 +26,5 @@ printf '%-18s %10s %8s %16s\n' "checkpoint-every" "seconds" "ratio" "ms/checkpoi
 for every in 0 100 10 1; do
   n=$((every > 0 ? 10000 / every : 0))
   awk -v e="$every" -v t="${t[$every]}" -v t0="${t[0]}" -v n="$n" \
-    'BEGIN { printf "%-18s %10.3f %8.2f %16.3f\n", e, t, t / t0, n > 0 ? (t - t0) * 1000 / n : 0 }'
+    'BEGIN { printf "%-18s %10.3f %8.2f %16.3f\n", e, t, t / t0, (n > 0 ? (t - t0) * 1000 / n : 0) }'
 done
