@@ -2,8 +2,7 @@
 #include <cmath>
 #include <iostream>
 
-#include "sges/driver.h"
-#include "sges/problems/functions.h"
+#include "sges/sges.h"
 
 int main() {
   const int n = 1000;
