@@ -10,7 +10,8 @@ target_include_directories(sges PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(sges PRIVATE ${RANDOM123_INCLUDE_DIR})
+# src/ holds the headers only the library itself includes (core/enum_names.h); they are not installed.
+target_include_directories(sges PRIVATE ${RANDOM123_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sges PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
                            PRIVATE $<BUILD_INTERFACE:sges_warnings>)
 # Eigen's layout and allocation depend on the instruction set (with AVX-512 it aligns its heap blocks to 64

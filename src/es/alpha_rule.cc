@@ -4,25 +4,19 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/enum_names.h"
 #include "sges/core/format.h"
 
 namespace sges {
 
-std::string ToString(EmptyGroup rule) {
-  switch (rule) {
-    case EmptyGroup::kFavour:
-      return "favour";
-    case EmptyGroup::kSkip:
-      return "skip";
-  }
-  return InvalidEnumName("EmptyGroup", static_cast<int>(rule));
-}
+namespace {
+const internal::EnumNames<EmptyGroup> kEmptyGroups{
+    "EmptyGroup", {{EmptyGroup::kFavour, "favour"}, {EmptyGroup::kSkip, "skip"}}};
+}  // namespace
 
-EmptyGroup EmptyGroupFromString(const std::string& text) {
-  if (text == "favour") return EmptyGroup::kFavour;
-  if (text == "skip") return EmptyGroup::kSkip;
-  throw std::invalid_argument("empty_group: unknown value '" + text + "' (expected favour or skip)");
-}
+std::string ToString(EmptyGroup rule) { return kEmptyGroups.Name(rule); }
+
+EmptyGroup EmptyGroupFromString(const std::string& text) { return kEmptyGroups.Parse(text, "empty_group"); }
 
 bool AlphaRuleOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& msg) {
@@ -38,10 +32,7 @@ bool AlphaRuleOptions::IsValid(std::string* why) const {
   }
   if (!(delta > 1.0)) return fail("delta = " + Str(delta) + " must be > 1");
   if (!(alpha0 > 0.0 && alpha0 < 1.0)) return fail("alpha0 = " + Str(alpha0) + " must be in (0, 1)");
-  if (empty_group != EmptyGroup::kFavour && empty_group != EmptyGroup::kSkip) {
-    return fail("empty_group = " + Str(static_cast<int>(empty_group)) +
-                " is not an EmptyGroup (favour or skip)");
-  }
+  if (!kEmptyGroups.Has(empty_group)) return fail(kEmptyGroups.NotOne("empty_group", empty_group));
   return true;
 }
 

@@ -8,43 +8,28 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "sges/core/binary_exponent.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 
 namespace sges {
 
-std::string ToString(AseboRatio ratio) {
-  switch (ratio) {
-    case AseboRatio::kInOverOut:
-      return "in-over-out";
-    case AseboRatio::kOutOverIn:
-      return "out-over-in";
-  }
-  return InvalidEnumName("AseboRatio", static_cast<int>(ratio));
-}
+namespace {
+const internal::EnumNames<AseboRatio> kRatios{
+    "AseboRatio", {{AseboRatio::kInOverOut, "in-over-out"}, {AseboRatio::kOutOverIn, "out-over-in"}}};
+const internal::EnumNames<AseboComplement> kComplements{
+    "AseboComplement", {{AseboComplement::kFullSpace, "full"}, {AseboComplement::kHistory, "history"}}};
+}  // namespace
 
-AseboRatio AseboRatioFromString(const std::string& text) {
-  if (text == "in-over-out") return AseboRatio::kInOverOut;
-  if (text == "out-over-in") return AseboRatio::kOutOverIn;
-  throw std::invalid_argument("asebo ratio: unknown value '" + text +
-                              "' (expected in-over-out or out-over-in)");
-}
+std::string ToString(AseboRatio ratio) { return kRatios.Name(ratio); }
 
-std::string ToString(AseboComplement complement) {
-  switch (complement) {
-    case AseboComplement::kFullSpace:
-      return "full";
-    case AseboComplement::kHistory:
-      return "history";
-  }
-  return InvalidEnumName("AseboComplement", static_cast<int>(complement));
-}
+AseboRatio AseboRatioFromString(const std::string& text) { return kRatios.Parse(text, "asebo ratio"); }
+
+std::string ToString(AseboComplement complement) { return kComplements.Name(complement); }
 
 AseboComplement AseboComplementFromString(const std::string& text) {
-  if (text == "full") return AseboComplement::kFullSpace;
-  if (text == "history") return AseboComplement::kHistory;
-  throw std::invalid_argument("asebo complement: unknown value '" + text + "' (expected full or history)");
+  return kComplements.Parse(text, "asebo complement");
 }
 
 bool AseboSamplerOptions::IsValid(int n, std::string* why) const {
@@ -62,14 +47,8 @@ bool AseboSamplerOptions::IsValid(int n, std::string* why) const {
   if (!(truncation >= 0.0 && truncation < 1.0)) {
     return fail("truncation = " + Str(truncation) + " must be in [0, 1)");
   }
-  if (ratio != AseboRatio::kInOverOut && ratio != AseboRatio::kOutOverIn) {
-    return fail("ratio = " + Str(static_cast<int>(ratio)) +
-                " is not an AseboRatio (in-over-out or out-over-in)");
-  }
-  if (complement != AseboComplement::kFullSpace && complement != AseboComplement::kHistory) {
-    return fail("complement = " + Str(static_cast<int>(complement)) +
-                " is not an AseboComplement (full or history)");
-  }
+  if (!kRatios.Has(ratio)) return fail(kRatios.NotOne("ratio", ratio));
+  if (!kComplements.Has(complement)) return fail(kComplements.NotOne("complement", complement));
   return true;
 }
 

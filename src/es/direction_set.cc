@@ -3,21 +3,20 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/enum_names.h"
 #include "sges/core/format.h"
 
 namespace sges {
 
-std::string ToString(Origin origin) {
-  switch (origin) {
-    case Origin::kFull:
-      return "full";
-    case Origin::kSubspace:
-      return "subspace";
-    case Origin::kComplement:
-      return "complement";
-  }
-  return InvalidEnumName("Origin", static_cast<int>(origin));
-}
+namespace {
+const internal::EnumNames<Origin> kOrigins{
+    "Origin",
+    {{Origin::kFull, "full"}, {Origin::kSubspace, "subspace"}, {Origin::kComplement, "complement"}}};
+const internal::EnumNames<Normalization> kNormalizations{
+    "Normalization", {{Normalization::kGaussian, "gaussian"}, {Normalization::kExactNorm, "exact-norm"}}};
+}  // namespace
+
+std::string ToString(Origin origin) { return kOrigins.Name(origin); }
 
 bool DirectionSet::IsValid(int count, std::string* why) const {
   auto fail = [&](const std::string& msg) {
@@ -34,29 +33,15 @@ bool DirectionSet::IsValid(int count, std::string* why) const {
   for (int i = 0; i < count; ++i) {
     if (raw[i] == nullptr) return fail("raw[" + Str(i) + "] is null");
     if (!std::isfinite(scale[i])) return fail("scale[" + Str(i) + "] = " + Str(scale[i]) + " must be finite");
-    if (origin[i] != Origin::kFull && origin[i] != Origin::kSubspace && origin[i] != Origin::kComplement) {
-      return fail("origin[" + Str(i) + "] = " + Str(static_cast<int>(origin[i])) +
-                  " is not an Origin (full, subspace or complement)");
-    }
+    if (!kOrigins.Has(origin[i])) return fail(kOrigins.NotOne("origin[" + Str(i) + "]", origin[i]));
   }
   return true;
 }
 
-std::string ToString(Normalization normalization) {
-  switch (normalization) {
-    case Normalization::kGaussian:
-      return "gaussian";
-    case Normalization::kExactNorm:
-      return "exact-norm";
-  }
-  return InvalidEnumName("Normalization", static_cast<int>(normalization));
-}
+std::string ToString(Normalization normalization) { return kNormalizations.Name(normalization); }
 
 Normalization NormalizationFromString(const std::string& text) {
-  if (text == "gaussian") return Normalization::kGaussian;
-  if (text == "exact-norm") return Normalization::kExactNorm;
-  throw std::invalid_argument("normalization: unknown value '" + text +
-                              "' (expected gaussian or exact-norm)");
+  return kNormalizations.Parse(text, "normalization");
 }
 
 }  // namespace sges

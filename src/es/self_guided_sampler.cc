@@ -8,43 +8,29 @@
 #include <span>
 #include <stdexcept>
 
+#include "core/enum_names.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 #include "sges/es/tall_product.h"
 
 namespace sges {
 
-std::string ToString(Exploration exploration) {
-  switch (exploration) {
-    case Exploration::kFullSpace:
-      return "full";
-    case Exploration::kComplement:
-      return "complement";
-  }
-  return InvalidEnumName("Exploration", static_cast<int>(exploration));
-}
+namespace {
+const internal::EnumNames<Exploration> kExplorations{
+    "Exploration", {{Exploration::kFullSpace, "full"}, {Exploration::kComplement, "complement"}}};
+const internal::EnumNames<Mixing> kMixings{"Mixing",
+                                           {{Mixing::kChoose, "choose"}, {Mixing::kBlend, "blend"}}};
+}  // namespace
+
+std::string ToString(Exploration exploration) { return kExplorations.Name(exploration); }
 
 Exploration ExplorationFromString(const std::string& text) {
-  if (text == "full") return Exploration::kFullSpace;
-  if (text == "complement") return Exploration::kComplement;
-  throw std::invalid_argument("exploration: unknown value '" + text + "' (expected full or complement)");
+  return kExplorations.Parse(text, "exploration");
 }
 
-std::string ToString(Mixing mixing) {
-  switch (mixing) {
-    case Mixing::kChoose:
-      return "choose";
-    case Mixing::kBlend:
-      return "blend";
-  }
-  return InvalidEnumName("Mixing", static_cast<int>(mixing));
-}
+std::string ToString(Mixing mixing) { return kMixings.Name(mixing); }
 
-Mixing MixingFromString(const std::string& text) {
-  if (text == "choose") return Mixing::kChoose;
-  if (text == "blend") return Mixing::kBlend;
-  throw std::invalid_argument("mixing: unknown value '" + text + "' (expected choose or blend)");
-}
+Mixing MixingFromString(const std::string& text) { return kMixings.Parse(text, "mixing"); }
 
 bool SelfGuidedOptions::IsValid(int n, std::string* why) const {
   auto fail = [&](const std::string& msg) {
@@ -58,13 +44,8 @@ bool SelfGuidedOptions::IsValid(int n, std::string* why) const {
   if (warmup < subspace_dim) {
     return fail("warmup (Tw) = " + Str(warmup) + " must be >= subspace_dim (k) = " + Str(subspace_dim));
   }
-  if (exploration != Exploration::kFullSpace && exploration != Exploration::kComplement) {
-    return fail("exploration = " + Str(static_cast<int>(exploration)) +
-                " is not an Exploration (full or complement)");
-  }
-  if (mixing != Mixing::kChoose && mixing != Mixing::kBlend) {
-    return fail("mixing = " + Str(static_cast<int>(mixing)) + " is not a Mixing (choose or blend)");
-  }
+  if (!kExplorations.Has(exploration)) return fail(kExplorations.NotOne("exploration", exploration));
+  if (!kMixings.Has(mixing)) return fail(kMixings.NotOne("mixing", mixing));
   if (mixing == Mixing::kBlend && exploration != Exploration::kFullSpace) {
     return fail("mixing = blend takes its other part from the full space: exploration = " +
                 ToString(exploration) + " must be full");

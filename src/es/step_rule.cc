@@ -6,39 +6,28 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "sges/core/binary_exponent.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 
 namespace sges {
 
-std::string ToString(StepKind kind) {
-  switch (kind) {
-    case StepKind::kSgd:
-      return "sgd";
-    case StepKind::kMomentum:
-      return "momentum";
-    case StepKind::kAdam:
-      return "adam";
-  }
-  return InvalidEnumName("StepKind", static_cast<int>(kind));
-}
+namespace {
+const internal::EnumNames<StepKind> kStepKinds{
+    "StepKind", {{StepKind::kSgd, "sgd"}, {StepKind::kMomentum, "momentum"}, {StepKind::kAdam, "adam"}}};
+}  // namespace
 
-StepKind StepKindFromString(const std::string& text) {
-  if (text == "sgd") return StepKind::kSgd;
-  if (text == "momentum") return StepKind::kMomentum;
-  if (text == "adam") return StepKind::kAdam;
-  throw std::invalid_argument("step: unknown value '" + text + "' (expected sgd, momentum or adam)");
-}
+std::string ToString(StepKind kind) { return kStepKinds.Name(kind); }
+
+StepKind StepKindFromString(const std::string& text) { return kStepKinds.Parse(text, "step"); }
 
 bool StepOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& msg) {
     if (why) *why = msg;
     return false;
   };
-  if (kind != StepKind::kSgd && kind != StepKind::kMomentum && kind != StepKind::kAdam) {
-    return fail("kind = " + Str(static_cast<int>(kind)) + " is not a StepKind (sgd, momentum or adam)");
-  }
+  if (!kStepKinds.Has(kind)) return fail(kStepKinds.NotOne("kind", kind));
   if (!(learning_rate > 0.0) || !std::isfinite(learning_rate)) {
     return fail("learning_rate = " + Str(learning_rate) + " must be a finite number > 0");
   }

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/enum_names.h"
 #include "sges/core/format.h"
 #include "sges/core/rng.h"
 
@@ -19,21 +20,14 @@ void CheckMode(RolloutMode mode, const char* who) {
 
 }  // namespace
 
-std::string ToString(PairResets resets) {
-  switch (resets) {
-    case PairResets::kShared:
-      return "shared";
-    case PairResets::kIndependent:
-      return "independent";
-  }
-  return InvalidEnumName("PairResets", static_cast<int>(resets));
-}
+namespace {
+const internal::EnumNames<PairResets> kPairResets{
+    "PairResets", {{PairResets::kShared, "shared"}, {PairResets::kIndependent, "independent"}}};
+}  // namespace
 
-PairResets PairResetsFromString(const std::string& text) {
-  if (text == "shared") return PairResets::kShared;
-  if (text == "independent") return PairResets::kIndependent;
-  throw std::invalid_argument("pair_resets: unknown value '" + text + "' (expected shared or independent)");
-}
+std::string ToString(PairResets resets) { return kPairResets.Name(resets); }
+
+PairResets PairResetsFromString(const std::string& text) { return kPairResets.Parse(text, "pair_resets"); }
 
 RolloutObjective::RolloutObjective(std::unique_ptr<Environment> env, std::uint64_t seed, int max_steps,
                                    PairResets pair_resets)
@@ -49,10 +43,8 @@ RolloutObjective::RolloutObjective(std::unique_ptr<Environment> env, std::uint64
       scratch_(std::make_unique<RolloutScratch>()) {
   if (!env_) throw std::invalid_argument("RolloutObjective: environment is null");
   if (max_steps_ < 0) throw std::invalid_argument("RolloutObjective: max_steps must be >= 0");
-  if (pair_resets_ != PairResets::kShared && pair_resets_ != PairResets::kIndependent) {
-    throw std::invalid_argument(
-        "RolloutObjective: pair_resets = " + std::to_string(static_cast<int>(pair_resets_)) +
-        " is not a PairResets (shared or independent)");
+  if (!kPairResets.Has(pair_resets_)) {
+    throw std::invalid_argument("RolloutObjective: " + kPairResets.NotOne("pair_resets", pair_resets_));
   }
   if (max_steps_ == 0) max_steps_ = env_->max_episode_steps();
   if (batch_->filter.mean.size() == 0) batch_->filter = FilterSnapshot::Identity(env_->observation_size());
