@@ -11,7 +11,6 @@
 #include <sstream>
 
 #include "commands.h"
-#include "output_lock.h"
 #include "parallel.h"
 #include "recorded_options.h"
 #include "registry.h"
@@ -20,6 +19,7 @@
 #include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
+#include "sges/core/output_lock.h"
 #include "sges/rl/paper_options.h"
 #include "sges/rl/presets.h"
 #include "sges/rl/trainer.h"

@@ -1,4 +1,4 @@
-#include "output_lock.h"
+#include "sges/core/output_lock.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -6,7 +6,7 @@
 
 #include <cerrno>
 
-namespace sges::cli {
+namespace sges {
 
 OutputLock::OutputLock(const std::filesystem::path& dir) {
   fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);  // not inherited by gnuplot
@@ -25,4 +25,4 @@ std::string DirectoryInUse(const std::string& flag, const std::filesystem::path&
   return flag + ": '" + dir.string() + "' is in use by another sges process (wait for it to end)";
 }
 
-}  // namespace sges::cli
+}  // namespace sges

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-namespace sges::cli {
+namespace sges {
 
 /// Tries to take an advisory lock (flock) on an output directory, held until destroyed or the process ends,
 /// however it ends.
@@ -31,4 +31,4 @@ class OutputLock {
 /// Returns the usage error for a directory another process holds, naming the flag that gave it.
 std::string DirectoryInUse(const std::string& flag, const std::filesystem::path& dir);
 
-}  // namespace sges::cli
+}  // namespace sges
