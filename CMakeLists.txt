@@ -81,6 +81,7 @@ configure_file(cmake/config.h.in ${PROJECT_BINARY_DIR}/include/sges/config.h @ON
 
 add_subdirectory(src)
 if(SGES_BUILD_APPS)
+  add_subdirectory(experiments)
   add_subdirectory(apps/sges)
 endif()
 if(SGES_BUILD_TESTS)

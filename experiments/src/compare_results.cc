@@ -1,11 +1,11 @@
-#include "compare_results.h"
+#include "sges/experiments/compare_results.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
 
-namespace sges::cli {
+namespace sges::experiments {
 
 double Median(std::vector<double> values) {
   if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
@@ -109,4 +109,4 @@ std::vector<SummaryRow> Summarize(const Comparison& c) {
   return rows;
 }
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

@@ -1,12 +1,12 @@
-#include "curves.h"
+#include "sges/experiments/curves.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "compare_results.h"
+#include "sges/experiments/compare_results.h"
 
-namespace sges::cli {
+namespace sges::experiments {
 namespace {
 
 std::vector<double> Resampled(const std::vector<IterationRecord>& rows, const FieldOf& field,
@@ -76,4 +76,4 @@ std::vector<double> MeasuredPoints(const std::vector<IterationRecord>& history, 
   return points;
 }
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

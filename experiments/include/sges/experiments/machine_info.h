@@ -3,7 +3,7 @@
 
 #include <string>
 
-namespace sges::cli {
+namespace sges::experiments {
 
 /// Returns the CPU model from /proc/cpuinfo ("model name"), or "unknown".
 std::string CpuModel();
@@ -18,4 +18,4 @@ std::string LoadAverage();
 /// Returns the current time as "YYYY-MM-DD HH:MM:SS UTC".
 std::string UtcTimestamp();
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "curves.h"
+#include "sges/experiments/curves.h"
 
-namespace sges::cli {
+namespace sges::experiments {
 
 /// One curve: a median line, optionally with its min-max band.
 struct PlotSeries {
@@ -53,4 +53,4 @@ bool DrawFigure(const std::string& dir, const std::string& name, std::string* er
 /// Returns true if the positive values span more than ratio (the case for a logarithmic axis).
 bool SpansDecades(const std::vector<PlotSeries>& series, double ratio = 30.0);
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

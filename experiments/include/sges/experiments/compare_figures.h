@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "compare_results.h"
+#include "sges/experiments/compare_results.h"
 
-namespace sges::cli {
+namespace sges::experiments {
 
 /// A figure of the comparison, for the report.
 struct FigureEntry {
@@ -17,4 +17,4 @@ struct FigureEntry {
 /// Writes the data files and gnuplot scripts of every figure the comparison has data for into dir.
 std::vector<FigureEntry> WriteComparisonFigures(const std::string& dir, const Comparison& comparison);
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "compare_plan.h"
-#include "compare_runner.h"
+#include "sges/experiments/compare_plan.h"
+#include "sges/experiments/compare_runner.h"
 
-namespace sges::cli {
+namespace sges::experiments {
 
 /// A run with what it produced.
 struct RunRecord {
@@ -75,4 +75,4 @@ std::vector<SummaryRow> Summarize(const Comparison& comparison);
 /// Returns the median of values (the mean of the middle two for an even count; NaN if empty).
 double Median(std::vector<double> values);
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

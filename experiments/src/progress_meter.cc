@@ -1,4 +1,4 @@
-#include "progress_meter.h"
+#include "sges/experiments/progress_meter.h"
 
 #include <sys/ioctl.h>
 #include <unistd.h>
@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace sges::cli {
+namespace sges::experiments {
 
 std::string FormatDuration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
@@ -141,4 +141,4 @@ void ProgressMeter::PrintLocked() {
   std::fflush(out_);
 }
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

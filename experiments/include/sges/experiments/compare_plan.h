@@ -1,16 +1,24 @@
-// `sges compare`: the settings of a comparison and the list of runs it consists of.
+// The black-box comparison (`sges compare`): its settings and the list of runs it consists of.
 #pragma once
 
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "sges/cmaes/cmaes_options.h"
 #include "sges/core/noise_table.h"
 
-namespace sges::cli {
+namespace sges::experiments {
+
+/// Settings or an output directory that a comparison refuses; the message starts with the `sges compare`
+/// flag that gave the value ("--seeds: empty range '3..1'"), and the command line exits with status 2.
+class SettingsError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
 
 /// Everything that decides a comparison's results (the worker count does not).
 struct CompareSettings {
@@ -74,13 +82,15 @@ std::vector<RunSpec> SecondPhaseRuns(
     const CompareSettings& settings,
     const std::function<double(const std::string&, const std::string&)>& lr_ref_of);
 
-/// Parses "a,b,c" into its items; throws UsageError naming flag on an empty item or a duplicate.
+/// Parses "a,b,c" into its items; throws SettingsError naming flag on an empty item or a duplicate.
 std::vector<std::string> ParseNameList(const std::string& flag, const std::string& text);
-/// Parses seeds such as "2016..2020", "1,5,9" or "1..3,7"; throws UsageError naming flag.
+/// Returns items as ParseNameList reads them: "a,b,c".
+std::string JoinNames(const std::vector<std::string>& items);
+/// Parses seeds such as "2016..2020", "1,5,9" or "1..3,7"; throws SettingsError naming flag.
 std::vector<std::uint64_t> ParseSeedList(const std::string& flag, const std::string& text);
-/// Parses positive numbers such as "0.5,0.1"; throws UsageError naming flag.
+/// Parses positive numbers such as "0.5,0.1"; throws SettingsError naming flag.
 std::vector<double> ParsePositiveList(const std::string& flag, const std::string& text);
-/// Parses positive integers such as "2,5,10"; throws UsageError naming flag.
+/// Parses positive integers such as "2,5,10"; throws SettingsError naming flag.
 std::vector<int> ParsePositiveIntList(const std::string& flag, const std::string& text);
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

@@ -1,12 +1,12 @@
-#include "compare_figures.h"
+#include "sges/experiments/compare_figures.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "plots.h"
 #include "sges/core/format.h"
+#include "sges/experiments/plots.h"
 
-namespace sges::cli {
+namespace sges::experiments {
 namespace {
 
 std::string AlgoColor(const std::string& algo) {
@@ -190,4 +190,4 @@ std::vector<FigureEntry> WriteComparisonFigures(const std::string& dir, const Co
   return entries;
 }
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

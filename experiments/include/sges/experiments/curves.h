@@ -7,7 +7,7 @@
 
 #include "sges/driver.h"
 
-namespace sges::cli {
+namespace sges::experiments {
 
 /// The spread of one quantity over runs at one x.
 struct BandPoint {
@@ -38,4 +38,4 @@ std::vector<double> LinearGrid(double lo, double hi, int points);
 /// Returns the evaluation counts of the rows of history where field is finite.
 std::vector<double> MeasuredPoints(const std::vector<IterationRecord>& history, const FieldOf& field);
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

@@ -1,4 +1,4 @@
-#include "compare_runner.h"
+#include "sges/experiments/compare_runner.h"
 
 #include <time.h>
 
@@ -7,15 +7,14 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "progress_meter.h"
 #include "sges/core/atomic_file.h"
 #include "sges/core/json_integer.h"
 #include "sges/eval/evaluator.h"
+#include "sges/experiments/progress_meter.h"
 #include "sges/history_csv.h"
 #include "sges/problems/functions.h"
-#include "strategy_flags.h"
 
-namespace sges::cli {
+namespace sges::experiments {
 
 namespace {
 
@@ -32,23 +31,10 @@ bool RunOutcome::diverged() const {
   return termination == Termination::kNonFiniteValue || !std::isfinite(final_loss);
 }
 
-StrategyConfig ConfigFor(const CompareSettings& settings, const RunSpec& spec) {
-  StrategyFlags flags;
-  flags.algo = spec.algo;
-  flags.pop = settings.pop;
-  flags.sigma = settings.sigma;
-  flags.k = spec.k;
-  flags.noise_table = settings.noise_table;
-  flags.cmaes_max_cond = settings.cmaes_max_condition;
-  if (HasLearningRate(spec.algo)) flags.lr = spec.lr_ref / settings.dim;
-  return flags.Resolve(settings.dim, spec.seed);
-}
-
-RunOutcome RunOne(const CompareSettings& settings, const RunSpec& spec,
+RunOutcome RunOne(const CompareSettings& settings, const RunSpec& spec, const StrategyMaker& make,
                   std::shared_ptr<const NoiseTable> table, const std::atomic<bool>* stop) {
-  const StrategyConfig config = ConfigFor(settings, spec);
   auto f = MakeBenchmarkFunction(spec.func, settings.dim);
-  auto strategy = MakeStrategy(config, InitialPoint(spec.seed, settings.dim), std::move(table));
+  auto strategy = make(settings, spec, InitialPoint(spec.seed, settings.dim), std::move(table));
   SerialEvaluator evaluator;
   RunOptions run;
   run.max_evaluations = settings.budget;
@@ -157,6 +143,7 @@ std::optional<RunOutcome> LoadOutcome(const std::string& out_dir, const RunSpec&
 }
 
 std::vector<RunOutcome> RunAll(const CompareSettings& settings, const std::vector<RunSpec>& specs,
+                               const StrategyMaker& make,
                                const std::map<std::uint64_t, std::shared_ptr<const NoiseTable>>& tables,
                                const std::string& out_dir, int first_id, ThreadPool* pool,
                                ProgressMeter* progress, const RunAllOptions& options, int* reused) {
@@ -181,7 +168,7 @@ std::vector<RunOutcome> RunAll(const CompareSettings& settings, const std::vecto
     if (progress) progress->Started(first_id + i, spec.Label());
     std::shared_ptr<const NoiseTable> table;
     if (HasLearningRate(spec.algo)) table = tables.at(spec.seed);
-    outcomes[i] = RunOne(settings, spec, std::move(table), options.stop);
+    outcomes[i] = RunOne(settings, spec, make, std::move(table), options.stop);
     if (outcomes[i].termination == Termination::kUserStopped) return;  // unfinished: done again on resume
     SaveOutcome(out_dir, spec, outcomes[i]);
     if (progress) progress->Finished(first_id + i, outcomes[i].seconds);
@@ -189,4 +176,4 @@ std::vector<RunOutcome> RunAll(const CompareSettings& settings, const std::vecto
   return outcomes;
 }
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

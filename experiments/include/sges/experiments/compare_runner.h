@@ -1,7 +1,8 @@
-// `sges compare`: running one planned run, and a list of them on worker threads, each saved as it ends so
-// that an interrupted comparison resumes.
+// The black-box comparison: running one planned run, and a list of them on worker threads, each saved as it
+// ends so that an interrupted comparison resumes.
 #pragma once
 
+#include <Eigen/Core>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -12,13 +13,13 @@
 #include <string>
 #include <vector>
 
-#include "compare_plan.h"
-#include "registry.h"
 #include "sges/core/noise_table.h"
 #include "sges/driver.h"
 #include "sges/eval/thread_pool.h"
+#include "sges/experiments/compare_plan.h"
+#include "sges/strategy.h"
 
-namespace sges::cli {
+namespace sges::experiments {
 
 class ProgressMeter;
 
@@ -37,12 +38,16 @@ struct RunOutcome {
   bool diverged() const;
 };
 
-/// Returns the resolved strategy configuration of spec under settings.
-StrategyConfig ConfigFor(const CompareSettings& settings, const RunSpec& spec);
+/// Builds the strategy of spec.algo for one run of a comparison at x0, with table the noise table of
+/// spec.seed (null for the algorithms without a learning rate); throws std::invalid_argument on settings it
+/// refuses. The command line's is its algorithm registry, so that --algos takes the names of `sges list`.
+using StrategyMaker =
+    std::function<std::unique_ptr<Strategy>(const CompareSettings& settings, const RunSpec& spec,
+                                            Eigen::VectorXd x0, std::shared_ptr<const NoiseTable> table)>;
 
-/// Runs spec single-threaded; table is the noise table of spec.seed (or null for CMA-ES); the run ends early
-/// (Termination::kUserStopped) once *stop is set, if stop is not null.
-RunOutcome RunOne(const CompareSettings& settings, const RunSpec& spec,
+/// Runs spec single-threaded with the strategy make builds; table is the noise table of spec.seed (or null
+/// for CMA-ES); the run ends early (Termination::kUserStopped) once *stop is set, if stop is not null.
+RunOutcome RunOne(const CompareSettings& settings, const RunSpec& spec, const StrategyMaker& make,
                   std::shared_ptr<const NoiseTable> table, const std::atomic<bool>* stop = nullptr);
 
 /// Returns the path, relative to the output directory, of the record that marks spec's run as finished.
@@ -62,14 +67,15 @@ struct RunAllOptions {
   bool reuse_saved = false;  ///< Take the outcome of a run already saved instead of running it.
 };
 
-/// Runs every spec over the workers of pool, saving each finished one (SaveOutcome) as it ends; first_id is
-/// the progress id of specs[0]. Outcomes are in the order of specs whatever the worker count. A run stopped
-/// early is not saved and its outcome has Termination::kUserStopped (or kNotRun if it never started);
-/// *reused, if not null, counts the saved outcomes taken.
+/// Runs every spec (its strategy built by make) over the workers of pool, saving each finished one
+/// (SaveOutcome) as it ends; first_id is the progress id of specs[0]. Outcomes are in the order of specs
+/// whatever the worker count. A run stopped early is not saved and its outcome has Termination::kUserStopped
+/// (or kNotRun if it never started); *reused, if not null, counts the saved outcomes taken.
 std::vector<RunOutcome> RunAll(const CompareSettings& settings, const std::vector<RunSpec>& specs,
+                               const StrategyMaker& make,
                                const std::map<std::uint64_t, std::shared_ptr<const NoiseTable>>& tables,
                                const std::string& out_dir, int first_id, ThreadPool* pool,
                                ProgressMeter* progress, const RunAllOptions& options = {},
                                int* reused = nullptr);
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

@@ -1,4 +1,4 @@
-#include "plots.h"
+#include "sges/experiments/plots.h"
 
 #include <sys/wait.h>
 
@@ -13,7 +13,7 @@
 
 #include "sges/core/atomic_file.h"
 
-namespace sges::cli {
+namespace sges::experiments {
 namespace {
 
 std::string Slug(const std::string& text) {
@@ -187,4 +187,4 @@ bool SpansDecades(const std::vector<PlotSeries>& series, double ratio) {
   return hi > 0 && hi / lo > ratio;
 }
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

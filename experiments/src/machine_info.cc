@@ -1,4 +1,4 @@
-#include "machine_info.h"
+#include "sges/experiments/machine_info.h"
 
 #include <sched.h>
 
@@ -7,7 +7,7 @@
 #include <sstream>
 #include <thread>
 
-namespace sges::cli {
+namespace sges::experiments {
 
 std::string CpuModel() {
   std::ifstream in("/proc/cpuinfo");
@@ -74,4 +74,4 @@ std::string UtcTimestamp() {
   return buf;
 }
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

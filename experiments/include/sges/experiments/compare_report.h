@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "compare_figures.h"
-#include "compare_results.h"
+#include "sges/experiments/compare_figures.h"
+#include "sges/experiments/compare_results.h"
 
-namespace sges::cli {
+namespace sges::experiments {
 
 /// How and where the comparison ran, for the report.
 struct ReportContext {
@@ -42,4 +42,4 @@ void WriteLrSelectionCsv(const std::string& path, const Comparison& comparison);
 void WriteReport(const std::string& path, const Comparison& comparison, const std::vector<SummaryRow>& rows,
                  const ReportContext& context);
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace sges::cli {
+namespace sges::experiments {
 
 /// Reports run starts and ends on stderr: redrawn in place on a terminal, else one line per finished run.
 class ProgressMeter {
@@ -57,4 +57,4 @@ class ProgressMeter {
 /// Formats seconds as "42s", "3m05s" or "1h02m".
 std::string FormatDuration(double seconds);
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

@@ -1,15 +1,15 @@
-#include "compare_report.h"
+#include "sges/experiments/compare_report.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include "progress_meter.h"
 #include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
+#include "sges/experiments/progress_meter.h"
 
-namespace sges::cli {
+namespace sges::experiments {
 namespace {
 
 std::string Csv(double v) {
@@ -228,4 +228,4 @@ void WriteReport(const std::string& path, const Comparison& c, const std::vector
   WriteFileAtomically(path, md.str());
 }
 
-}  // namespace sges::cli
+}  // namespace sges::experiments

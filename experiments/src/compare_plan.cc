@@ -1,4 +1,4 @@
-#include "compare_plan.h"
+#include "sges/experiments/compare_plan.h"
 
 #include <algorithm>
 #include <cctype>
@@ -6,10 +6,9 @@
 #include <cmath>
 #include <set>
 
-#include "commands.h"
 #include "sges/core/format.h"
 
-namespace sges::cli {
+namespace sges::experiments {
 namespace {
 
 std::vector<std::string> SplitCommas(const std::string& flag, const std::string& text) {
@@ -18,7 +17,7 @@ std::vector<std::string> SplitCommas(const std::string& flag, const std::string&
   for (;;) {
     const std::size_t comma = text.find(',', start);
     std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (item.empty()) throw UsageError(flag + ": empty item in '" + text + "'");
+    if (item.empty()) throw SettingsError(flag + ": empty item in '" + text + "'");
     items.push_back(item);
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -30,7 +29,7 @@ std::uint64_t ParseSeed(const std::string& flag, const std::string& text) {
   std::uint64_t value = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (ec != std::errc() || end != text.data() + text.size()) {
-    throw UsageError(flag + ": '" + text + "' is not a non-negative integer");
+    throw SettingsError(flag + ": '" + text + "' is not a non-negative integer");
   }
   return value;
 }
@@ -39,7 +38,7 @@ template <typename T>
 void RejectDuplicates(const std::string& flag, const std::vector<T>& items, const std::string& text) {
   std::set<T> seen;
   for (const auto& item : items) {
-    if (!seen.insert(item).second) throw UsageError(flag + ": duplicate item in '" + text + "'");
+    if (!seen.insert(item).second) throw SettingsError(flag + ": duplicate item in '" + text + "'");
   }
 }
 
@@ -163,6 +162,12 @@ std::vector<std::string> ParseNameList(const std::string& flag, const std::strin
   return items;
 }
 
+std::string JoinNames(const std::vector<std::string>& items) {
+  std::string text;
+  for (const auto& i : items) text += (text.empty() ? "" : ",") + i;
+  return text;
+}
+
 std::vector<std::uint64_t> ParseSeedList(const std::string& flag, const std::string& text) {
   std::vector<std::uint64_t> seeds;
   for (const auto& item : SplitCommas(flag, text)) {
@@ -173,8 +178,8 @@ std::vector<std::uint64_t> ParseSeedList(const std::string& flag, const std::str
     }
     const std::uint64_t first = ParseSeed(flag, item.substr(0, dots));
     const std::uint64_t last = ParseSeed(flag, item.substr(dots + 2));
-    if (last < first) throw UsageError(flag + ": empty range '" + item + "'");
-    if (last - first >= 10000) throw UsageError(flag + ": range '" + item + "' has more than 10000 seeds");
+    if (last < first) throw SettingsError(flag + ": empty range '" + item + "'");
+    if (last - first >= 10000) throw SettingsError(flag + ": range '" + item + "' has more than 10000 seeds");
     for (std::uint64_t seed = first;; ++seed) {
       seeds.push_back(seed);
       if (seed == last) break;
@@ -190,7 +195,7 @@ std::vector<double> ParsePositiveList(const std::string& flag, const std::string
     double value = 0.0;
     const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
     if (ec != std::errc() || end != item.data() + item.size() || !std::isfinite(value) || value <= 0.0) {
-      throw UsageError(flag + ": '" + item + "' is not a positive number");
+      throw SettingsError(flag + ": '" + item + "' is not a positive number");
     }
     values.push_back(value);
   }
@@ -204,7 +209,7 @@ std::vector<int> ParsePositiveIntList(const std::string& flag, const std::string
     int value = 0;
     const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
     if (ec != std::errc() || end != item.data() + item.size() || value < 1) {
-      throw UsageError(flag + ": '" + item + "' is not a positive integer");
+      throw SettingsError(flag + ": '" + item + "' is not a positive integer");
     }
     values.push_back(value);
   }
@@ -212,4 +217,4 @@ std::vector<int> ParsePositiveIntList(const std::string& flag, const std::string
   return values;
 }
 
-}  // namespace sges::cli
+}  // namespace sges::experiments
