@@ -559,16 +559,17 @@ TEST(Minimize, StrategyStopEndsTheRunBeforeTheLimitsAndIsNoFailure) {
 }
 
 TEST(Termination, ToStringNamesAValueOutsideTheEnumAsInvalid) {
-  EXPECT_EQ(ToString(static_cast<Termination>(9)), "invalid Termination (9)");
+  EXPECT_EQ(ToString(static_cast<Termination>(10)), "invalid Termination (10)");
   for (Termination t : {Termination::kNotRun, Termination::kBudgetExhausted, Termination::kMaxIterations,
                         Termination::kTargetReached, Termination::kTimeLimit, Termination::kNonFiniteValue,
-                        Termination::kUserStopped, Termination::kStrategyStopped}) {
-    EXPECT_NE(ToString(t), ToString(static_cast<Termination>(9)));
+                        Termination::kUserStopped, Termination::kStrategyStopped, Termination::kStagnation,
+                        Termination::kStepTolerance}) {
+    EXPECT_NE(ToString(t), ToString(static_cast<Termination>(10)));
     EXPECT_EQ(ToString(t).find("invalid"), std::string::npos) << ToString(t);
   }
   RunResult r;
-  r.termination = static_cast<Termination>(9);
-  EXPECT_EQ(ToJson(r).at("termination"), "invalid Termination (9)");
+  r.termination = static_cast<Termination>(10);
+  EXPECT_EQ(ToJson(r).at("termination"), "invalid Termination (10)");
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// Minimize(): the convenience loop over Ask / Evaluate / Tell, with its options, history and result.
+// Minimize(): a run of one strategy on one objective on the Loop, with the standard observers that
+// RunOptions configures (stop rules, probes, callbacks).
 #pragma once
 
 #include <Eigen/Core>
@@ -7,62 +8,24 @@
 #include <functional>
 #include <limits>
 #include <memory>
-#include <nlohmann/json_fwd.hpp>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "sges/cmaes/cmaes_options.h"
 #include "sges/es/factories.h"
 #include "sges/eval/evaluator.h"
+#include "sges/loop/loop.h"
+#include "sges/loop/observer.h"
+#include "sges/loop/run_result.h"
 #include "sges/objective.h"
 #include "sges/strategy.h"
 
 namespace sges {
 
-/// Why a run ended.
-enum class Termination {
-  kNotRun,           ///< The loop has not ended yet.
-  kBudgetExhausted,  ///< The next iteration would exceed max_evaluations.
-  kMaxIterations,    ///< max_iterations iterations are done.
-  kTargetReached,    ///< The loss reached target_value.
-  kTimeLimit,        ///< max_seconds elapsed.
-  kNonFiniteValue,   ///< NaN or infinity (policy kStop) at a candidate or the iterate, or an overflowing
-                     ///< update.
-  kUserStopped,      ///< The iteration callback asked to stop.
-  kStrategyStopped,  ///< The strategy's StopReason() was not empty (e.g. CMA-ES's max_condition); the
-                     ///< message gives it. A finished run, not a failure.
-};
-
-/// Returns the snake_case name of a termination ("budget_exhausted", ..., "strategy_stopped"), "invalid
-/// Termination (n)" for n outside the enumerators.
-std::string ToString(Termination termination);
-/// Returns true if the termination means the run failed (only kNonFiniteValue).
-bool IsFailure(Termination termination);
-
-/// What to do when the objective returns NaN or infinity.
-enum class NonFinitePolicy {
-  kStop,      ///< End the run with kNonFiniteValue, naming the iteration and evaluation.
-  kSkipPair,  ///< Leave the pair (or sample) out of the update and go on.
-};
-
-/// One row of the per-iteration history (row 0 is the starting point).
-struct IterationRecord {
-  std::int64_t iteration = 0;    ///< Completed iterations.
-  std::int64_t evaluations = 0;  ///< Objective evaluations spent so far (monitoring evaluations excluded).
-  double loss = std::numeric_limits<double>::quiet_NaN();  ///< f at the iterate (not counted in evaluations).
-  double alpha = std::numeric_limits<double>::quiet_NaN();  ///< The strategy's alpha after the iteration.
-  double subspace_fraction = std::numeric_limits<double>::quiet_NaN();  ///< Share of subspace directions.
-  double cosine = std::numeric_limits<double>::quiet_NaN();    ///< cos(estimate, true gradient), if known.
-  double variance = std::numeric_limits<double>::quiet_NaN();  ///< Estimator variance (probe), if measured.
-  double seconds = 0.0;                                        ///< Wall-clock seconds since the start.
-
-  /// Returns true if every field is equal, seconds excepted (for reproducibility checks).
-  bool SameAs(const IterationRecord& other) const;
-};
-
-struct RunResult;
-
-/// Options of the loop.
+/// Options of Minimize: the loop's settings and the standard observers they add, in this order: the stop
+/// request, the strategy's stop, the iteration and time limits, the variance probe, the cosine monitor, the
+/// budget, on_row, on_iteration, the non-finite loss, the target, stagnation, the step tolerance, the
+/// observers given, and the checkpointer last.
 struct RunOptions {
   std::int64_t max_evaluations = 100'000;  ///< Evaluation budget; a batch that would exceed it is not run.
   std::int64_t max_iterations = 0;         ///< Iteration limit; 0 means none.
@@ -84,60 +47,17 @@ struct RunOptions {
   /// Called with the result so far and the strategy, every checkpoint_every iterations and at the end.
   std::function<void(const RunResult&, const Strategy&)> on_checkpoint;
 
+  /// Stop once the best value improved by no more than stagnation_tolerance over this many iterations (0:
+  /// off).
+  int stagnation_iterations = 0;
+  double stagnation_tolerance = 0.0;  ///< The improvement that counts as one, with stagnation_iterations.
+  double step_tolerance = 0.0;  ///< Stop once an iteration moves the iterate by less than this (0: off).
+  /// More observers (not owned), called after the standard ones and before the checkpointer.
+  std::vector<Observer*> observers;
+
   /// Returns true if usable; otherwise writes the offending field and value to why.
   bool IsValid(std::string* why) const;
 };
-
-/// What a run produced.
-struct RunResult {
-  Termination termination = Termination::kNotRun;  ///< Why the run ended.
-  std::string message;                             ///< A sentence about the end, naming the details.
-  Eigen::VectorXd best_x;                          ///< The best point evaluated (candidates and iterates).
-  double best_value = std::numeric_limits<double>::infinity();   ///< f(best_x).
-  Eigen::VectorXd final_x;                                       ///< The iterate at the end.
-  double final_loss = std::numeric_limits<double>::quiet_NaN();  ///< f(final_x), if recorded.
-  std::int64_t evaluations = 0;                                  ///< Evaluations spent.
-  std::int64_t iterations = 0;                                   ///< Iterations completed.
-  double seconds = 0.0;                                          ///< Wall-clock time.
-  std::vector<IterationRecord> history;                          ///< One row per iteration, row 0 the start.
-
-  /// Returns a one-line summary.
-  std::string BriefReport() const;
-};
-
-/// Writes a result (history included) as JSON, every double exact.
-nlohmann::json ToJson(const RunResult& result);
-/// Writes a result without its history, for a checkpoint whose history is kept in a file of its own: its
-/// size does not grow with the run.
-nlohmann::json ToJsonWithoutHistory(const RunResult& result);
-/// Reads what ToJson wrote; throws std::invalid_argument naming a missing or malformed field, or a negative
-/// count, a time, a best_x size, history rows or a best that no run produces.
-RunResult RunResultFromJson(const nlohmann::json& doc);
-/// Reads what ToJsonWithoutHistory wrote, with the history that was kept apart; checks them together as
-/// RunResultFromJson does.
-RunResult RunResultFromJson(const nlohmann::json& doc, std::vector<IterationRecord> history);
-
-/// Thrown by Minimize when the objective throws; carries where it happened and the history so far.
-class RunError : public std::runtime_error {
- public:
-  /// Records the iteration, the evaluation number (1-based) and the partial result.
-  RunError(const std::string& what, std::int64_t iteration, std::int64_t evaluation, RunResult partial);
-  /// Returns the iteration during which the objective threw.
-  std::int64_t iteration() const { return iteration_; }
-  /// Returns the 1-based number of the evaluation that threw.
-  std::int64_t evaluation() const { return evaluation_; }
-  /// Returns the result up to the last completed iteration.
-  const RunResult& result() const { return *partial_; }
-
- private:
-  std::int64_t iteration_;
-  std::int64_t evaluation_;
-  std::shared_ptr<RunResult> partial_;
-};
-
-/// Throws std::invalid_argument if strategy cannot continue previous: the result ends at another iteration,
-/// or its best_x has another size than the strategy's dimension.
-void CheckContinuation(const RunResult& previous, const Strategy& strategy);
 
 /// Runs strategy on f with ev until a stop rule fires. previous (optional) is the result of the run this
 /// one continues (after the strategy's LoadState): its history and counters are carried on, and it must pass
@@ -145,20 +65,34 @@ void CheckContinuation(const RunResult& previous, const Strategy& strategy);
 RunResult Minimize(Strategy& strategy, const Objective& f, Evaluator& ev, const RunOptions& options,
                    const RunResult* previous = nullptr);
 
-/// Minimises f from x0 with SGES on threads workers.
-RunResult Minimize(const Objective& f, const Eigen::VectorXd& x0, const SgesOptions& options,
-                   const RunOptions& run = {}, int threads = 1);
+/// Minimises f with a strategy as a factory builds it (MakeSges(x0, o), std::make_unique<SepCmaes>(x0, o),
+/// ...) on threads workers.
+RunResult Minimize(const Objective& f, std::unique_ptr<Strategy> strategy, const RunOptions& run = {},
+                   int threads = 1);
 
-/// Minimises f from x0 with Vanilla ES on threads workers.
-RunResult Minimize(const Objective& f, const Eigen::VectorXd& x0, const VanillaEsOptions& options,
-                   const RunOptions& run = {}, int threads = 1);
+/// Builds SGES at x0 (MakeSges), for the convenience Minimize.
+std::unique_ptr<Strategy> MakeStrategyFor(const Eigen::VectorXd& x0, const SgesOptions& options);
+/// Builds Vanilla ES at x0 (MakeVanillaEs), for the convenience Minimize.
+std::unique_ptr<Strategy> MakeStrategyFor(const Eigen::VectorXd& x0, const VanillaEsOptions& options);
+/// Builds Guided ES at x0 (MakeGuidedEs), for the convenience Minimize.
+std::unique_ptr<Strategy> MakeStrategyFor(const Eigen::VectorXd& x0, const GuidedEsOptions& options);
+/// Builds ASEBO at x0 (MakeAsebo), for the convenience Minimize.
+std::unique_ptr<Strategy> MakeStrategyFor(const Eigen::VectorXd& x0, const AseboOptions& options);
+/// Builds CMA-ES (full covariance) at x0, for the convenience Minimize; sep-CMA-ES goes through the factory
+/// form.
+std::unique_ptr<Strategy> MakeStrategyFor(const Eigen::VectorXd& x0, const CmaesOptions& options);
 
-/// Minimises f from x0 with Guided ES on threads workers.
-RunResult Minimize(const Objective& f, const Eigen::VectorXd& x0, const GuidedEsOptions& options,
-                   const RunOptions& run = {}, int threads = 1);
+/// Throws std::invalid_argument naming both sizes if x0's size is not f's dimension.
+void CheckStartSize(const Objective& f, const Eigen::VectorXd& x0);
 
-/// Minimises f from x0 with ASEBO on threads workers.
-RunResult Minimize(const Objective& f, const Eigen::VectorXd& x0, const AseboOptions& options,
-                   const RunOptions& run = {}, int threads = 1);
+/// Minimises f from x0 with the strategy that options describe (SgesOptions, VanillaEsOptions,
+/// GuidedEsOptions, AseboOptions or CmaesOptions: any that MakeStrategyFor takes) on threads workers.
+template <typename StrategyOptions>
+requires requires(const Eigen::VectorXd& x0, const StrategyOptions& options) { MakeStrategyFor(x0, options); }
+RunResult Minimize(const Objective& f, const Eigen::VectorXd& x0, const StrategyOptions& options,
+                   const RunOptions& run = {}, int threads = 1) {
+  CheckStartSize(f, x0);  // before the options' checks, as a wrong-sized x0 is the plainer mistake
+  return Minimize(f, MakeStrategyFor(x0, options), run, threads);
+}
 
 }  // namespace sges
