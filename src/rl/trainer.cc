@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <span>
 #include <stdexcept>
 
 #include "sges/core/finite.h"
@@ -88,7 +90,9 @@ Trainer::Trainer(std::unique_ptr<Environment> env, std::unique_ptr<Strategy> str
       strategy_(std::move(strategy)),
       options_(options),
       evaluator_(evaluator),
-      filter_(objective_.environment().observation_size()) {
+      filter_(objective_.environment().observation_size()),
+      rollouts_(std::make_unique<Rollouts>(this)),
+      evaluations_(std::make_unique<Evaluations>(this)) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("TrainerOptions: " + why);
   if (!strategy_) throw std::invalid_argument("Trainer: strategy is null");
@@ -105,41 +109,97 @@ bool Trainer::Done() const {
          !strategy_->StopReason().empty();
 }
 
+// The training side of each batch: its rollouts start from the filter's snapshot, and their observation
+// statistics are merged into the filter in candidate order, whatever the threads.
+class Trainer::Rollouts : public Observer {
+ public:
+  explicit Rollouts(Trainer* trainer) : t_(trainer) {}
+  std::optional<Stop> OnAsk(const Loop&, const CandidateBatch& batch) override {
+    t_->objective_.BeginBatch(batch.size(), t_->filter_.snapshot(), RolloutMode::kTrain);
+    return std::nullopt;
+  }
+  void OnValues(const Loop&, const CandidateBatch& batch, std::span<const double>) override {
+    steps = 0;
+    returns = 0;
+    finite = 0;
+    size = batch.size();
+    for (const RolloutRecord& r : t_->objective_.batch().records) {
+      steps += r.episode.steps;
+      t_->unstable_ += r.episode.unstable;
+      if (std::isfinite(r.episode.total_return)) {
+        returns += r.episode.total_return;
+        ++finite;
+      }
+      t_->filter_.Merge(r.observed);
+    }
+    t_->filter_.Refresh();
+  }
+  // Counts the batch once Tell has taken it (before the evaluation, whose due time reads the counts).
+  std::optional<Stop> OnIteration(const Loop&) override {
+    t_->timesteps_ += steps;
+    t_->episodes_ += size;
+    return std::nullopt;
+  }
+
+  std::int64_t steps = 0;  // of the last batch
+  double returns = 0;      // sum of the last batch's finite returns
+  int finite = 0;          // how many of them
+  int size = 0;            // episodes in the last batch
+
+ private:
+  Trainer* t_;
+};
+
+// The evaluation episodes after an iteration, when due: every eval_every iterations and after the last.
+class Trainer::Evaluations : public Observer {
+ public:
+  explicit Evaluations(Trainer* trainer) : t_(trainer) {}
+  std::optional<Stop> OnIteration(const Loop& loop) override {
+    trained = Clock::now();
+    summary = {};
+    const TrainerOptions& o = t_->options_;
+    if (o.eval_episodes > 0 && (t_->Done() || loop.strategy().iteration() % o.eval_every == 0))
+      summary = t_->Evaluate(o.eval_episodes);
+    return std::nullopt;
+  }
+
+  Clock::time_point trained;  // when the iteration's training part ended
+  ReturnSummary summary;      // episodes = 0 if none was due
+
+ private:
+  Trainer* t_;
+};
+
+Trainer::~Trainer() = default;
+
 TrainRecord Trainer::Step() {
   const auto start = Clock::now();
-  const CandidateBatch& batch = strategy_->Ask();
-  objective_.BeginBatch(batch.size(), filter_.snapshot(), RolloutMode::kTrain);
-  values_.resize(static_cast<size_t>(batch.size()));
-  evaluator_->Evaluate(objective_, batch, values_);
-  std::int64_t steps = 0;
-  double returns = 0;
-  int finite = 0;
-  for (const RolloutRecord& r : objective_.batch().records) {  // candidate order, whatever the threads
-    steps += r.episode.steps;
-    unstable_ += r.episode.unstable;
-    if (std::isfinite(r.episode.total_return)) {
-      returns += r.episode.total_return;
-      ++finite;
-    }
-    filter_.Merge(r.observed);
+  if (!loop_) {
+    // Rollout values pass to Tell as they are (a strategy skips a non-finite pair); the loss at the iterate
+    // is not measured (the evaluation episodes are the policy's measure).
+    loop_ = std::make_unique<Loop>(*strategy_, objective_, *evaluator_,
+                                   LoopSettings{NonFinitePolicy::kSkipPair, /*record_loss=*/false});
+    loop_->Observe(rollouts_.get());
+    loop_->Observe(evaluations_.get());
+    loop_->Start();
   }
-  filter_.Refresh();
-  strategy_->Tell(values_);
-  timesteps_ += steps;
-  episodes_ += batch.size();
-  const double train_seconds = std::chrono::duration<double>(Clock::now() - start).count();
-
+  if (!loop_->Step()) {
+    // The loop has no stop rule of its own: only Tell's refusal of a non-finite update ends it.
+    const std::string message = loop_->result().message;
+    loop_.reset();
+    throw NonFiniteUpdate(message);
+  }
   TrainRecord row;
   row.iteration = strategy_->iteration();
   row.timesteps = timesteps_;
   row.episodes = episodes_;
-  row.train_return_mean = finite > 0 ? returns / finite : std::numeric_limits<double>::quiet_NaN();
-  row.alpha = strategy_->info().alpha;
+  row.train_return_mean = rollouts_->finite > 0 ? rollouts_->returns / rollouts_->finite
+                                                : std::numeric_limits<double>::quiet_NaN();
+  row.alpha = loop_->result().history.back().alpha;
   row.unstable_episodes = unstable_;
-  row.steps_per_second = train_seconds > 0 ? steps / train_seconds : 0.0;
-  if (options_.eval_episodes > 0 && (Done() || row.iteration % options_.eval_every == 0)) {
-    row.eval = Evaluate(options_.eval_episodes);
-  }
+  const double train_seconds = std::chrono::duration<double>(evaluations_->trained - start).count();
+  row.steps_per_second = train_seconds > 0 ? rollouts_->steps / train_seconds : 0.0;
+  row.eval = evaluations_->summary;
   seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
   row.seconds = seconds_;
   return row;
@@ -262,6 +322,7 @@ void Trainer::LoadStateUnchecked(const nlohmann::json& state) {
   episodes_ = episodes;
   unstable_ = unstable;
   seconds_ = seconds;
+  loop_.reset();  // the next Step starts a loop from the loaded state
 }
 
 Policy Policy::FromJson(const nlohmann::json& doc) {

@@ -1,4 +1,5 @@
-// The RL training loop of the authors' sges.py on the ask/tell core: rollouts, filter, evaluation.
+// The RL training loop of the authors' sges.py on the Loop: rollouts, filter merge and evaluation episodes
+// as its observers.
 #pragma once
 
 #include <cstdint>
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "sges/eval/evaluator.h"
+#include "sges/loop/loop.h"
 #include "sges/rl/environment.h"
 #include "sges/rl/observation_filter.h"
 #include "sges/rl/rollout_objective.h"
@@ -52,19 +54,24 @@ struct TrainRecord {
   double steps_per_second = 0.0;       ///< Training steps per second in this iteration.
 };
 
-/// Trains a linear policy: each iteration asks the strategy for candidates, rolls them out on the
-/// evaluator's workers, merges their observation statistics in candidate order, and tells the values.
+/// Trains a linear policy on a Loop over the rollout objective: each iteration asks the strategy for
+/// candidates, rolls them out on the evaluator's workers, merges their observation statistics in candidate
+/// order (an observer), tells the values, and runs the evaluation episodes when due (another observer).
+/// The stop rules are Done()'s, which the caller checks between Step()s.
 class Trainer {
  public:
   /// Takes the task, a strategy over observation_size * action_size parameters, and the evaluator.
   Trainer(std::unique_ptr<Environment> env, std::unique_ptr<Strategy> strategy, const TrainerOptions& options,
           Evaluator* evaluator);
+  /// Destroys the trainer and its loop.
+  ~Trainer();
 
   /// Returns true once a stop rule holds: the budget, or the strategy's StopReason() (CMA-ES's condition).
   bool Done() const;
   /// Returns the strategy's StopReason(): why training ended before its budget, or "".
   std::string StopReason() const { return strategy_->StopReason(); }
-  /// Runs one iteration (and its evaluation when due) and returns its row.
+  /// Runs one iteration (and its evaluation when due) and returns its row; throws NonFiniteUpdate if the
+  /// strategy refuses the values' update.
   TrainRecord Step();
   /// Evaluates the current policy for episodes episodes with the filter frozen (not counted).
   ReturnSummary Evaluate(int episodes);
@@ -87,6 +94,8 @@ class Trainer {
   void LoadState(const nlohmann::json& state);
 
  private:
+  class Rollouts;
+  class Evaluations;
   // LoadState without the restore on failure.
   void LoadStateUnchecked(const nlohmann::json& state);
   RolloutObjective objective_;
@@ -98,7 +107,9 @@ class Trainer {
   std::int64_t episodes_ = 0;
   std::int64_t unstable_ = 0;
   double seconds_ = 0.0;
-  std::vector<double> values_;
+  std::unique_ptr<Rollouts> rollouts_;
+  std::unique_ptr<Evaluations> evaluations_;
+  std::unique_ptr<Loop> loop_;  // started by the first Step after construction or LoadState
 };
 
 /// Reads a policy written by Trainer::PolicyJson: weights (row-major) and the frozen filter.
