@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "edited_state.h"
+#include "sges/cmaes/cmaes.h"
+#include "sges/cmaes/sep_cmaes.h"
 #include "sges/core/format.h"
 #include "sges/es/factories.h"
 #include "sges/eval/evaluator.h"
@@ -556,6 +558,33 @@ TEST(Minimize, StrategyStopEndsTheRunBeforeTheLimitsAndIsNoFailure) {
   const RunResult none = Minimize(d, f, ev, run);
   EXPECT_EQ(none.termination, Termination::kStrategyStopped);
   EXPECT_EQ(none.evaluations, 0);
+}
+
+// CMA-ES has the convenience form of the ES family, and any strategy a factory builds has the factory form:
+// both run as the strategy run by hand on a serial evaluator does, bit for bit.
+TEST(Minimize, CmaesAndFactoryBuiltStrategiesHaveTheConvenienceForms) {
+  const Sphere f(8);
+  CmaesOptions o;
+  o.seed = 5;
+  o.sigma0 = 0.3;
+  RunOptions run;
+  run.max_evaluations = 400;
+  const Eigen::VectorXd x0 = InitialPoint(5, 8);
+  Cmaes by_hand(x0, o);
+  SerialEvaluator serial;
+  const RunResult expected = Minimize(by_hand, f, serial, run);
+  const RunResult short_form = Minimize(f, x0, o, run, /*threads=*/2);
+  ASSERT_EQ(short_form.history.size(), expected.history.size());
+  for (std::size_t i = 0; i < expected.history.size(); ++i)
+    EXPECT_TRUE(short_form.history[i].SameAs(expected.history[i])) << i;
+  EXPECT_EQ(short_form.final_x, expected.final_x);
+  SepCmaes sep_by_hand(x0, o);
+  const RunResult sep_expected = Minimize(sep_by_hand, f, serial, run);
+  const RunResult sep = Minimize(f, std::make_unique<SepCmaes>(x0, o), run);
+  EXPECT_EQ(sep.final_x, sep_expected.final_x);
+  EXPECT_NE(sep.final_x, expected.final_x);
+  EXPECT_THROW(Minimize(f, Eigen::VectorXd::Zero(7), o), std::invalid_argument);
+  EXPECT_THROW(Minimize(f, std::unique_ptr<Strategy>()), std::invalid_argument);
 }
 
 TEST(Termination, ToStringNamesAValueOutsideTheEnumAsInvalid) {
