@@ -136,7 +136,8 @@ std::optional<RunOutcome> LoadOutcome(const std::string& out_dir, const RunSpec&
     std::optional<Termination> termination;
     for (Termination t :
          {Termination::kBudgetExhausted, Termination::kMaxIterations, Termination::kTargetReached,
-          Termination::kTimeLimit, Termination::kNonFiniteValue, Termination::kStrategyStopped}) {
+          Termination::kTimeLimit, Termination::kNonFiniteValue, Termination::kStrategyStopped,
+          Termination::kStagnation, Termination::kStepTolerance}) {
       if (ended == ToString(t)) termination = t;
     }
     if (!termination) return std::nullopt;
