@@ -45,7 +45,7 @@ class Loop {
   void Observe(Observer* observer) { observers_.push_back(observer); }
   /// Records row 0 unless the history has it, then calls OnStart; returns false if that stopped the run.
   bool Start();
-  /// Runs one iteration; returns false once the run has stopped (and from then on does nothing).
+  /// Runs one iteration (after Start()); returns false once the run has stopped (then does nothing more).
   bool Step();
   /// Completes the result (counters, final point, message), calls OnEnd, and returns the result.
   RunResult Finish();
