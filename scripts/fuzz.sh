@@ -32,7 +32,7 @@ if [ -f "$stamp" ] && [ -n "$(find "$root/include" "$root/src" -name '*.h' -newe
 fi
 objects=()
 for src in "$root"/src/strategy.cc "$root"/src/driver.cc "$root"/src/core/*.cc "$root"/src/es/*.cc \
-           "$root"/src/cmaes/*.cc "$root"/src/rl/*.cc "$root"/src/eval/*.cc; do
+           "$root"/src/cmaes/*.cc "$root"/src/rl/*.cc "$root"/src/eval/*.cc "$root"/src/loop/*.cc; do
   obj="$obj_dir/$(basename "$(dirname "$src")")_$(basename "$src" .cc).o"
   objects+=("$obj")
   if [ ! -f "$obj" ] || [ "$src" -nt "$obj" ]; then
