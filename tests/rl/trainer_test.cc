@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 
 #include "edited_state.h"
@@ -123,6 +124,53 @@ TEST(Trainer, StrategyStopReasonEndsTraining) {
   EXPECT_EQ(run(8.0, &reason), 13);
   EXPECT_NE(reason.find("SepCmaes: condition number of C"), std::string::npos) << reason;
   EXPECT_NE(reason.find("> max_condition 8 at iteration 13"), std::string::npos) << reason;
+}
+
+// Delegates to a strategy, but its Tell refuses the update of one iteration once, as a Tell does whose
+// values' differences overflow (leaving the strategy as it was).
+class RefusesOnce : public Strategy {
+ public:
+  RefusesOnce(std::unique_ptr<Strategy> inner, std::int64_t at) : inner_(std::move(inner)), at_(at) {}
+  std::string name() const override { return inner_->name(); }
+  int dimension() const override { return inner_->dimension(); }
+  const CandidateBatch& Ask() override { return inner_->Ask(); }
+  void Tell(std::span<const double> values) override {
+    if (inner_->iteration() == at_ && !refused_) {
+      refused_ = true;
+      throw NonFiniteUpdate("refused at iteration " + std::to_string(at_));
+    }
+    inner_->Tell(values);
+  }
+  const Eigen::VectorXd& current() const override { return inner_->current(); }
+  std::int64_t iteration() const override { return inner_->iteration(); }
+  StrategyInfo info() const override { return inner_->info(); }
+  void SaveState(nlohmann::json* state) const override { inner_->SaveState(state); }
+  void LoadState(const nlohmann::json& state) override { inner_->LoadState(state); }
+
+ private:
+  std::unique_ptr<Strategy> inner_;
+  std::int64_t at_;
+  bool refused_ = false;
+};
+
+// A refused update reaches the caller of Step as the NonFiniteUpdate it is, naming the iteration, and the
+// trainer can go on: the next Step runs the iteration again.
+TEST(Trainer, ARefusedUpdateThrowsAndTrainingCanGoOn) {
+  auto ev = MakeEvaluator(1);
+  Trainer trainer(std::make_unique<PointEnv>(), std::make_unique<RefusesOnce>(RlSges(3), 2), Options(4),
+                  ev.get());
+  trainer.Step();
+  trainer.Step();
+  try {
+    trainer.Step();
+    FAIL() << "no exception";
+  } catch (const NonFiniteUpdate& e) {
+    EXPECT_EQ(std::string(e.what()), "refused at iteration 2 (the iterate is that of iteration 2)");
+  }
+  EXPECT_EQ(trainer.strategy().iteration(), 2);
+  EXPECT_EQ(trainer.Step().iteration, 3);
+  EXPECT_EQ(trainer.Step().iteration, 4);
+  EXPECT_TRUE(trainer.Done());
 }
 
 TEST(Trainer, SaveLoadContinuesIdentically) {
