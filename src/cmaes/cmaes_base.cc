@@ -7,6 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/validation.h"
 #include "sges/core/finite.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
@@ -25,8 +26,7 @@ CmaesBase::CmaesBase(const std::string& who, Eigen::VectorXd x0, const CmaesOpti
   const int n = static_cast<int>(mean_.size());
   if (n < 1) throw std::invalid_argument(who_ + ": x0 is empty");
   if (!mean_.allFinite()) throw std::invalid_argument(who_ + ": x0 has non-finite entries");
-  std::string why;
-  if (!options_.IsValid(&why)) throw std::invalid_argument("CmaesOptions: " + why);
+  internal::Validated("CmaesOptions", options_);
   const int lambda = options_.ResolvedPopulation(n);
   params_ = CmaesParameters::Make(n, lambda, options_.active, scale(n));
   sigma_ = options_.ResolvedSigma0(n);

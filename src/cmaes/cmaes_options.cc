@@ -2,16 +2,14 @@
 
 #include <cmath>
 
+#include "core/validation.h"
 #include "sges/core/format.h"
 #include "sges/eval/thread_pool.h"
 
 namespace sges {
 
 bool CmaesOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& msg) {
-    if (why) *why = msg;
-    return false;
-  };
+  const auto fail = internal::Refuser(why);
   if (population != 0 && population < 2) {
     return fail("population (lambda) = " + Str(population) + " must be >= 2 (or 0 for 4 + floor(3 ln n))");
   }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/enum_names.h"
+#include "core/validation.h"
 #include "sges/core/format.h"
 
 namespace sges {
@@ -19,10 +20,7 @@ std::string ToString(EmptyGroup rule) { return kEmptyGroups.Name(rule); }
 EmptyGroup EmptyGroupFromString(const std::string& text) { return kEmptyGroups.Parse(text, "empty_group"); }
 
 bool AlphaRuleOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& msg) {
-    if (why) *why = msg;
-    return false;
-  };
+  const auto fail = internal::Refuser(why);
   if (!(alpha_min > 0.0 && alpha_min < 1.0))
     return fail("alpha_min (kappa2) = " + Str(alpha_min) + " must be in (0, 1)");
   if (!(alpha_max > 0.0 && alpha_max < 1.0))

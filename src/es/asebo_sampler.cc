@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "core/enum_names.h"
+#include "core/validation.h"
+#include "es/buffer_directions.h"
 #include "sges/core/binary_exponent.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
@@ -33,10 +35,7 @@ AseboComplement AseboComplementFromString(const std::string& text) {
 }
 
 bool AseboSamplerOptions::IsValid(int n, std::string* why) const {
-  auto fail = [&](const std::string& msg) {
-    if (why) *why = msg;
-    return false;
-  };
+  const auto fail = internal::Refuser(why);
   if (n < 2) return fail("the dimension n = " + Str(n) + " must be >= 2");
   if (subspace_dim < 1) return fail("subspace_dim (k) = " + Str(subspace_dim) + " must be >= 1");
   if (warmup < 1) return fail("warmup = " + Str(warmup) + " must be >= 1");
@@ -52,17 +51,9 @@ bool AseboSamplerOptions::IsValid(int n, std::string* why) const {
   return true;
 }
 
-namespace {
-const AseboSamplerOptions& Checked(int n, const AseboSamplerOptions& options) {
-  std::string why;
-  if (!options.IsValid(n, &why)) throw std::invalid_argument("AseboSamplerOptions: " + why);
-  return options;
-}
-}  // namespace
-
 AseboSampler::AseboSampler(int n, const AseboSamplerOptions& options)
     : n_(n),
-      options_(Checked(n, options)),
+      options_(internal::Validated("AseboSamplerOptions", options, n)),
       cov_(n, 1.0 - 1.0 / options.subspace_dim, options.truncation, options.min_components),
       a_(options.alpha0) {}
 
@@ -143,12 +134,7 @@ void AseboSampler::Sample(const SampleRequest& request, DirectionSet* out) {
     coords_ *= std::sqrt(a + b) - sa;
     cov_.AddTopCombination(r, coords_, buffer);
   }
-  const bool exact = req.normalization == Normalization::kExactNorm;
-  for (int i = 0; i < m; ++i) {
-    out->raw.push_back(out->buffer.col(i).data());
-    out->scale.push_back(exact ? std::sqrt(static_cast<double>(n_)) / out->buffer.col(i).norm() : 1.0);
-    out->origin.push_back(Origin::kFull);
-  }
+  internal::AppendBufferColumns(m, n_, req.normalization, out);
 }
 
 void AseboSampler::ApplyInverseCovariance(Origin origin, Eigen::Ref<Eigen::VectorXd> v) const {

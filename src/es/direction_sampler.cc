@@ -5,6 +5,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/validation.h"
 #include "sges/core/format.h"
 
 namespace sges {
@@ -31,10 +32,7 @@ bool ExactNorm(const SampleRequest& request) {
 }  // namespace
 
 bool SampleRequest::IsValid(int n, std::string* why) const {
-  auto fail = [&](const std::string& msg) {
-    if (why) *why = msg;
-    return false;
-  };
+  const auto fail = internal::Refuser(why);
   if (normalization != Normalization::kGaussian && normalization != Normalization::kExactNorm) {
     return fail("normalization = " + Str(static_cast<int>(normalization)) +
                 " is not a Normalization (gaussian or exact-norm)");
@@ -48,8 +46,7 @@ bool SampleRequest::IsValid(int n, std::string* why) const {
 }
 
 void CheckSampleRequest(const SampleRequest& request, int n) {
-  std::string why;
-  if (!request.IsValid(n, &why)) throw std::invalid_argument("SampleRequest: " + why);
+  internal::Validated("SampleRequest", request, n);
 }
 
 void DirectionSampler::SaveState(nlohmann::json* state) const { *state = nlohmann::json::object(); }

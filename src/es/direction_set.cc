@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/enum_names.h"
+#include "core/validation.h"
 #include "sges/core/format.h"
 
 namespace sges {
@@ -19,10 +20,7 @@ const internal::EnumNames<Normalization> kNormalizations{
 std::string ToString(Origin origin) { return kOrigins.Name(origin); }
 
 bool DirectionSet::IsValid(int count, std::string* why) const {
-  auto fail = [&](const std::string& msg) {
-    if (why) *why = msg;
-    return false;
-  };
+  const auto fail = internal::Refuser(why);
   const auto entries = [](const auto& field) { return Str(static_cast<std::int64_t>(field.size())); };
   if (static_cast<std::int64_t>(raw.size()) != count)
     return fail("raw has " + entries(raw) + " entries for the " + Str(count) + " directions asked for");

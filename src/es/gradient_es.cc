@@ -6,6 +6,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/validation.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 #include "sges/core/load_or_keep.h"
@@ -24,10 +25,7 @@ int FirstNonFinite(const double* v, int n) {
 }  // namespace
 
 bool GradientEsOptions::IsValid(int n, std::string* why) const {
-  auto fail = [&](const std::string& msg) {
-    if (why) *why = msg;
-    return false;
-  };
+  const auto fail = internal::Refuser(why);
   if (!(sigma > 0.0) || !std::isfinite(sigma))
     return fail("sigma = " + Str(sigma) + " must be a finite number > 0");
   if (num_directions < 1) return fail("num_directions (P) = " + Str(num_directions) + " must be >= 1");
@@ -57,8 +55,7 @@ GradientEs::GradientEs(Eigen::VectorXd x0, const GradientEsOptions& options,
   if (n < 1) throw std::invalid_argument("GradientEs: x0 is empty");
   if (!x_.allFinite()) throw std::invalid_argument("GradientEs: x0 has non-finite entries");
   if (!sampler_) throw std::invalid_argument("GradientEs: sampler is null");
-  std::string why;
-  if (!options.IsValid(n, &why)) throw std::invalid_argument("GradientEsOptions: " + why);
+  internal::Validated("GradientEsOptions", options, n);
   if (!table_) table_ = NoiseTable::Shared(options.seed, options.noise_table_size);
   if (table_->size() < n) {
     throw std::invalid_argument("GradientEs: noise table has " + Str(table_->size()) +

@@ -7,6 +7,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/validation.h"
+#include "es/buffer_directions.h"
+#include "es/subspace_sizes.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 #include "sges/es/tall_product.h"
@@ -14,32 +17,14 @@
 namespace sges {
 
 bool GuidedOptions::IsValid(int n, std::string* why) const {
-  auto fail = [&](const std::string& msg) {
-    if (why) *why = msg;
-    return false;
-  };
-  if (subspace_dim < 1) return fail("subspace_dim (k) = " + Str(subspace_dim) + " must be >= 1");
-  if (subspace_dim >= n) {
-    return fail("subspace_dim (k) = " + Str(subspace_dim) + " must be < the dimension n = " + Str(n));
-  }
-  if (warmup < subspace_dim) {
-    return fail("warmup (Tw) = " + Str(warmup) + " must be >= subspace_dim (k) = " + Str(subspace_dim));
-  }
+  const auto fail = internal::Refuser(why);
+  if (!internal::SubspaceSizesValid(subspace_dim, warmup, n, why)) return false;
   if (!(alpha >= 0.0 && alpha <= 1.0)) return fail("alpha (a) = " + Str(alpha) + " must be in [0, 1]");
   return true;
 }
 
-namespace {
-// Validates before any member is built, so that bad sizes never reach an allocation.
-const GuidedOptions& Checked(int n, const GuidedOptions& options) {
-  std::string why;
-  if (!options.IsValid(n, &why)) throw std::invalid_argument("GuidedOptions: " + why);
-  return options;
-}
-}  // namespace
-
 GuidedSampler::GuidedSampler(int n, const GuidedOptions& options)
-    : n_(n), options_(Checked(n, options)), archive_(n, options.subspace_dim) {}
+    : n_(n), options_(internal::Validated("GuidedOptions", options, n)), archive_(n, options.subspace_dim) {}
 
 bool GuidedSampler::subspace_active() const {
   if (surrogates_) return surrogates_->rank() > 0;
@@ -129,12 +114,7 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
   // buffer = full_scale * E + sub_scale * G (C Z), in one pass.
   w_.noalias() = sub_scale * (guide.coefficients() * Eigen::Map<const Eigen::MatrixXd>(z, r, m));
   MultiplyTallAdd(guide.columns().leftCols(guide.size()), w_, e, full_scale, out->buffer);
-  const bool exact = request.normalization == Normalization::kExactNorm;
-  for (int i = 0; i < m; ++i) {
-    out->raw.push_back(out->buffer.col(i).data());
-    out->scale.push_back(exact ? std::sqrt(static_cast<double>(n_)) / out->buffer.col(i).norm() : 1.0);
-    out->origin.push_back(Origin::kFull);
-  }
+  internal::AppendBufferColumns(m, n_, request.normalization, out);
 }
 
 void GuidedSampler::ApplyInverseCovariance(Origin origin, Eigen::Ref<Eigen::VectorXd> v) const {

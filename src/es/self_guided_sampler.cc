@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 #include "core/enum_names.h"
+#include "core/validation.h"
+#include "es/subspace_sizes.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 #include "sges/es/tall_product.h"
@@ -33,17 +35,8 @@ std::string ToString(Mixing mixing) { return kMixings.Name(mixing); }
 Mixing MixingFromString(const std::string& text) { return kMixings.Parse(text, "mixing"); }
 
 bool SelfGuidedOptions::IsValid(int n, std::string* why) const {
-  auto fail = [&](const std::string& msg) {
-    if (why) *why = msg;
-    return false;
-  };
-  if (subspace_dim < 1) return fail("subspace_dim (k) = " + Str(subspace_dim) + " must be >= 1");
-  if (subspace_dim >= n) {
-    return fail("subspace_dim (k) = " + Str(subspace_dim) + " must be < the dimension n = " + Str(n));
-  }
-  if (warmup < subspace_dim) {
-    return fail("warmup (Tw) = " + Str(warmup) + " must be >= subspace_dim (k) = " + Str(subspace_dim));
-  }
+  const auto fail = internal::Refuser(why);
+  if (!internal::SubspaceSizesValid(subspace_dim, warmup, n, why)) return false;
   if (!kExplorations.Has(exploration)) return fail(kExplorations.NotOne("exploration", exploration));
   if (!kMixings.Has(mixing)) return fail(kMixings.NotOne("mixing", mixing));
   if (mixing == Mixing::kBlend && exploration != Exploration::kFullSpace) {
@@ -53,17 +46,9 @@ bool SelfGuidedOptions::IsValid(int n, std::string* why) const {
   return alpha.IsValid(why);
 }
 
-namespace {
-const SelfGuidedOptions& Validated(const SelfGuidedOptions& options, int n) {
-  std::string why;
-  if (!options.IsValid(n, &why)) throw std::invalid_argument("SelfGuidedOptions: " + why);
-  return options;
-}
-}  // namespace
-
 SelfGuidedSampler::SelfGuidedSampler(int n, const SelfGuidedOptions& options)
     : n_(n),
-      options_(Validated(options, n)),
+      options_(internal::Validated("SelfGuidedOptions", options, n)),
       archive_(n, options.subspace_dim),
       alpha_(options.alpha.alpha0),
       lagged_archive_(n, options.subspace_dim),

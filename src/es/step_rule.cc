@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/enum_names.h"
+#include "core/validation.h"
 #include "sges/core/binary_exponent.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
@@ -23,10 +24,7 @@ std::string ToString(StepKind kind) { return kStepKinds.Name(kind); }
 StepKind StepKindFromString(const std::string& text) { return kStepKinds.Parse(text, "step"); }
 
 bool StepOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& msg) {
-    if (why) *why = msg;
-    return false;
-  };
+  const auto fail = internal::Refuser(why);
   if (!kStepKinds.Has(kind)) return fail(kStepKinds.NotOne("kind", kind));
   if (!(learning_rate > 0.0) || !std::isfinite(learning_rate)) {
     return fail("learning_rate = " + Str(learning_rate) + " must be a finite number > 0");
@@ -38,9 +36,8 @@ bool StepOptions::IsValid(std::string* why) const {
   return true;
 }
 
-StepRule::StepRule(int n, const StepOptions& options) : options_(options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("StepOptions: " + why);
+StepRule::StepRule(int n, const StepOptions& options)
+    : options_(internal::Validated("StepOptions", options)) {
   if (options.kind != StepKind::kSgd) m_ = Eigen::VectorXd::Zero(n);
   if (options.kind == StepKind::kAdam) v_ = Eigen::VectorXd::Zero(n);
 }
