@@ -2,6 +2,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstddef>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -36,19 +38,18 @@ const char* HistoryCsvHeader() {
 
 namespace {
 
+// The columns after iteration and evaluations, in the header's order: the doubles of a record.
+constexpr double IterationRecord::*kValueColumns[] = {
+    &IterationRecord::loss,   &IterationRecord::alpha,    &IterationRecord::subspace_fraction,
+    &IterationRecord::cosine, &IterationRecord::variance, &IterationRecord::seconds};
+constexpr std::size_t kColumns = 2 + std::size(kValueColumns);
+
 void WriteRow(std::ostream& out, const IterationRecord& r) {
-  out << r.iteration << ',' << r.evaluations << ',';
-  Field(out, r.loss);
-  out << ',';
-  Field(out, r.alpha);
-  out << ',';
-  Field(out, r.subspace_fraction);
-  out << ',';
-  Field(out, r.cosine);
-  out << ',';
-  Field(out, r.variance);
-  out << ',';
-  Field(out, r.seconds);
+  out << r.iteration << ',' << r.evaluations;
+  for (double IterationRecord::*column : kValueColumns) {
+    out << ',';
+    Field(out, r.*column);
+  }
   out << '\n';
 }
 
@@ -94,19 +95,14 @@ std::vector<IterationRecord> ReadHistoryCsvFile(const std::string& path, std::in
     std::string cell;
     while (std::getline(ss, cell, ',')) f.push_back(cell);
     if (!line.empty() && line.back() == ',') f.push_back("");
-    if (f.size() != 8) {
-      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected 8 fields, got " +
-                               std::to_string(f.size()));
+    if (f.size() != kColumns) {
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": expected " +
+                               std::to_string(kColumns) + " fields, got " + std::to_string(f.size()));
     }
     IterationRecord r;
     r.iteration = static_cast<std::int64_t>(ParseField(f[0], path, number));
     r.evaluations = static_cast<std::int64_t>(ParseField(f[1], path, number));
-    r.loss = ParseField(f[2], path, number);
-    r.alpha = ParseField(f[3], path, number);
-    r.subspace_fraction = ParseField(f[4], path, number);
-    r.cosine = ParseField(f[5], path, number);
-    r.variance = ParseField(f[6], path, number);
-    r.seconds = ParseField(f[7], path, number);
+    for (std::size_t c = 2; c < kColumns; ++c) r.*kValueColumns[c - 2] = ParseField(f[c], path, number);
     rows.push_back(r);
   }
   return rows;
