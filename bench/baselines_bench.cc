@@ -116,12 +116,7 @@ void Report(benchmark::State& state, double total, double ratio_to_floor, const 
 
 void BM_Floor(benchmark::State& state) {
   sges_bench::FloorPoints();
-  double total = 0;
-  for (auto _ : state) {
-    const double t = RunFloor();
-    state.SetIterationTime(t);
-    total += t;
-  }
+  const double total = sges_bench::TimeEachIteration(state, RunFloor);
   Report(state, total, total / static_cast<double>(state.iterations()) / FloorSeconds(), RunStats{});
 }
 
@@ -129,16 +124,13 @@ template <std::unique_ptr<sges::GradientEs> (*kMake)()>
 void BM_Run(benchmark::State& state) {
   sges_bench::FloorPoints();
   sges_bench::SideBySide ratios;
-  double total = 0;
   RunStats last;
-  for (auto _ : state) {
-    const double t = ratios.Measure([&] {
+  const double total = sges_bench::TimeEachIteration(state, [&] {
+    return ratios.Measure([&] {
       last = RunOnce(kMake);
       return last.seconds;
     });
-    state.SetIterationTime(t);
-    total += t;
-  }
+  });
   Report(state, total, ratios.median(), last);
 }
 

@@ -58,22 +58,12 @@ double RunCachedFloor() {
 
 void BM_Floor(benchmark::State& state) {
   sges_bench::FloorPoints();
-  double total = 0;
-  for (auto _ : state) {
-    const double t = RunFloor();
-    state.SetIterationTime(t);
-    total += t;
-  }
+  const double total = sges_bench::TimeEachIteration(state, RunFloor);
   state.counters["ratio_to_floor"] = total / state.iterations() / FloorSeconds();
 }
 
 void BM_CachedFloor(benchmark::State& state) {
-  double total = 0;
-  for (auto _ : state) {
-    const double t = RunCachedFloor();
-    state.SetIterationTime(t);
-    total += t;
-  }
+  const double total = sges_bench::TimeEachIteration(state, RunCachedFloor);
   state.counters["ratio_to_floor"] = total / state.iterations() / FloorSeconds();
 }
 

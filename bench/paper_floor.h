@@ -95,4 +95,16 @@ inline double FloorSeconds() {
   return median;
 }
 
+/// Sets each iteration's time of state to the seconds run() returns and returns their total.
+template <class Run>
+double TimeEachIteration(benchmark::State& state, Run run) {
+  double total = 0;
+  for (auto _ : state) {
+    const double t = run();
+    state.SetIterationTime(t);
+    total += t;
+  }
+  return total;
+}
+
 }  // namespace sges_bench

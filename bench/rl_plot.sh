@@ -5,15 +5,10 @@ set -euo pipefail
 runs=$1; env=$2; png=$3; title=${4:-"$env: median over seeds, band = min..max"}
 tmp=$(mktemp -d)
 python3 "$(dirname "$0")/rl_curves.py" "$runs/$env" "$tmp/curve"
+source "$(dirname "$0")/rl_plot_preamble.sh"
 gnuplot <<GP
-set terminal pngcairo size 800,450 font ",11"
-set output "$png"
-set xlabel "timesteps"
-set ylabel "evaluation return (20 episodes)"
-set title "$title"
+$(rl_plot_preamble "$png" "$title")
 set key bottom right
-set grid
-set rmargin 6
 plot "$tmp/curve-es.dat" using 1:3:4 with filledcurves fs transparent solid 0.2 lc rgb "#9400d3" notitle, \
      "$tmp/curve-es.dat" using 1:2 with lines lw 2 lc rgb "#9400d3" title "Vanilla ES (ARS V2-t)", \
      "$tmp/curve-sges.dat" using 1:3:4 with filledcurves fs transparent solid 0.2 lc rgb "#009e73" notitle, \

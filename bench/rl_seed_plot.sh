@@ -17,16 +17,11 @@ done
 if [[ -n ${REF:-} ]]; then
   plot+=", ${REF%%=*} with lines dt 2 lw 1.5 lc rgb \"#555555\" title \"${REF#*=}\""
 fi
+source "$(dirname "$0")/rl_plot_preamble.sh"
 gnuplot <<GP
-set terminal pngcairo size 800,450 font ",11"
-set output "$png"
-set xlabel "timesteps"
-set ylabel "evaluation return (20 episodes)"
-set title "$title"
+$(rl_plot_preamble "$png" "$title")
 set key at graph 0.99, graph 0.68 right top opaque box
-set grid
 set autoscale xfix
-set rmargin 6
 plot $plot
 GP
 rm -rf "$tmp"
