@@ -31,4 +31,27 @@ void ExpectRefusedAndKept(T& object, const nlohmann::json& state, const std::str
   EXPECT_EQ(nlohmann::json::to_cbor(after), nlohmann::json::to_cbor(before)) << what;
 }
 
+/// Pushes estimate(0), ..., estimate(pushes - 1) into a and estimate(9) into b, so that b, which the test
+/// loads states into, differs from a; returns a's saved state.
+template <typename T, typename Estimate>
+nlohmann::json SavedAfterPushes(int pushes, T& a, T& b, Estimate estimate) {
+  for (int i = 0; i < pushes; ++i) a.Push(estimate(i));
+  b.Push(estimate(9));
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  return saved;
+}
+
+/// Saves a, expects its scale exponent in the state, loads the state (through its text) into b and expects
+/// b to have a's exponent; returns the state.
+template <typename T>
+nlohmann::json ExpectExponentRoundTrips(const T& a, T& b) {
+  nlohmann::json saved;
+  a.SaveState(&saved);
+  EXPECT_EQ(saved.at("exponent"), a.exponent());
+  b.LoadState(nlohmann::json::parse(saved.dump()));
+  EXPECT_EQ(b.exponent(), a.exponent());
+  return saved;
+}
+
 }  // namespace sges::testing

@@ -88,10 +88,7 @@ TEST(DecayedCovariance, SaveLoadContinuesBitIdentically) {
 TEST(DecayedCovariance, LoadStateRefusesANegativePushCount) {
   const int n = 10;
   DecayedCovariance a(n, 0.9, 1e-3), b(n, 0.9, 1e-3);
-  for (int t = 0; t < 5; ++t) a.Push(Estimate(n, t));
-  b.Push(Estimate(n, 9));
-  nlohmann::json saved;
-  a.SaveState(&saved);
+  nlohmann::json saved = testing::SavedAfterPushes(5, a, b, [n](int t) { return Estimate(n, t); });
   testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/pushes", -1),
                                 "DecayedCovariance: saved pushes = -1 must be >= 0");
 }
@@ -102,10 +99,7 @@ TEST(DecayedCovariance, LoadStateRefusesANegativePushCount) {
 TEST(DecayedCovariance, LoadStateRefusesSumsAndColumnCountsNoRunProduces) {
   const int n = 10;
   DecayedCovariance a(n, 0.9, 1e-3), b(n, 0.9, 1e-3);
-  for (int t = 0; t < 5; ++t) a.Push(Estimate(n, t));
-  b.Push(Estimate(n, 9));
-  nlohmann::json saved;
-  a.SaveState(&saved);
+  nlohmann::json saved = testing::SavedAfterPushes(5, a, b, [n](int t) { return Estimate(n, t); });
   ASSERT_EQ(a.stored_columns(), 5);
   testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/pushes", 4),
                                 "DecayedCovariance: saved stored_columns = 5 must be <= pushes = 4");
@@ -144,10 +138,7 @@ TEST(DecayedCovariance, LoadStateRefusesSumsAndColumnCountsNoRunProduces) {
 TEST(DecayedCovariance, LoadStateIsAllOrNothing) {
   const int n = 10;
   DecayedCovariance a(n, 0.9, 1e-3), b(n, 0.9, 1e-3);
-  for (int t = 0; t < 6; ++t) a.Push(Estimate(n, t));
-  b.Push(Estimate(n, 9));
-  nlohmann::json saved;
-  a.SaveState(&saved);
+  nlohmann::json saved = testing::SavedAfterPushes(6, a, b, [n](int t) { return Estimate(n, t); });
   testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/healthy", "yes"),
                                 "DecayedCovariance: malformed state");
   testing::ExpectRefusedAndKept(b, testing::Edited(saved, "/trace", "big"),
@@ -234,11 +225,7 @@ TEST(DecayedCovariance, ScaleFollowsTheStateAndRoundTrips) {
   for (int t = 0; t < 4; ++t) a.Push(TimesPowerOfTwo(Estimate(n, t), 900));
   EXPECT_GT(a.exponent(), 900);
   ASSERT_EQ(a.rank(), 4);
-  nlohmann::json saved;
-  a.SaveState(&saved);
-  EXPECT_EQ(saved.at("exponent"), a.exponent());
-  b.LoadState(nlohmann::json::parse(saved.dump()));
-  EXPECT_EQ(b.exponent(), a.exponent());
+  nlohmann::json saved = testing::ExpectExponentRoundTrips(a, b);
   EXPECT_EQ(b.TopEigenvectors(4), a.TopEigenvectors(4));
   int pushes = 0;
   for (DecayedCovariance* x : {&a, &b}) {

@@ -96,10 +96,7 @@ TEST(GradientArchive, LoadStateRefusesARingPositionNoPushesProduce) {
   using testing::ExpectRefusedAndKept;
   const int n = 20;
   GradientArchive a(n, 4), b(n, 4);
-  for (int i = 0; i < 2; ++i) a.Push(InitialPoint(i, n));
-  b.Push(InitialPoint(9, n));
-  nlohmann::json saved;
-  a.SaveState(&saved);
+  nlohmann::json saved = testing::SavedAfterPushes(2, a, b, [n](int i) { return InitialPoint(i, n); });
   ExpectRefusedAndKept(b, Edited(saved, "/next", 3),
                        "GradientArchive: saved next = 3 must equal size = 2 until the archive is full");
   ExpectRefusedAndKept(b, Edited(saved, "/size", 5), "GradientArchive: saved archive is inconsistent");
@@ -117,10 +114,7 @@ TEST(GradientArchive, NonFiniteEntriesAreRefused) {
   using testing::ExpectRefusedAndKept;
   const int n = 6;
   GradientArchive a(n, 3), b(n, 3);
-  for (int i = 0; i < 3; ++i) a.Push(InitialPoint(i, n));
-  b.Push(InitialPoint(9, n));
-  nlohmann::json saved;
-  a.SaveState(&saved);
+  const nlohmann::json saved = testing::SavedAfterPushes(3, a, b, [n](int i) { return InitialPoint(i, n); });
   const double nan = std::numeric_limits<double>::quiet_NaN();
   ExpectRefusedAndKept(b, Edited(saved, "/columns/2", nan),
                        "GradientArchive: saved columns[2] = nan must be finite");
@@ -172,11 +166,7 @@ TEST(GradientArchive, ScaleFollowsTheStoredEstimatesAndRoundTrips) {
   a.Push(1e250 * InitialPoint(2, n));
   EXPECT_GT(a.exponent(), 800);
   ASSERT_EQ(a.rank(), 2);
-  nlohmann::json saved;
-  a.SaveState(&saved);
-  EXPECT_EQ(saved.at("exponent"), a.exponent());
-  b.LoadState(nlohmann::json::parse(saved.dump()));
-  EXPECT_EQ(b.exponent(), a.exponent());
+  nlohmann::json saved = testing::ExpectExponentRoundTrips(a, b);
   EXPECT_EQ(b.Basis(), a.Basis());
   for (GradientArchive* x : {&a, &b}) {
     x->Push(InitialPoint(3, n));
