@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "edited_state.h"
+#include "es/es_test_util.h"
 #include "sges/driver.h"
 #include "sges/es/factories.h"
 #include "sges/es/isotropic_sampler.h"
@@ -191,18 +192,10 @@ TEST(AseboSampler, SecondMomentMatchesTheCovarianceOnBothSidesOfOne) {
     s.set_isotropic_weight(a);
     ASSERT_EQ(s.mode(), AseboMode::kSubspace);
     const Eigen::MatrixXd eps = Draw(s, n, 50, 800);
-    const double m = static_cast<double>(eps.cols());
     const Eigen::MatrixXd u = s.basis();
     const Eigen::MatrixXd sigma =
         a * Eigen::MatrixXd::Identity(n, n) + (n * (1.0 - a) / 2.0) * u * u.transpose();
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j) {
-        const Eigen::ArrayXd prod = eps.row(i).array() * eps.row(j).array();
-        const double mean = prod.mean();
-        const double se = std::sqrt((prod - mean).square().sum() / (m - 1) / m);
-        EXPECT_NEAR(mean, sigma(i, j), 5 * se) << "a = " << a << ", entry (" << i << ", " << j << ")";
-      }
-    }
+    testing::ExpectSecondMomentNear(eps, sigma, a);
     // Sigma^-1 undoes Sigma.
     const Eigen::VectorXd v = InitialPoint(8, n);
     Eigen::VectorXd w = sigma * v;
@@ -397,12 +390,7 @@ TEST(Asebo, LoadStateRefusesCountsNoRunProduces) {
 
 TEST(AseboSampler, InvalidOptionsThrowNamingFieldAndValue) {
   auto message = [](AseboSamplerOptions o, int n = 20) {
-    try {
-      AseboSampler s(n, o);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    return testing::InvalidArgumentMessage([&] { AseboSampler s(n, o); });
   };
   AseboSamplerOptions o;
   o.threshold = 1.5;
@@ -428,12 +416,7 @@ TEST(AseboSampler, InvalidOptionsThrowNamingFieldAndValue) {
 // A ratio or complement cast in from an integer would silently act as out-over-in or history.
 TEST(AseboSampler, RatioAndComplementOutsideTheirEnumsAreRefusedNamingTheValue) {
   auto message = [](AseboSamplerOptions o) {
-    try {
-      AseboSampler s(20, o);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    return testing::InvalidArgumentMessage([&] { AseboSampler s(20, o); });
   };
   AseboSamplerOptions o;
   o.ratio = static_cast<AseboRatio>(5);

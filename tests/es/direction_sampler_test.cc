@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "es/es_test_util.h"
 #include "sges/es/asebo_sampler.h"
 #include "sges/es/guided_sampler.h"
 #include "sges/es/isotropic_sampler.h"
@@ -87,15 +88,7 @@ TEST(TableSlices, AWholeTableLongRunWrapsInRange) {
   }
 }
 
-// Expects f to throw std::invalid_argument with exactly the message expected.
-void ExpectRefused(const std::function<void()>& f, const std::string& expected) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected '" << expected << "'";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), expected);
-  }
-}
+using testing::ExpectRefused;
 
 TEST(SampleRequest, IsValidNamesTheFieldAndValue) {
   const NoiseTable table(7, NoiseTable::kBlockSize);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "edited_state.h"
+#include "es/es_test_util.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 #include "sges/es/direction_sampler.h"
@@ -397,12 +398,7 @@ TEST(GradientEs, TellChecksItsInput) {
 TEST(GradientEs, InvalidOptionsThrowNamingFieldAndValue) {
   auto message = [](GradientEsOptions es, StepOptions step = {},
                     Eigen::VectorXd x0 = Eigen::VectorXd::Zero(kN)) {
-    try {
-      MakeVanillaEs(x0, VanillaEsOptions{es, step}, Table());
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    return testing::InvalidArgumentMessage([&] { MakeVanillaEs(x0, VanillaEsOptions{es, step}, Table()); });
   };
   GradientEsOptions o;
   o.sigma = 0.0;
@@ -507,15 +503,7 @@ std::unique_ptr<GradientEs> FaultyEs(const Fault* fault, bool inverse_covariance
                                       step, Table());
 }
 
-// Expects f to throw std::invalid_argument with exactly the message expected.
-void ExpectRefused(const std::function<void()>& f, const std::string& expected) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected '" << expected << "'";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), expected);
-  }
-}
+using testing::ExpectRefused;
 
 // The state s saves, as CBOR (which keeps NaN and infinities apart).
 std::vector<std::uint8_t> Saved(const Strategy& s) {

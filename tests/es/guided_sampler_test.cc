@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "edited_state.h"
+#include "es/es_test_util.h"
 #include "sges/driver.h"
 #include "sges/es/factories.h"
 #include "sges/es/isotropic_sampler.h"
@@ -51,14 +52,7 @@ GuidedSampler ReadySampler(double a) {
 Eigen::MatrixXd Draw(DirectionSampler& s, const NoiseTable& table, Normalization norm, int batches) {
   Eigen::MatrixXd out(kN, 50 * batches);
   for (int b = 0; b < batches; ++b) {
-    DirectionSet set;
-    SampleRequest req;
-    req.seed = 3;
-    req.stream = static_cast<std::uint64_t>(b);
-    req.count = 50;
-    req.table = &table;
-    req.normalization = norm;
-    s.Sample(req, &set);
+    const DirectionSet set = testing::DrawSet(s, table, static_cast<std::uint64_t>(b), 50, norm);
     EXPECT_EQ(set.size(), 50);
     for (int i = 0; i < set.size(); ++i) out.col(50 * b + i) = set.scale[i] * set.Raw(i, kN);
   }
@@ -83,14 +77,7 @@ TEST(GuidedSampler, SecondMomentMatchesTheGuidedCovariance) {
     ASSERT_EQ(u.cols(), kK);
     const Eigen::MatrixXd sigma =
         a * Eigen::MatrixXd::Identity(kN, kN) + (kN * (1.0 - a) / kK) * u * u.transpose();
-    for (int i = 0; i < kN; ++i) {
-      for (int j = 0; j < kN; ++j) {
-        const Eigen::ArrayXd prod = eps.row(i).array() * eps.row(j).array();
-        const double mean = prod.mean();
-        const double se = std::sqrt((prod - mean).square().sum() / (m - 1) / m);
-        EXPECT_NEAR(mean, sigma(i, j), 5 * se) << "a = " << a << ", entry (" << i << ", " << j << ")";
-      }
-    }
+    testing::ExpectSecondMomentNear(eps, sigma, a);
     const Eigen::ArrayXd sq = eps.colwise().squaredNorm().array();
     const double se = std::sqrt((sq - sq.mean()).square().sum() / (m - 1) / m);
     EXPECT_NEAR(sq.mean(), kN, 5 * se) << "a = " << a;
@@ -312,12 +299,7 @@ TEST(GuidedSampler, LoadStateRefusesAnArchiveThatDisagreesWithTheCount) {
 
 TEST(GuidedSampler, InvalidOptionsThrowNamingFieldAndValue) {
   auto message = [](GuidedOptions o, int n = kN) {
-    try {
-      GuidedSampler s(n, o);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    return testing::InvalidArgumentMessage([&] { GuidedSampler s(n, o); });
   };
   GuidedOptions o = Options(1.5);
   EXPECT_EQ(message(o), "GuidedOptions: alpha (a) = 1.5 must be in [0, 1]");
@@ -336,14 +318,9 @@ TEST(GuidedSampler, InvalidOptionsThrowNamingFieldAndValue) {
   EXPECT_THROW(s.SetSurrogates(Eigen::MatrixXd::Constant(kN, 1, NAN)), std::invalid_argument);
 }
 
-// One run in the paper's scale at n = 100 (sigma = 0.01 / sqrt(n), eta = 0.5 / n), P = 10, k = 10, 1e4
-// evaluations from the seed's starting point (loss about 100). Measured: final loss 2.1e-5; the bar is 10x
-// that, and still 25x below Vanilla ES with the same setting and seed (5.8e-3), so it also shows the
-// guidance helps. Same run: sges run --algo ges --dim 100 --pop 10 --k 10 --budget 1e4 --seed 2016
-// --noise-table 1048576.
-TEST(GuidedEs, ConvergesOnSphere) {
-  constexpr int n = 100;
-  const Sphere f(n);
+// Guided ES in the paper's scale at n (sigma = 0.01 / sqrt(n), eta = 0.5 / n) with P = 10, k = 10, seed 2016
+// and a table of 2^20 entries.
+GuidedEsOptions PaperScaleOptions(int n) {
   GuidedEsOptions o;
   o.es.seed = 2016;
   o.es.num_directions = 10;
@@ -352,8 +329,26 @@ TEST(GuidedEs, ConvergesOnSphere) {
   o.sampler.subspace_dim = 10;
   o.sampler.warmup = 10;
   o.step.learning_rate = 0.5 / n;
+  return o;
+}
+
+// Returns run options that stop after evaluations evaluations.
+RunOptions Budget(std::int64_t evaluations) {
   RunOptions run;
-  run.max_evaluations = 10'000;
+  run.max_evaluations = evaluations;
+  return run;
+}
+
+// One run in the paper's scale at n = 100 (sigma = 0.01 / sqrt(n), eta = 0.5 / n), P = 10, k = 10, 1e4
+// evaluations from the seed's starting point (loss about 100). Measured: final loss 2.1e-5; the bar is 10x
+// that, and still 25x below Vanilla ES with the same setting and seed (5.8e-3), so it also shows the
+// guidance helps. Same run: sges run --algo ges --dim 100 --pop 10 --k 10 --budget 1e4 --seed 2016
+// --noise-table 1048576.
+TEST(GuidedEs, ConvergesOnSphere) {
+  constexpr int n = 100;
+  const Sphere f(n);
+  GuidedEsOptions o = PaperScaleOptions(n);
+  const RunOptions run = Budget(10'000);
   const RunResult r = Minimize(f, InitialPoint(2016, n), o, run);
   EXPECT_GT(r.history.front().loss, 50.0);
   EXPECT_LT(r.final_loss, 2.1e-4) << r.BriefReport();
@@ -393,16 +388,8 @@ TEST(GuidedEs, NoiseLongerThanTheTableStartsAtANewPlaceEachIteration) {
 TEST(GuidedEs, UsesSurrogateGradientsFromTheCallback) {
   constexpr int n = 100;
   const Sphere f(n);
-  GuidedEsOptions o;
-  o.es.seed = 2016;
-  o.es.num_directions = 10;
-  o.es.sigma = 0.01 / std::sqrt(double(n));
-  o.es.noise_table_size = std::int64_t{1} << 20;
-  o.sampler.subspace_dim = 10;
-  o.sampler.warmup = 10;
-  o.step.learning_rate = 0.5 / n;
-  RunOptions run;
-  run.max_evaluations = 10'000;
+  GuidedEsOptions o = PaperScaleOptions(n);
+  const RunOptions run = Budget(10'000);
   SerialEvaluator ev;
   auto self_guided = MakeGuidedEs(InitialPoint(2016, n), o);
   const double self_guided_loss = Minimize(*self_guided, f, ev, run).final_loss;

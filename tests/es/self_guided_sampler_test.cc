@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <tuple>
 
+#include "es/es_test_util.h"
 #include "sges/problems/functions.h"
 
 namespace sges {
@@ -42,14 +43,7 @@ Eigen::MatrixXd Draw(SelfGuidedSampler& s, const NoiseTable& table, Normalizatio
                      std::vector<Origin>* origins) {
   Eigen::MatrixXd out(kN, 50 * batches);
   for (int b = 0; b < batches; ++b) {
-    DirectionSet set;
-    SampleRequest req;
-    req.seed = 3;
-    req.stream = static_cast<std::uint64_t>(b);
-    req.count = 50;
-    req.table = &table;
-    req.normalization = norm;
-    s.Sample(req, &set);
+    const DirectionSet set = testing::DrawSet(s, table, static_cast<std::uint64_t>(b), 50, norm);
     for (int i = 0; i < set.size(); ++i) {
       out.col(50 * b + i) = set.scale[i] * set.Raw(i, kN);
       origins->push_back(set.origin[i]);
@@ -165,12 +159,7 @@ TEST(SelfGuidedSampler, SameRequestSameDirections) {
 
 TEST(SelfGuidedSampler, InvalidOptionsThrowNamingTheField) {
   auto message = [](SelfGuidedOptions o, int n) {
-    try {
-      SelfGuidedSampler s(n, o);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    return testing::InvalidArgumentMessage([&] { SelfGuidedSampler s(n, o); });
   };
   SelfGuidedOptions o;
   o.subspace_dim = 0;
@@ -226,19 +215,7 @@ void Feed(SelfGuidedSampler& s, const Eigen::VectorXd& g, const DirectionSet& se
   s.Observe(fb);
 }
 
-// Draws count directions of iteration stream from table.
-DirectionSet DrawSet(SelfGuidedSampler& s, const NoiseTable& table, std::uint64_t stream, int count,
-                     Normalization norm = Normalization::kGaussian) {
-  DirectionSet set;
-  SampleRequest req;
-  req.seed = 3;
-  req.stream = stream;
-  req.count = count;
-  req.table = &table;
-  req.normalization = norm;
-  s.Sample(req, &set);
-  return set;
-}
+using testing::DrawSet;
 
 // Residual of v after projection on the span of the columns of a, relative to |v|.
 double OutOfSpan(const Eigen::MatrixXd& a, const Eigen::VectorXd& v) {
