@@ -35,16 +35,14 @@ TrainerOptions PaperTrainerOptions(const RlPreset& preset, std::uint64_t seed) {
 }
 
 RlPreset AuthorsCodePreset(const std::string& env) {
-  RlPreset preset = PresetFor(env);
-  if (env == "Ant-v2") {
-    const RlPreset& cheetah = PresetFor("HalfCheetah-v2");
-    preset.learning_rate = cheetah.learning_rate;
-    preset.sigma = cheetah.sigma;
-    preset.num_directions = cheetah.num_directions;
-    preset.num_elite = cheetah.num_elite;
-    preset.subspace_dim = cheetah.subspace_dim;
-    preset.warmup = cheetah.warmup;
-  }
+  const RlPreset& own = PresetFor(env);
+  if (env != "Ant-v2") return own;
+  // HalfCheetah-v2's eta, sigma, P, b, k and Tw, with Ant-v2's name and budget.
+  RlPreset preset = PresetFor("HalfCheetah-v2");
+  preset.env = own.env;
+  preset.iterations = own.iterations;
+  preset.timesteps = own.timesteps;
+  preset.from_paper = own.from_paper;
   return preset;
 }
 
