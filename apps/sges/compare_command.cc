@@ -93,7 +93,7 @@ CompareSettings Validate(const CompareFlags& flags) {
     throw UsageError("--variance-every: " + Str(flags.variance_every) + " must be >= 1");
   s.variance_every = flags.variance_every;
   s.noise_table = flags.noise_table;
-  CheckMaxCondition(flags.cmaes_max_cond);
+  CmaesOptions::Description().Find("cmaes-max-cond")->Checked(flags.cmaes_max_cond);
   s.cmaes_max_condition = flags.cmaes_max_cond;
   if (flags.out.empty() && flags.resume.empty()) throw UsageError("--out: an output directory is required");
   return s;
@@ -101,16 +101,15 @@ CompareSettings Validate(const CompareFlags& flags) {
 
 // The resolved strategy configuration of one run of a comparison: the flags of `sges run` with the
 // comparison's settings, eta = eta_ref / n.
-StrategyConfig ConfigFor(const CompareSettings& settings, const RunSpec& spec) {
-  StrategyFlags flags;
-  flags.algo = spec.algo;
-  flags.pop = settings.pop;
-  flags.sigma = settings.sigma;
-  flags.k = spec.k;
-  flags.noise_table = settings.noise_table;
-  flags.cmaes_max_cond = settings.cmaes_max_condition;
-  if (experiments::HasLearningRate(spec.algo)) flags.lr = spec.lr_ref / settings.dim;
-  return flags.Resolve(settings.dim, spec.seed);
+StrategySettings SettingsFor(const CompareSettings& settings, const RunSpec& spec) {
+  StrategySettings s{spec.algo, spec.seed, settings.dim, {}};
+  s.values["pop"] = std::int64_t{settings.pop};
+  if (settings.sigma) s.values["sigma"] = *settings.sigma;
+  s.values["k"] = std::int64_t{spec.k};
+  s.values["noise-table"] = settings.noise_table;
+  s.values["cmaes-max-cond"] = settings.cmaes_max_condition;
+  if (experiments::HasLearningRate(spec.algo)) s.values["lr"] = spec.lr_ref / settings.dim;
+  return s;
 }
 
 int Compare(const CompareFlags& flags) {
@@ -123,7 +122,7 @@ int Compare(const CompareFlags& flags) {
   job.command_line = experiments::InvokedCommandLine();
   job.make_strategy = [](const CompareSettings& settings, const RunSpec& spec, Eigen::VectorXd x0,
                          std::shared_ptr<const NoiseTable> table) {
-    return MakeStrategy(ConfigFor(settings, spec), std::move(x0), std::move(table));
+    return MakeStrategy(SettingsFor(settings, spec), std::move(x0), std::move(table));
   };
   // SIGINT / SIGTERM: no run starts any more, the running ones end at their next iteration; the finished
   // ones are saved as they end, and --resume takes them up again.

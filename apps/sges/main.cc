@@ -11,11 +11,11 @@
 
 #include "commands.h"
 #include "json_config.h"
-#include "library_fields.h"
 #include "parallel.h"
 #include "run_paths.h"
 #include "sges/checkpoint.h"
 #include "sges/config.h"
+#include "sges/core/option_error.h"
 #include "sges/driver.h"
 #include "sges_git_commit.h"
 
@@ -63,8 +63,9 @@ int main(int argc, char** argv) {
   }
   // Names the config file that gave the value a message refuses ("--config: 'c.json': "), if one did; a
   // refusal of the library's names its fields, traced to the flags that set them.
-  const auto from_file = [&config, &config_from_resume](const std::string& message) {
-    const std::string file = config->FileOfFlagIn(message, sges::cli::FlagsOfFieldsIn(message));
+  const auto from_file = [&config, &config_from_resume](const std::string& message,
+                                                        const std::vector<std::string>& flags = {}) {
+    const std::string file = config->FileOfFlagIn(message, flags);
     if (file.empty()) return std::string();
     return std::string(config_from_resume ? "--resume: '" : "--config: '") + file + "': ";
   };
@@ -106,8 +107,14 @@ int main(int argc, char** argv) {
     } catch (const sges::CheckpointError& e) {
       // Bad input too, but not an option: the message starts with the checkpoint's path.
       return {2, "sges: " + std::string(e.what())};
+    } catch (const sges::OptionError& e) {
+      // A refusal of the library's names its field's key, which is the flag that set it.
+      const std::string flag = "--" + (e.key().empty() ? e.field() : e.key());
+      std::vector<std::string> flags = {flag};
+      if (e.reason().find("the dimension n") != std::string::npos) flags.push_back("--dim");
+      return {2, "sges: " + from_file(e.what(), flags) + flag + ": " + e.what()};
     } catch (const std::invalid_argument& e) {
-      return {2, "sges: " + from_file(e.what()) + sges::cli::RefusalPrefix(e.what()) + e.what()};
+      return {2, "sges: " + from_file(e.what()) + e.what()};
     } catch (const sges::RunError& e) {
       return {1, std::string("sges: run failed: ") + e.what()};
     } catch (const std::exception& e) {

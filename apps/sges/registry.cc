@@ -2,140 +2,108 @@
 
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <string>
 
 #include "sges/cmaes/cmaes.h"
 #include "sges/cmaes/sep_cmaes.h"
-#include "sges/core/format.h"
 #include "sges/es/factories.h"
 
 namespace sges::cli {
 namespace {
 
-GradientEsOptions EsOptions(const StrategyConfig& c) {
-  GradientEsOptions o;
-  o.seed = c.seed;
-  o.num_directions = c.num_directions;
-  o.sigma = c.sigma;
-  o.num_elite = c.num_elite;
-  o.normalize_by_std = c.normalize_by_std;
-  o.inverse_covariance = c.inverse_covariance;
-  o.normalization = c.normalization;
-  o.noise_table_size = c.noise_table_size;
+// Sets every value of settings whose key the description has.
+template <class O>
+void Apply(const OptionsDescription<O>& d, const StrategySettings& s, O* o) {
+  for (const auto& [key, value] : s.values) {
+    if (d.Find(key) != nullptr) d.Set(o, key, value);
+  }
+}
+
+bool Given(const StrategySettings& s, const char* key) { return s.values.count(key) > 0; }
+
+// The ES family: the paper's sigma and eta for n, then the values given; Tw is k unless given.
+template <class O>
+O EsOptions(const StrategySettings& s) {
+  O o;
+  o.es.seed = s.seed;
+  o.es.sigma = 0.01 / std::sqrt(static_cast<double>(s.n));
+  o.step.learning_rate = 0.5 / s.n;
+  Apply(O::Description(), s, &o);
+  o.es.seed = s.seed;
+  if constexpr (requires { o.sampler.warmup; }) {
+    if (!Given(s, "warmup")) o.sampler.warmup = o.sampler.subspace_dim;
+  }
   return o;
 }
 
-StepOptions Step(const StrategyConfig& c) {
-  StepOptions o;
-  o.kind = c.step;
-  o.learning_rate = c.learning_rate;
-  o.momentum = c.momentum;
-  return o;
-}
-
-CmaesOptions CmaOptions(const StrategyConfig& c) {
+// CMA-ES: lambda = 2 * pop (P antithetic pairs are 2P evaluations) unless --cmaes-pop gives it (its 0 means
+// 2 * pop here too, as config files have always recorded it), and sigma0 = the ES family's sigma.
+CmaesOptions CmaOptions(const StrategySettings& s) {
   CmaesOptions o;
-  o.seed = c.seed;
-  // The CLI's bounds, checked here so that the message names its flags: CmaesOptions::IsValid would refuse a
-  // lambda of 1, or a 2 * --pop below 2, with the library's hint "(or 0 for 4 + floor(3 ln n))", which is not
-  // what --cmaes-pop 0 means here; a --pop of 0 gave lambda = 0, that is 4 + floor(3 ln n), without a word,
-  // and a --pop of 2^30 or more overflowed. A negative --cmaes-pop had silently meant 2 * --pop.
-  if (c.cmaes_population < 0 || c.cmaes_population == 1) {
-    throw std::invalid_argument("--cmaes-pop: " + Str(c.cmaes_population) + " must be 0 (2 * --pop) or >= 2");
+  const auto& d = CmaesOptions::Description();
+  o.sigma0 = 0.01 / std::sqrt(static_cast<double>(s.n));
+  const auto pop = s.values.find("pop");
+  const OptionValue pairs =
+      pop == s.values.end() ? GradientEsOptions::Description().Find("pop")->default_value : pop->second;
+  const std::int64_t p = std::get<std::int64_t>(GradientEsOptions::Description().Find("pop")->Checked(pairs));
+  if (p > std::numeric_limits<int>::max() / 2) {
+    throw OptionError("CmaesOptions",
+                      Refusal{"population", "pop", std::to_string(p),
+                              "must be <= " + std::to_string(std::numeric_limits<int>::max() / 2) +
+                                  " (lambda is 2 * pop)"});
   }
-  constexpr int kMaxPop = std::numeric_limits<int>::max() / 2;
-  if (c.cmaes_population == 0 && (c.num_directions < 1 || c.num_directions > kMaxPop)) {
-    throw std::invalid_argument("--pop: " + Str(c.num_directions) + " must be from 1 to " + Str(kMaxPop) +
-                                " for CMA-ES (its lambda is 2 * --pop)");
-  }
-  // The library reads a sigma0 of 0 as 0.01 / sqrt(n); here --sigma already defaults to that, so an explicit
-  // 0 (or a negative or non-finite value, which the library's message would answer with its "0 for" hint) is
-  // refused as the ES algorithms refuse it.
-  if (!(c.sigma > 0.0) || !std::isfinite(c.sigma)) {
-    throw std::invalid_argument("--sigma: " + Str(c.sigma) + " must be a finite number > 0");
-  }
-  o.population = c.cmaes_population > 0 ? c.cmaes_population : 2 * c.num_directions;
-  o.sigma0 = c.sigma;
-  o.eigen_gap = c.cmaes_eigen_gap;
-  o.threads = c.cmaes_threads;
-  o.max_condition = c.cmaes_max_condition;
+  Apply(d, s, &o);
+  if (o.population == 0) o.population = static_cast<int>(2 * p);
+  o.seed = s.seed;
   return o;
 }
 
-std::unique_ptr<Strategy> MakeCmaes(const StrategyConfig& c, Eigen::VectorXd x0,
-                                    std::shared_ptr<const NoiseTable>) {
-  return std::make_unique<Cmaes>(std::move(x0), CmaOptions(c));
+template <class O>
+StrategyFactory EsFactory(std::unique_ptr<GradientEs> (*make)(Eigen::VectorXd, const O&,
+                                                              std::shared_ptr<const NoiseTable>)) {
+  return [make](const StrategySettings& s, Eigen::VectorXd x0, std::shared_ptr<const NoiseTable> table,
+                nlohmann::json* recorded) -> std::unique_ptr<Strategy> {
+    const O o = EsOptions<O>(s);
+    if (recorded != nullptr) *recorded = O::Description().ToJson(o);
+    return make(std::move(x0), o, std::move(table));
+  };
 }
 
-std::unique_ptr<Strategy> MakeSepCmaes(const StrategyConfig& c, Eigen::VectorXd x0,
-                                       std::shared_ptr<const NoiseTable>) {
-  return std::make_unique<SepCmaes>(std::move(x0), CmaOptions(c));
+template <class Cma>
+StrategyFactory CmaFactory() {
+  return [](const StrategySettings& s, Eigen::VectorXd x0, std::shared_ptr<const NoiseTable>,
+            nlohmann::json* recorded) -> std::unique_ptr<Strategy> {
+    const CmaesOptions o = CmaOptions(s);
+    if (recorded != nullptr) *recorded = CmaesOptions::Description().ToJson(o);
+    return std::make_unique<Cma>(std::move(x0), o);
+  };
 }
 
-std::unique_ptr<Strategy> MakeEs(const StrategyConfig& c, Eigen::VectorXd x0,
-                                 std::shared_ptr<const NoiseTable> t) {
-  return MakeVanillaEs(std::move(x0), VanillaEsOptions{EsOptions(c), Step(c)}, std::move(t));
-}
-
-std::unique_ptr<Strategy> MakeSgesFrom(const StrategyConfig& c, Eigen::VectorXd x0,
-                                       std::shared_ptr<const NoiseTable> t) {
-  SgesOptions o;
-  o.es = EsOptions(c);
-  o.step = Step(c);
-  o.sampler.subspace_dim = c.subspace_dim;
-  o.sampler.warmup = c.warmup;
-  o.sampler.exploration = c.exploration;
-  o.sampler.alpha.alpha0 = c.alpha0;
-  o.sampler.alpha.delta = c.delta;
-  o.sampler.alpha.alpha_max = c.alpha_max;
-  o.sampler.alpha.alpha_min = c.alpha_min;
-  o.sampler.alpha.adaptive = c.adaptive_alpha;
-  o.sampler.alpha.empty_group = c.empty_group;
-  o.sampler.mixing = c.mixing;
-  o.sampler.feedback_lag = c.feedback_lag;
-  return MakeSges(std::move(x0), o, std::move(t));
-}
-
-std::unique_ptr<Strategy> MakeGuidedEsFrom(const StrategyConfig& c, Eigen::VectorXd x0,
-                                           std::shared_ptr<const NoiseTable> t) {
-  GuidedEsOptions o;
-  o.es = EsOptions(c);
-  o.step = Step(c);
-  o.sampler.subspace_dim = c.subspace_dim;
-  o.sampler.warmup = c.warmup;
-  o.sampler.alpha = c.ges_alpha;
-  return MakeGuidedEs(std::move(x0), o, std::move(t));
-}
-
-std::unique_ptr<Strategy> MakeAseboFrom(const StrategyConfig& c, Eigen::VectorXd x0,
-                                        std::shared_ptr<const NoiseTable> t) {
-  AseboOptions o;
-  o.es = EsOptions(c);
-  o.step = Step(c);
-  o.sampler.subspace_dim = c.subspace_dim;
-  o.sampler.warmup = c.warmup;
-  o.sampler.threshold = c.asebo_threshold;
-  o.sampler.min_components = c.asebo_min_components;
-  o.sampler.ratio = c.asebo_ratio;
-  o.sampler.complement = c.asebo_complement;
-  o.sampler.alpha0 = c.asebo_alpha0;
-  o.sampler.truncation = c.asebo_truncation;
-  return MakeAsebo(std::move(x0), o, std::move(t));
+// CMA-ES's fields as the command line reads them: a --cmaes-pop of 0 is 2 * --pop.
+std::vector<OptionField> CmaFields() {
+  std::vector<OptionField> fields = CmaesOptions::Description().fields();
+  for (OptionField& f : fields) {
+    if (f.key == "cmaes-pop") f.range.special_meaning = "2 * --pop";
+  }
+  return fields;
 }
 
 }  // namespace
 
 const std::vector<AlgorithmEntry>& Algorithms() {
   static const std::vector<AlgorithmEntry> entries = {
-      {"es", "Vanilla ES: antithetic directions from N(0, I_n)", MakeEs},
-      {"sges", "Self-Guided ES: hybrid subspace/full-space sampling with adaptive alpha", MakeSgesFrom},
+      {"es", "Vanilla ES: antithetic directions from N(0, I_n)", VanillaEsOptions::Description().fields(),
+       EsFactory<VanillaEsOptions>(MakeVanillaEs)},
+      {"sges", "Self-Guided ES: hybrid subspace/full-space sampling with adaptive alpha",
+       SgesOptions::Description().fields(), EsFactory<SgesOptions>(MakeSges)},
       {"ges", "Guided ES: Gaussian directions around the span of the last k estimates (or surrogates)",
-       MakeGuidedEsFrom},
+       GuidedEsOptions::Description().fields(), EsFactory<GuidedEsOptions>(MakeGuidedEs)},
       {"asebo", "ASEBO: directions around the principal subspace of a decayed gradient covariance",
-       MakeAseboFrom},
-      {"cmaes", "CMA-ES: full covariance, lambda = 2P, sigma0 = sigma, lazy eigendecomposition", MakeCmaes},
-      {"sep-cmaes", "sep-CMA-ES: diagonal covariance, O(n lambda) per iteration", MakeSepCmaes},
+       AseboOptions::Description().fields(), EsFactory<AseboOptions>(MakeAsebo)},
+      {"cmaes", "CMA-ES: full covariance, lambda = 2P, sigma0 = sigma, lazy eigendecomposition",
+       CmaFields(), CmaFactory<Cmaes>()},
+      {"sep-cmaes", "sep-CMA-ES: diagonal covariance, O(n lambda) per iteration",
+       CmaFields(), CmaFactory<SepCmaes>()},
   };
   return entries;
 }
@@ -146,13 +114,26 @@ std::string AlgorithmNames() {
   return names;
 }
 
-std::unique_ptr<Strategy> MakeStrategy(const StrategyConfig& config, Eigen::VectorXd x0,
-                                       std::shared_ptr<const NoiseTable> table) {
+std::unique_ptr<Strategy> MakeStrategy(const StrategySettings& settings, Eigen::VectorXd x0,
+                                       std::shared_ptr<const NoiseTable> table, nlohmann::json* recorded) {
   for (const auto& e : Algorithms()) {
-    if (e.name == config.algo) return e.make(config, std::move(x0), std::move(table));
+    if (e.name != settings.algo) continue;
+    nlohmann::json options;
+    auto strategy = e.make(settings, std::move(x0), std::move(table), &options);
+    if (recorded != nullptr) {
+      *recorded = {{"algo", settings.algo}};
+      recorded->update(options);
+    }
+    return strategy;
   }
-  throw std::invalid_argument("algo: unknown value '" + config.algo + "' (expected one of " +
-                              AlgorithmNames() + ")");
+  throw OptionError("algorithm", Refusal{"algo", "algo", settings.algo, "is not one of " + AlgorithmNames()});
+}
+
+std::int64_t NoiseTableSize(const StrategySettings& settings) {
+  const OptionField& field = *GradientEsOptions::Description().Find("noise-table");
+  const auto given = settings.values.find("noise-table");
+  return std::get<std::int64_t>(
+      field.Checked(given == settings.values.end() ? field.default_value : given->second));
 }
 
 }  // namespace sges::cli

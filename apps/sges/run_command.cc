@@ -30,7 +30,8 @@ namespace sges::cli {
 namespace {
 
 struct RunFlags {
-  StrategyFlags strategy;
+  std::string algo = "sges";
+  OptionFlags strategy;
   std::string func = "sphere";
   int dim = 1000;
   double budget = 1e5;
@@ -48,8 +49,9 @@ struct RunFlags {
   std::string resume;
 };
 
-nlohmann::json ResolvedOptions(const RunFlags& flags, const StrategyConfig& config) {
-  nlohmann::json options = ToJson(config);
+// The options a run records: the strategy's (from its description) and the run's own.
+nlohmann::json ResolvedOptions(const RunFlags& flags, nlohmann::json strategy_options) {
+  nlohmann::json options = std::move(strategy_options);
   options["func"] = flags.func;
   options["dim"] = flags.dim;
   options["budget"] = flags.budget;
@@ -64,11 +66,8 @@ nlohmann::json ResolvedOptions(const RunFlags& flags, const StrategyConfig& conf
 
 // The options that define the run: everything but the thread count, the checkpoint period and the budget.
 // The budget (evaluations and iterations) only says where a run stops: a resumed one may be given a larger
-// budget, and goes on exactly as a run given that budget from the start would have. An option added since a
-// run was recorded reads as its default there: its config.json lacks the key, so --resume gave the flag its
-// default.
+// budget, and goes on exactly as a run given that budget from the start would have.
 nlohmann::json Identity(nlohmann::json options) {
-  if (!options.contains("cmaes-max-cond")) options["cmaes-max-cond"] = CmaesOptions{}.max_condition;
   options.erase("checkpoint-every");
   options.erase("threads");
   options.erase("budget");
@@ -134,10 +133,11 @@ int Run(const RunFlags& flags) {
     seed = FromOutputRank((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
   }
   auto f = MakeBenchmarkFunction(flags.func, flags.dim);
-  const StrategyConfig config = flags.strategy.Resolve(flags.dim, seed);
-  const nlohmann::json options = ResolvedOptions(flags, config);
-  auto table = NoiseTable::Shared(seed, config.noise_table_size, flags.threads);
-  auto strategy = MakeStrategy(config, InitialPoint(seed, flags.dim), table);
+  const StrategySettings settings{flags.algo, seed, flags.dim, flags.strategy.Given()};
+  auto table = NoiseTable::Shared(seed, NoiseTableSize(settings), flags.threads);
+  nlohmann::json strategy_options;
+  auto strategy = MakeStrategy(settings, InitialPoint(seed, flags.dim), table, &strategy_options);
+  const nlohmann::json options = ResolvedOptions(flags, std::move(strategy_options));
   RequireFiniteNumbers(options);  // after the library's checks, whose messages say more
   auto evaluator = MakeRunEvaluator(flags.threads);
 
@@ -145,7 +145,7 @@ int Run(const RunFlags& flags) {
   if (resume) {
     if (checkpoint.value("kind", "") != "run")
       throw CheckpointError(paths.checkpoint + ": not a checkpoint of sges run");
-    if (Identity(checkpoint.at("options")) != Identity(options)) {
+    if (!SameRun(Identity(checkpoint.at("options")), Identity(options))) {
       throw CheckpointError(paths.checkpoint +
                             ": the checkpoint belongs to another run (its options differ from " +
                             paths.config + ")");
@@ -269,7 +269,7 @@ int Run(const RunFlags& flags) {
   std::printf(
       "sges run: algo=%s func=%s dim=%d seed=%llu iterations=%lld evaluations=%lld final_loss=%.6g "
       "best=%.6g seconds=%.3f termination=%s\n",
-      config.algo.c_str(), flags.func.c_str(), flags.dim, static_cast<unsigned long long>(seed),
+      flags.algo.c_str(), flags.func.c_str(), flags.dim, static_cast<unsigned long long>(seed),
       static_cast<long long>(result.iterations), static_cast<long long>(result.evaluations),
       result.final_loss, result.best_value, result.seconds, ToString(result.termination).c_str());
   // Every rank stopped after the same iteration, but the signal may have reached only one of them.
@@ -294,13 +294,21 @@ int Run(const RunFlags& flags) {
 
 }  // namespace
 
+namespace {
+// The defaults of `sges run` that follow from the dimension (registry.h), as --help shows them.
+const std::map<std::string, std::string> kDerivedDefaults = {
+    {"sigma", "0.01/sqrt(n)"}, {"lr", "0.5/n"}, {"warmup", "k"}, {"cmaes-pop", "2 * --pop"}};
+}  // namespace
+
 void AddRunCommand(CLI::App* app, CommandAction* action) {
   auto* cmd = app->add_subcommand("run", "Minimise a benchmark function with one strategy");
   auto flags = std::make_shared<RunFlags>();
   cmd->fallthrough();  // --config belongs to the top-level app
-  flags->strategy.Add(cmd);
+  AddAlgoFlag(cmd, &flags->algo);
+  flags->strategy.Add(cmd, AllAlgorithmFields(), {"seed"}, kDerivedDefaults);
   cmd->add_option("--func", flags->func, "Function: sphere, rosenbrock, rastrigin or lunacek")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::IsMember(BenchmarkFunctionNames()));
   cmd->add_option("--dim", flags->dim, "Dimension n")->capture_default_str();
   cmd->add_option("--budget", flags->budget, "Evaluation budget")->capture_default_str();
   cmd->add_option("--seed", flags->seed, "Run seed (drawn and printed if absent)")

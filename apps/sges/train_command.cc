@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "commands.h"
@@ -20,6 +21,7 @@
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 #include "sges/core/output_lock.h"
+#include "sges/es/factories.h"
 #include "sges/rl/paper_options.h"
 #include "sges/rl/presets.h"
 #include "sges/rl/trainer.h"
@@ -40,21 +42,10 @@ struct TrainFlags {
   std::string preset = "paper";
   std::optional<std::uint64_t> seed;
   int threads = 1;
-  std::optional<double> timesteps;
-  std::optional<std::int64_t> iterations;
   std::string out;
   bool force = false;
   int save_every = 10;
-  int eval_every = 10;
-  int eval_episodes = 20;
-  int episode_steps = 0;
-  std::optional<double> lr, sigma, alpha0, delta, alpha_min, alpha_max, momentum;
-  std::optional<int> pop, elite, k, warmup;
-  std::optional<std::string> step;
-  bool feedback_lag = false, no_feedback_lag = false;
-  std::optional<std::string> empty_group, pair_resets, mixing;
-  StrategyFlags algorithm;  // only its AddAlgorithmSettings flags (Guided ES, ASEBO, CMA-ES, the table)
-  bool fixed_alpha = false;
+  OptionFlags options;  // the strategies' and the trainer's, from their descriptions
   bool quiet = false;
   int checkpoint_every = 10;
   std::string resume;
@@ -158,19 +149,6 @@ rl::TrainRecord RowFromJson(const nlohmann::json& j) {
 // The budget only says where a training stops: a resumed one may be given a larger budget, and goes on
 // exactly as a run given that budget from the start would have.
 nlohmann::json Identity(nlohmann::json options) {
-  // Added since runs were first recorded: an older config.json lacks them, and --resume gave them their
-  // defaults, which are what the older runs used.
-  StrategyConfig defaults;
-  StrategyFlags{}.ApplyAlgorithmSettings(&defaults);
-  nlohmann::json added = AlgorithmSettingsToJson(defaults);
-  added["step"] = "momentum";
-  added["feedback-lag"] = false;
-  added["empty-group"] = ToString(EmptyGroup::kFavour);
-  added["pair-resets"] = ToString(rl::PairResets::kShared);
-  added["mixing"] = ToString(Mixing::kChoose);
-  for (const auto& [key, value] : added.items()) {
-    if (!options.contains(key)) options[key] = value;
-  }
   options.erase("threads");
   options.erase("cmaes-threads");  // the same results on any number
   options.erase("checkpoint-every");
@@ -196,13 +174,39 @@ void CheckProgressWritten(const std::ofstream& progress, const std::filesystem::
   }
 }
 
+// The defaults --help shows for train: a value every preset shares, or "per --preset".
+std::map<std::string, std::string> PresetDefaults() {
+  std::map<std::string, std::string> shown;
+  std::map<std::string, std::set<std::string>> values;  // as text
+  for (const rl::RlPreset& p : rl::Presets()) {
+    const nlohmann::json o = SgesOptions::Description().ToJson(rl::PaperSgesOptions(p, 0));
+    const nlohmann::json a = SgesOptions::Description().ToJson(rl::AuthorsCodeSgesOptions(p.env, 0));
+    const nlohmann::json t = rl::TrainerOptions::Description().ToJson(rl::PaperTrainerOptions(p, 0));
+    for (const auto* j : {&o, &a, &t}) {
+      for (const auto& [key, value] : j->items()) {
+        values[key].insert(value.is_string() ? value.get<std::string>() : value.dump());
+      }
+    }
+  }
+  for (const auto& [key, set] : values) {
+    shown[key] = set.size() > 1 ? "per --preset" : *set.begin();
+  }
+  return shown;
+}
+
 int Train(const TrainFlags& f) {
   CheckThreadsFlag(f.threads);
   if (f.save_every < 1) throw UsageError("--save-every: " + Str(f.save_every) + " must be >= 1");
   if (f.preset != "paper" && f.preset != "authors-code" && f.preset != "none") {
     throw UsageError("--preset: unknown value '" + f.preset + "' (expected paper, authors-code or none)");
   }
-  auto env = MakeEnv(f.env);
+  std::unique_ptr<rl::Environment> env;
+  try {
+    env = MakeEnv(f.env);
+  } catch (const std::invalid_argument& e) {
+    if (dynamic_cast<const UsageError*>(&e) != nullptr) throw;
+    throw UsageError("--env: " + std::string(e.what()));
+  }
   const bool paper = f.preset != "none";  // the preset's numbers apply
   const bool authors = f.preset == "authors-code";
   const rl::RlPreset preset = authors ? rl::AuthorsCodePreset(env->name()) : rl::PresetFor(env->name());
@@ -222,55 +226,43 @@ int Train(const TrainFlags& f) {
   const rl::TrainerOptions paper_trainer =
       authors ? rl::AuthorsCodeTrainerOptions(env->name(), seed) : rl::PaperTrainerOptions(preset, seed);
   const VanillaEsOptions ars_options = rl::ArsOptions(preset, seed);
-  const AlphaRuleOptions& paper_alpha = paper_options.sampler.alpha;
-  StrategyConfig c;
-  c.algo = ars ? "es" : f.algo;
-  c.seed = seed;
-  c.num_directions = f.pop.value_or(paper ? paper_options.es.num_directions : 8);
-  c.sigma = f.sigma.value_or(paper ? paper_options.es.sigma : 0.02);
-  c.learning_rate = f.lr.value_or(paper ? paper_options.step.learning_rate : 0.01);
-  c.num_elite = f.elite.value_or(paper ? paper_options.es.num_elite : 0);
-  c.subspace_dim = f.k.value_or(paper ? paper_options.sampler.subspace_dim : 4);
-  c.warmup = f.warmup.value_or(paper ? paper_options.sampler.warmup : 2 * c.subspace_dim);
-  c.step = f.step ? StepKindFromString(*f.step) : ars ? ars_options.step.kind : paper_options.step.kind;
-  c.momentum = f.momentum.value_or(paper_options.step.momentum);
-  c.alpha0 = f.alpha0.value_or(paper_alpha.alpha0);
-  c.delta = f.delta.value_or(paper_alpha.delta);
-  c.alpha_max = f.alpha_max.value_or(paper_alpha.alpha_max);
-  c.alpha_min = f.alpha_min.value_or(paper_alpha.alpha_min);
-  c.adaptive_alpha = !f.fixed_alpha;
-  c.empty_group = f.empty_group ? EmptyGroupFromString(*f.empty_group) : paper_alpha.empty_group;
-  c.mixing = f.mixing ? MixingFromString(*f.mixing) : paper_options.sampler.mixing;
-  c.feedback_lag = f.feedback_lag || (!f.no_feedback_lag && paper_options.sampler.feedback_lag);
-  c.exploration = paper_options.sampler.exploration;
-  c.normalization = ars ? ars_options.es.normalization : paper_options.es.normalization;
-  c.normalize_by_std = paper_options.es.normalize_by_std;
-  f.algorithm.ApplyAlgorithmSettings(&c);
-  const rl::PairResets pair_resets = f.pair_resets ? rl::PairResetsFromString(*f.pair_resets)
-                                     : ars         ? rl::PairResets::kIndependent
-                                                   : paper_trainer.pair_resets;
   const int n = env->observation_size() * env->action_size();
+  // The preset's options, then the ones given (flags, config file); with --preset none our small P, b,
+  // sigma, eta, k and Tw = 2k stand in for the task's.
+  const std::map<std::string, OptionValue> given = f.options.Given();
+  const auto is_given = [&given](const char* key) { return given.count(key) > 0; };
+  SgesOptions base = paper_options;
+  if (!paper) {
+    base.es.num_directions = 8;
+    base.es.sigma = 0.02;
+    base.step.learning_rate = 0.01;
+    base.es.num_elite = 0;
+    base.sampler.subspace_dim = 4;
+  }
+  if (ars) {
+    base.step.kind = ars_options.step.kind;
+    base.es.normalization = ars_options.es.normalization;
+  }
+  StrategySettings settings{ars ? "es" : f.algo, seed, n, {}};
+  const auto& sges_fields = SgesOptions::Description();
+  for (const auto& e : sges_fields.entries()) settings.values[e.field.key] = e.get(base);
+  for (const auto& [key, value] : given) settings.values[key] = value;
+  if (!paper && !is_given("warmup")) {
+    settings.values["warmup"] =
+        2 * std::get<std::int64_t>(sges_fields.Find("k")->Checked(settings.values["k"]));
+  }
 
   rl::TrainerOptions t = paper_trainer;
-  t.pair_resets = pair_resets;
-  t.max_timesteps = WholeNumberFlag(
-      "--timesteps", f.timesteps.value_or(paper ? static_cast<double>(t.max_timesteps) : 1e6), 0);
-  t.max_iterations = f.iterations.value_or(paper ? t.max_iterations : 0);
-  if (t.max_iterations < 0)
-    throw UsageError("--iterations: " + Str(t.max_iterations) + " must be >= 0 (0: none)");
-  if (t.max_timesteps == 0 && t.max_iterations == 0) {
-    throw UsageError("--timesteps 0 and --iterations 0: the training would never stop (give either a limit)");
+  if (ars) t.pair_resets = rl::PairResets::kIndependent;
+  if (!paper) {
+    t.max_timesteps = 1000000;
+    t.max_iterations = 0;
   }
-  if (f.eval_every < 1) throw UsageError("--eval-every: " + Str(f.eval_every) + " must be >= 1");
-  if (f.eval_episodes < 0)
-    throw UsageError("--eval-episodes: " + Str(f.eval_episodes) + " must be >= 0 (0: no evaluation)");
-  if (f.episode_steps < 0)
-    throw UsageError("--episode-steps: " + Str(f.episode_steps) + " must be >= 0 (0: the task's)");
-  t.eval_every = f.eval_every;
-  t.eval_episodes = f.eval_episodes;
-  t.episode_steps = f.episode_steps;
-  std::string why;
-  if (!t.IsValid(&why)) throw std::invalid_argument(why);
+  const auto& trainer_fields = rl::TrainerOptions::Description();
+  for (const auto& [key, value] : given) {
+    if (key != "seed" && trainer_fields.Find(key) != nullptr) trainer_fields.Set(&t, key, value);
+  }
+  if (Refusal why; !t.IsValid(&why)) throw OptionError("TrainerOptions", why);
 
   const bool resume = !f.resume.empty();
   if (f.checkpoint_every < 0)
@@ -293,42 +285,22 @@ int Train(const TrainFlags& f) {
   }
 
   auto evaluator = MakeRunEvaluator(f.threads);
-  auto table = NoiseTable::Shared(seed, c.noise_table_size, f.threads);
-  auto strategy = MakeStrategy(c, Eigen::VectorXd::Zero(n), table);
+  auto table = NoiseTable::Shared(seed, NoiseTableSize(settings), f.threads);
+  nlohmann::json strategy_options;
+  auto strategy = MakeStrategy(settings, Eigen::VectorXd::Zero(n), table, &strategy_options);
   // Said once the options are known to be valid, so that a usage error is not preceded by it.
   if (!f.seed && IsOutputRank()) std::cout << "seed: " << seed << " (drawn; pass --seed to fix it)\n";
   const std::string env_name = env->name();
   rl::Trainer trainer(std::move(env), std::move(strategy), t, evaluator.get());
-  nlohmann::json options = {{"env", env_name},
-                            {"algo", f.algo},
-                            {"preset", f.preset},
-                            {"seed", seed},
-                            {"threads", f.threads},
-                            {"timesteps", t.max_timesteps},
-                            {"iterations", t.max_iterations},
-                            {"save-every", f.save_every},
-                            {"eval-every", t.eval_every},
-                            {"eval-episodes", t.eval_episodes},
-                            {"episode-steps", t.episode_steps},
-                            {"lr", c.learning_rate},
-                            {"sigma", c.sigma},
-                            {"pop", c.num_directions},
-                            {"elite", c.num_elite},
-                            {"k", c.subspace_dim},
-                            {"warmup", c.warmup},
-                            {"momentum", c.momentum},
-                            {"alpha0", c.alpha0},
-                            {"delta", c.delta},
-                            {"alpha-min", c.alpha_min},
-                            {"alpha-max", c.alpha_max},
-                            {"fixed-alpha", f.fixed_alpha},
-                            {"step", ToString(c.step)},
-                            {"feedback-lag", c.feedback_lag},
-                            {"empty-group", ToString(c.empty_group)},
-                            {"pair-resets", ToString(t.pair_resets)},
-                            {"mixing", ToString(c.mixing)},
-                            {"checkpoint-every", f.checkpoint_every}};
-  options.update(AlgorithmSettingsToJson(c));
+  nlohmann::json options = rl::TrainerOptions::Description().ToJson(t);
+  options.update(strategy_options);
+  options.update({{"env", env_name},
+                  {"algo", f.algo},
+                  {"preset", f.preset},
+                  {"seed", seed},
+                  {"threads", f.threads},
+                  {"save-every", f.save_every},
+                  {"checkpoint-every", f.checkpoint_every}});
   RequireFiniteNumbers(options);  // after the library's checks, whose messages say more
   // Only now that every option has been accepted, so that a refused one leaves no empty directory behind.
   OnOutputRank([&] {
@@ -337,23 +309,13 @@ int Train(const TrainFlags& f) {
   });
   if (FromOutputRank(busy)) throw UsageError(DirectoryInUse("--out", dir));
 
-  const nlohmann::json config = {{"command", "train"},
-                                 {"version", SGES_VERSION},
-                                 {"commit", SGES_GIT_COMMIT},
-                                 {"seed", seed},
-                                 {"options", options},
-                                 {"resolved",
-                                  {{"normalization", ToString(c.normalization)},
-                                   {"exploration", ToString(c.exploration)},
-                                   {"step", ToString(c.step)},
-                                   {"std-normalize", c.normalize_by_std},
-                                   {"parameters", n},
-                                   {"noise-table", c.noise_table_size}}}};
+  const nlohmann::json config = {{"command", "train"}, {"version", SGES_VERSION}, {"commit", SGES_GIT_COMMIT},
+                                 {"seed", seed},       {"options", options},      {"parameters", n}};
   std::vector<std::string> kept;  // progress.csv's lines of the iterations the checkpoint holds
   if (resume) {
     if (checkpoint.value("kind", "") != "train")
       throw CheckpointError(checkpoint_path + ": not a checkpoint of sges train");
-    if (Identity(checkpoint.at("options")) != Identity(options)) {
+    if (!SameRun(Identity(checkpoint.at("options")), Identity(options))) {
       throw CheckpointError(checkpoint_path +
                             ": the checkpoint belongs to another run (its options differ from " +
                             (dir / "config.json").string() + ")");
@@ -486,7 +448,7 @@ int Train(const TrainFlags& f) {
     std::printf(
         "sges train: stopped at the iteration cap (--iterations %lld%s) after %lld of the %lld timesteps "
         "of --timesteps\n",
-        static_cast<long long>(t.max_iterations), f.iterations ? "" : ", the preset's",
+        static_cast<long long>(t.max_iterations), is_given("iterations") ? "" : ", the preset's",
         static_cast<long long>(trainer.timesteps()), static_cast<long long>(t.max_timesteps));
   }
   std::printf("sges train: env=%s algo=%s seed=%llu iterations=%lld timesteps=%lld eval_return=%.2f out=%s\n",
@@ -547,7 +509,8 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
          "--algo", f->algo,
          "Algorithm: sges, es (Vanilla ES: SGES's estimator and step rule with alpha = 0), ars (ARS V2-t: "
          "Gaussian directions, plain SGD, a reset per rollout), ges, asebo, cmaes or sep-cmaes")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::IsMember({"sges", "es", "ars", "ges", "asebo", "cmaes", "sep-cmaes"}));
   cmd->add_option("--preset", f->preset,
                   "paper (the paper's algorithm with the authors' settings), authors-code (what the authors' "
                   "code ran: --feedback-lag, --empty-group skip, --pair-resets independent; Ant-v2 with "
@@ -556,55 +519,13 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
       ->capture_default_str();
   cmd->add_option("--seed", f->seed, "Run seed (drawn and printed if absent)")->transform(SeedValidator());
   cmd->add_option("--threads", f->threads, "Rollout worker threads")->capture_default_str();
-  cmd->add_option("--timesteps", f->timesteps,
-                  "Training step budget (default: the paper's for the task; 0: none, --iterations stops it)");
-  cmd->add_option("--iterations", f->iterations, "Iteration cap (default: the paper's; 0: none)");
   cmd->add_option("--out", f->out, "Output directory (default runs/<env>-<algo>-<seed>)");
   cmd->add_flag("--force", f->force, "Overwrite a run already in --out");
   cmd->add_option("--save-every", f->save_every, "Write policy.json every N iterations")
       ->capture_default_str();
-  cmd->add_option("--eval-every", f->eval_every, "Evaluate every N iterations")->capture_default_str();
-  cmd->add_option("--eval-episodes", f->eval_episodes, "Evaluation episodes (0: no evaluation)")
-      ->capture_default_str();
-  cmd->add_option("--episode-steps", f->episode_steps, "Episode step cap (0: the task's, 1000)")
-      ->capture_default_str();
-  cmd->add_option("--lr", f->lr, "Learning rate eta of the step rule");
-  cmd->add_option("--step", f->step, "Step rule: momentum (the paper's; ars: sgd), sgd or adam");
-  cmd->add_option("--sigma", f->sigma, "Perturbation scale");
-  cmd->add_option("--pop", f->pop, "Directions per iteration P");
-  cmd->add_option("--elite", f->elite, "Elite directions b");
-  cmd->add_option("--k", f->k, "Subspace dimension k");
-  cmd->add_option("--warmup", f->warmup, "Warm-up iterations Tw");
-  // The defaults are the conventions of the authors' RL code, the same for every task.
-  const SgesOptions conventions = rl::PaperSgesOptions(rl::Presets().front(), 0);
-  const AlphaRuleOptions& alpha = conventions.sampler.alpha;
-  cmd->add_option("--momentum", f->momentum,
-                  "Momentum beta (default " + Str(conventions.step.momentum) + ")");
-  cmd->add_option("--alpha0", f->alpha0, "Initial alpha (default " + Str(alpha.alpha0) + ")");
-  cmd->add_option("--delta", f->delta, "Alpha step factor (default " + Str(alpha.delta) + ")");
-  cmd->add_option("--alpha-min", f->alpha_min, "Lower clamp of alpha (default " + Str(alpha.alpha_min) + ")");
-  cmd->add_option("--alpha-max", f->alpha_max, "Upper clamp of alpha (default " + Str(alpha.alpha_max) + ")");
-  cmd->add_flag("--fixed-alpha", f->fixed_alpha, "Keep alpha at --alpha0");
-  auto* lag = cmd->add_flag("--feedback-lag", f->feedback_lag,
-                            "SGES draws with the basis and alpha of one iteration earlier, as the authors' "
-                            "workers did (default: off; on with --preset authors-code)");
-  cmd->add_flag("--no-feedback-lag", f->no_feedback_lag, "Turn --preset authors-code's --feedback-lag off")
-      ->excludes(lag);
-  cmd->add_option(
-         "--empty-group", f->empty_group,
-         "Alpha's update when a group of directions is empty: favour (the empty group counts as better; "
-         "the paper) or skip (no update; the authors' code)")
-      ->check(CLI::IsMember({"favour", "skip"}));
-  cmd->add_option("--pair-resets", f->pair_resets,
-                  "Starts of a pair's two rollouts: shared (one reset seed per pair) or independent (one per "
-                  "rollout: the authors' code, ARS)")
-      ->check(CLI::IsMember({"shared", "independent"}));
-  cmd->add_option(
-         "--mixing", f->mixing,
-         "SGES directions: choose (each from the subspace with probability alpha; the paper) or blend "
-         "(alpha u/|u| + (1 - alpha) v/|v|: the authors' Swimmer runs)")
-      ->check(CLI::IsMember({"choose", "blend"}));
-  f->algorithm.AddAlgorithmSettings(cmd);
+  std::vector<OptionField> fields = rl::TrainerOptions::Description().fields();
+  for (const OptionField& field : AllAlgorithmFields()) fields.push_back(field);
+  f->options.Add(cmd, fields, {"seed"}, PresetDefaults());
   cmd->add_flag("--quiet", f->quiet, "No progress line");
   cmd->add_option("--checkpoint-every", f->checkpoint_every,
                   "Checkpoint every N iterations (also at the end and on SIGINT/SIGTERM; 0: only then)")

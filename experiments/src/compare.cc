@@ -15,6 +15,7 @@
 #include "sges/config.h"
 #include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
+#include "sges/core/option_error.h"
 #include "sges/core/output_lock.h"
 #include "sges/experiments/compare_figures.h"
 #include "sges/experiments/compare_report.h"
@@ -75,10 +76,13 @@ void Preflight(const CompareSettings& s, const StrategyMaker& make,
       auto table = HasLearningRate(spec.algo) ? tables.at(spec.seed) : nullptr;
       make(s, spec, InitialPoint(spec.seed, s.dim), table);
     } catch (const std::invalid_argument& e) {
+      // A refused option names its flag (its key) too.
+      const auto* option = dynamic_cast<const OptionError*>(&e);
+      const std::string flag = option != nullptr && !option->key().empty() ? "--" + option->key() + ": " : "";
       throw SettingsError(
           "--algos " + spec.algo +
           (spec.kind == RunKind::kSubspace ? " with --ks " + Str(spec.k) : " with --k " + Str(spec.k)) +
-          ": " + e.what());
+          ": " + flag + e.what());
     }
   }
 }

@@ -8,26 +8,32 @@
 
 namespace sges {
 
-bool CmaesOptions::IsValid(std::string* why) const {
-  const auto fail = internal::Refuser(why);
-  if (population != 0 && population < 2) {
-    return fail("population (lambda) = " + Str(population) + " must be >= 2 (or 0 for 4 + floor(3 ln n))");
-  }
-  if (!(sigma0 >= 0.0) || !std::isfinite(sigma0)) {
-    return fail("sigma0 = " + Str(sigma0) + " must be a finite number > 0 (or 0 for 0.01 / sqrt(n))");
-  }
-  if (!(eigen_gap >= 0.0) || !std::isfinite(eigen_gap)) {
-    return fail("eigen_gap = " + Str(eigen_gap) +
-                " must be a finite number >= 0 (0 for lambda/(c1+cmu)/n/10)");
-  }
-  // A finite limit, so that config.json (JSON has no infinity) records it; a condition number is >= 1.
-  if (max_condition != 0.0 && !(max_condition >= 1.0 && std::isfinite(max_condition))) {
-    return fail("max_condition = " + Str(max_condition) +
-                " must be 0 (no stop) or a finite number >= 1 (a condition number)");
-  }
-  if (!IsValidThreadCount(threads)) {
-    return fail("threads = " + Str(threads) + " must be between 1 and " + Str(kMaxThreads));
-  }
+const OptionsDescription<CmaesOptions>& CmaesOptions::Description() {
+  using O = CmaesOptions;
+  // max_condition is finite, so that a config file (JSON has no infinity) records it.
+  static const auto d =
+      OptionsDescription<O>("CmaesOptions")
+          .Add(&O::seed, "seed", "seed", "Run seed: every candidate is a function of it")
+          .Add(&O::population, "population", "cmaes-pop",
+               "CMA-ES population lambda (candidates per iteration)",
+               NumberRange::AtLeast(2).Or(0, "4 + floor(3 ln n)"))
+          .Add(&O::sigma0, "sigma0", "sigma", "Initial step size sigma0",
+               NumberRange::Above(0).Or(0, "0.01 / sqrt(n)"))
+          .Add(&O::active, "active", "cmaes-active", "CMA-ES: negative weights for the lambda - mu worst")
+          .Add(&O::eigen_gap, "eigen_gap", "eigen-gap",
+               "CMA-ES generations between eigendecompositions (0: min(lambda, n) / (c1 + cmu) / n / 10)",
+               NumberRange::AtLeast(0))
+          .Add(&O::threads, "threads", "cmaes-threads",
+               "CMA-ES threads for its n x n products (same results)", NumberRange::Closed(1, kMaxThreads))
+          .Add(&O::max_condition, "max_condition", "cmaes-max-cond",
+               "CMA-ES: stop once C's condition number exceeds this (pycma's tolconditioncov)",
+               NumberRange::AtLeast(1).Or(0, "no stop"));
+  return d;
+}
+
+bool CmaesOptions::IsValid(Refusal* why) const {
+  const auto fail = internal::Refuser(why, Description());
+  if (Refusal r = Description().Check(*this)) return fail(std::move(r));
   return true;
 }
 

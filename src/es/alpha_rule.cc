@@ -19,18 +19,29 @@ std::string ToString(EmptyGroup rule) { return kEmptyGroups.Name(rule); }
 
 EmptyGroup EmptyGroupFromString(const std::string& text) { return kEmptyGroups.Parse(text, "empty_group"); }
 
-bool AlphaRuleOptions::IsValid(std::string* why) const {
-  const auto fail = internal::Refuser(why);
-  if (!(alpha_min > 0.0 && alpha_min < 1.0))
-    return fail("alpha_min (kappa2) = " + Str(alpha_min) + " must be in (0, 1)");
-  if (!(alpha_max > 0.0 && alpha_max < 1.0))
-    return fail("alpha_max (kappa1) = " + Str(alpha_max) + " must be in (0, 1)");
-  if (alpha_min > alpha_max) {
-    return fail("alpha_min (" + Str(alpha_min) + ") must be <= alpha_max (" + Str(alpha_max) + ")");
-  }
-  if (!(delta > 1.0)) return fail("delta = " + Str(delta) + " must be > 1");
-  if (!(alpha0 > 0.0 && alpha0 < 1.0)) return fail("alpha0 = " + Str(alpha0) + " must be in (0, 1)");
-  if (!kEmptyGroups.Has(empty_group)) return fail(kEmptyGroups.NotOne("empty_group", empty_group));
+const OptionsDescription<AlphaRuleOptions>& AlphaRuleOptions::Description() {
+  using O = AlphaRuleOptions;
+  static const auto d =
+      OptionsDescription<O>("AlphaRuleOptions")
+          .Add(&O::alpha0, "alpha0", "alpha0", "Initial alpha", NumberRange::Open(0, 1))
+          .Add(&O::delta, "delta", "delta", "Alpha's multiplicative step delta > 1", NumberRange::Above(1))
+          .Add(&O::alpha_max, "alpha_max", "alpha-max", "Upper clamp kappa1 of alpha",
+               NumberRange::Open(0, 1))
+          .Add(&O::alpha_min, "alpha_min", "alpha-min", "Lower clamp kappa2 of alpha",
+               NumberRange::Open(0, 1))
+          .AddNegated(&O::adaptive, "adaptive", "fixed-alpha", "Keep alpha at --alpha0 (no adaptation)")
+          .AddChoice(&O::empty_group, "empty_group", "empty-group",
+                     "Alpha's update when a group of directions is empty: favour (the paper's Eq. 3) or skip "
+                     "(the authors' RL code)",
+                     kEmptyGroups.type, kEmptyGroups.values);
+  return d;
+}
+
+bool AlphaRuleOptions::IsValid(Refusal* why) const {
+  const auto fail = internal::Refuser(why, Description());
+  if (Refusal r = Description().Check(*this)) return fail(std::move(r));
+  if (alpha_min > alpha_max)
+    return fail("alpha_min", Str(alpha_min), "must be <= alpha_max = " + Str(alpha_max));
   return true;
 }
 

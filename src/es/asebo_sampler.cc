@@ -34,20 +34,39 @@ AseboComplement AseboComplementFromString(const std::string& text) {
   return kComplements.Parse(text, "asebo complement");
 }
 
-bool AseboSamplerOptions::IsValid(int n, std::string* why) const {
-  const auto fail = internal::Refuser(why);
-  if (n < 2) return fail("the dimension n = " + Str(n) + " must be >= 2");
-  if (subspace_dim < 1) return fail("subspace_dim (k) = " + Str(subspace_dim) + " must be >= 1");
-  if (warmup < 1) return fail("warmup = " + Str(warmup) + " must be >= 1");
-  if (!(threshold > 0.0 && threshold <= 1.0))
-    return fail("threshold = " + Str(threshold) + " must be in (0, 1]");
-  if (min_components < 1) return fail("min_components = " + Str(min_components) + " must be >= 1");
-  if (!(alpha0 > 0.0 && alpha0 <= 1.0)) return fail("alpha0 = " + Str(alpha0) + " must be in (0, 1]");
-  if (!(truncation >= 0.0 && truncation < 1.0)) {
-    return fail("truncation = " + Str(truncation) + " must be in [0, 1)");
-  }
-  if (!kRatios.Has(ratio)) return fail(kRatios.NotOne("ratio", ratio));
-  if (!kComplements.Has(complement)) return fail(kComplements.NotOne("complement", complement));
+const OptionsDescription<AseboSamplerOptions>& AseboSamplerOptions::Description() {
+  using O = AseboSamplerOptions;
+  static const auto d =
+      OptionsDescription<O>("AseboSamplerOptions")
+          .Add(&O::subspace_dim, "subspace_dim", "k", "ASEBO: covariance memory k (decay 1 - 1/k)",
+               NumberRange::AtLeast(1))
+          .Add(&O::warmup, "warmup", "warmup", "Warm-up iterations of plain ES before the PCA is used",
+               NumberRange::AtLeast(1))
+          .Add(&O::threshold, "threshold", "asebo-threshold",
+               "ASEBO: share of the variance the kept components explain",
+               NumberRange{.min = 0, .max = 1, .min_open = true})
+          .Add(&O::min_components, "min_components", "asebo-min-components",
+               "ASEBO: at least this many components", NumberRange::AtLeast(1))
+          .Add(&O::alpha0, "alpha0", "asebo-alpha0", "ASEBO: a after the warm-up",
+               NumberRange{.min = 0, .max = 1, .min_open = true})
+          .AddChoice(&O::ratio, "ratio", "asebo-ratio",
+                     "ASEBO: a from in-over-out (the SGES paper) or out-over-in (ASEBO)", kRatios.type,
+                     kRatios.values)
+          .AddChoice(&O::complement, "complement", "asebo-complement",
+                     "ASEBO: 'out' of the subspace is the full complement (full) or the other eigenvectors "
+                     "(history)",
+                     kComplements.type, kComplements.values)
+          .Add(&O::truncation, "truncation", "asebo-truncation",
+               "ASEBO: covariance truncation budget (share of the trace)", NumberRange::RightOpen(0, 1))
+          .Add(&O::fixed_norm, "fixed_norm", "asebo-fixed-norm",
+               "ASEBO: rescale every direction to norm sqrt(n)");
+  return d;
+}
+
+bool AseboSamplerOptions::IsValid(int n, Refusal* why) const {
+  const auto fail = internal::Refuser(why, Description());
+  if (n < 2) return fail(Refusal{"n", "dim", Str(n), "must be >= 2 (the dimension)"});
+  if (Refusal r = Description().Check(*this)) return fail(std::move(r));
   return true;
 }
 

@@ -17,6 +17,37 @@ std::unique_ptr<GradientEs> MakeWithSampler(Eigen::VectorXd x0, const Options& o
 
 }  // namespace
 
+const OptionsDescription<VanillaEsOptions>& VanillaEsOptions::Description() {
+  static const auto d = OptionsDescription<VanillaEsOptions>("VanillaEsOptions")
+                            .Nest(&VanillaEsOptions::es, "es", GradientEsOptions::Description())
+                            .Nest(&VanillaEsOptions::step, "step", StepOptions::Description());
+  return d;
+}
+
+const OptionsDescription<SgesOptions>& SgesOptions::Description() {
+  static const auto d = OptionsDescription<SgesOptions>("SgesOptions")
+                            .Nest(&SgesOptions::es, "es", GradientEsOptions::Description())
+                            .Nest(&SgesOptions::step, "step", StepOptions::Description())
+                            .Nest(&SgesOptions::sampler, "sampler", SelfGuidedOptions::Description());
+  return d;
+}
+
+const OptionsDescription<GuidedEsOptions>& GuidedEsOptions::Description() {
+  static const auto d = OptionsDescription<GuidedEsOptions>("GuidedEsOptions")
+                            .Nest(&GuidedEsOptions::es, "es", GradientEsOptions::Description())
+                            .Nest(&GuidedEsOptions::step, "step", StepOptions::Description())
+                            .Nest(&GuidedEsOptions::sampler, "sampler", GuidedOptions::Description());
+  return d;
+}
+
+const OptionsDescription<AseboOptions>& AseboOptions::Description() {
+  static const auto d = OptionsDescription<AseboOptions>("AseboOptions")
+                            .Nest(&AseboOptions::es, "es", GradientEsOptions::Description())
+                            .Nest(&AseboOptions::step, "step", StepOptions::Description())
+                            .Nest(&AseboOptions::sampler, "sampler", AseboSamplerOptions::Description());
+  return d;
+}
+
 std::unique_ptr<GradientEs> MakeVanillaEs(Eigen::VectorXd x0, const VanillaEsOptions& options,
                                           std::shared_ptr<const NoiseTable> table) {
   const int n = static_cast<int>(x0.size());

@@ -24,21 +24,36 @@ int FirstNonFinite(const double* v, int n) {
 
 }  // namespace
 
-bool GradientEsOptions::IsValid(int n, std::string* why) const {
-  const auto fail = internal::Refuser(why);
-  if (!(sigma > 0.0) || !std::isfinite(sigma))
-    return fail("sigma = " + Str(sigma) + " must be a finite number > 0");
-  if (num_directions < 1) return fail("num_directions (P) = " + Str(num_directions) + " must be >= 1");
-  if (num_elite < 0 || num_elite > num_directions) {
-    return fail("num_elite (b) = " + Str(num_elite) +
-                " must be in [0, num_directions = " + Str(num_directions) + "]");
-  }
-  if (normalization != Normalization::kGaussian && normalization != Normalization::kExactNorm) {
-    return fail("normalization = " + Str(static_cast<int>(normalization)) +
-                " is not a Normalization (gaussian or exact-norm)");
+const OptionsDescription<GradientEsOptions>& GradientEsOptions::Description() {
+  using O = GradientEsOptions;
+  static const auto d =
+      OptionsDescription<O>("GradientEsOptions")
+          .Add(&O::seed, "seed", "seed", "Run seed: every direction is a function of it")
+          .Add(&O::num_directions, "num_directions", "pop", "P: antithetic direction pairs per iteration",
+               NumberRange::AtLeast(1))
+          .Add(&O::sigma, "sigma", "sigma", "Perturbation scale sigma", NumberRange::Above(0))
+          .Add(&O::num_elite, "num_elite", "elite", "Keep the b best directions by min(f+, f-) (0 keeps all)",
+               NumberRange::AtLeast(0))
+          .Add(&O::normalize_by_std, "normalize_by_std", "std-normalize",
+               "Divide the estimate by the std of the kept values")
+          .Add(&O::inverse_covariance, "inverse_covariance", "inverse-cov",
+               "Use the Sigma^-1 estimator of the paper's Eq. 5")
+          .AddChoice(&O::normalization, "normalization", "normalization",
+                     "Direction scaling: gaussian or exact-norm", "Normalization",
+                     {{Normalization::kGaussian, "gaussian"}, {Normalization::kExactNorm, "exact-norm"}})
+          .Add(&O::noise_table_size, "noise_table_size", "noise-table", "Entries of the shared noise table",
+               NumberRange::AtLeast(1));
+  return d;
+}
+
+bool GradientEsOptions::IsValid(int n, Refusal* why) const {
+  const auto fail = internal::Refuser(why, Description());
+  if (Refusal r = Description().Check(*this)) return fail(std::move(r));
+  if (num_elite > num_directions) {
+    return fail("num_elite", Str(num_elite), "must be in [0, num_directions = " + Str(num_directions) + "]");
   }
   if (noise_table_size < n) {
-    return fail("noise_table_size = " + Str(noise_table_size) + " must be >= the dimension n = " + Str(n));
+    return fail("noise_table_size", Str(noise_table_size), "must be >= the dimension n = " + Str(n));
   }
   return true;
 }

@@ -16,11 +16,23 @@
 
 namespace sges {
 
-bool GuidedOptions::IsValid(int n, std::string* why) const {
-  const auto fail = internal::Refuser(why);
-  if (!internal::SubspaceSizesValid(subspace_dim, warmup, n, why)) return false;
-  if (!(alpha >= 0.0 && alpha <= 1.0)) return fail("alpha (a) = " + Str(alpha) + " must be in [0, 1]");
-  return true;
+const OptionsDescription<GuidedOptions>& GuidedOptions::Description() {
+  using O = GuidedOptions;
+  static const auto d =
+      OptionsDescription<O>("GuidedOptions")
+          .Add(&O::subspace_dim, "subspace_dim", "k", "Subspace dimension k: the last k estimates span it",
+               NumberRange::AtLeast(1))
+          .Add(&O::warmup, "warmup", "warmup", "Warm-up iterations Tw >= k of plain ES",
+               NumberRange::AtLeast(1))
+          .Add(&O::alpha, "alpha", "ges-alpha", "Guided ES: weight a of the isotropic part",
+               NumberRange::Closed(0, 1));
+  return d;
+}
+
+bool GuidedOptions::IsValid(int n, Refusal* why) const {
+  const auto fail = internal::Refuser(why, Description());
+  if (Refusal r = Description().Check(*this)) return fail(std::move(r));
+  return internal::SubspaceSizesValid(subspace_dim, warmup, n, fail);
 }
 
 GuidedSampler::GuidedSampler(int n, const GuidedOptions& options)

@@ -34,16 +34,36 @@ std::string ToString(Mixing mixing) { return kMixings.Name(mixing); }
 
 Mixing MixingFromString(const std::string& text) { return kMixings.Parse(text, "mixing"); }
 
-bool SelfGuidedOptions::IsValid(int n, std::string* why) const {
-  const auto fail = internal::Refuser(why);
-  if (!internal::SubspaceSizesValid(subspace_dim, warmup, n, why)) return false;
-  if (!kExplorations.Has(exploration)) return fail(kExplorations.NotOne("exploration", exploration));
-  if (!kMixings.Has(mixing)) return fail(kMixings.NotOne("mixing", mixing));
+const OptionsDescription<SelfGuidedOptions>& SelfGuidedOptions::Description() {
+  using O = SelfGuidedOptions;
+  static const auto d =
+      OptionsDescription<O>("SelfGuidedOptions")
+          .Add(&O::subspace_dim, "subspace_dim", "k", "Subspace dimension k: the last k estimates span it",
+               NumberRange::AtLeast(1))
+          .Add(&O::warmup, "warmup", "warmup", "Warm-up iterations Tw >= k of plain ES",
+               NumberRange::AtLeast(1))
+          .AddChoice(&O::exploration, "exploration", "exploration",
+                     "Non-subspace draws: full (N(0, I)) or complement (N(0, I - U U^T))", kExplorations.type,
+                     kExplorations.values)
+          .Nest(&O::alpha, "alpha", AlphaRuleOptions::Description())
+          .AddChoice(&O::mixing, "mixing", "mixing",
+                     "How a direction uses the subspace: choose (the paper) or blend (the authors' Swimmer)",
+                     kMixings.type, kMixings.values)
+          .Add(&O::feedback_lag, "feedback_lag", "feedback-lag",
+               "Draw with the subspace and alpha of one iteration earlier (the authors' RL workers)");
+  return d;
+}
+
+bool SelfGuidedOptions::IsValid(int n, Refusal* why) const {
+  const auto fail = internal::Refuser(why, Description());
+  if (Refusal r = Description().Check(*this)) return fail(std::move(r));
+  if (!internal::SubspaceSizesValid(subspace_dim, warmup, n, fail)) return false;
   if (mixing == Mixing::kBlend && exploration != Exploration::kFullSpace) {
-    return fail("mixing = blend takes its other part from the full space: exploration = " +
-                ToString(exploration) + " must be full");
+    return fail("exploration", ToString(exploration),
+                "must be full with mixing = blend (it takes its other part from the full space)");
   }
-  return alpha.IsValid(why);
+  if (Refusal r; !alpha.IsValid(&r)) return fail(Refusal{"alpha." + r.field, r.key, r.value, r.reason});
+  return true;
 }
 
 SelfGuidedSampler::SelfGuidedSampler(int n, const SelfGuidedOptions& options)

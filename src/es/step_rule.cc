@@ -23,16 +23,24 @@ std::string ToString(StepKind kind) { return kStepKinds.Name(kind); }
 
 StepKind StepKindFromString(const std::string& text) { return kStepKinds.Parse(text, "step"); }
 
-bool StepOptions::IsValid(std::string* why) const {
-  const auto fail = internal::Refuser(why);
-  if (!kStepKinds.Has(kind)) return fail(kStepKinds.NotOne("kind", kind));
-  if (!(learning_rate > 0.0) || !std::isfinite(learning_rate)) {
-    return fail("learning_rate = " + Str(learning_rate) + " must be a finite number > 0");
-  }
-  if (!(momentum >= 0.0 && momentum < 1.0)) return fail("momentum = " + Str(momentum) + " must be in [0, 1)");
-  if (!(beta1 >= 0.0 && beta1 < 1.0)) return fail("beta1 = " + Str(beta1) + " must be in [0, 1)");
-  if (!(beta2 >= 0.0 && beta2 < 1.0)) return fail("beta2 = " + Str(beta2) + " must be in [0, 1)");
-  if (!(epsilon > 0.0)) return fail("epsilon = " + Str(epsilon) + " must be > 0");
+const OptionsDescription<StepOptions>& StepOptions::Description() {
+  using O = StepOptions;
+  static const auto d =
+      OptionsDescription<O>("StepOptions")
+          .AddChoice(&O::kind, "kind", "step", "Step rule: sgd, momentum or adam", kStepKinds.type,
+                     kStepKinds.values)
+          .Add(&O::learning_rate, "learning_rate", "lr", "Learning rate eta", NumberRange::Above(0))
+          .Add(&O::momentum, "momentum", "momentum", "Momentum beta of --step momentum",
+               NumberRange::RightOpen(0, 1))
+          .Add(&O::beta1, "beta1", "adam-beta1", "Adam's first-moment decay", NumberRange::RightOpen(0, 1))
+          .Add(&O::beta2, "beta2", "adam-beta2", "Adam's second-moment decay", NumberRange::RightOpen(0, 1))
+          .Add(&O::epsilon, "epsilon", "adam-epsilon", "Adam's denominator guard", NumberRange::Above(0));
+  return d;
+}
+
+bool StepOptions::IsValid(Refusal* why) const {
+  const auto fail = internal::Refuser(why, Description());
+  if (Refusal r = Description().Check(*this)) return fail(std::move(r));
   return true;
 }
 

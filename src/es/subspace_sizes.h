@@ -8,15 +8,14 @@
 
 namespace sges::internal {
 
-/// Returns true if 1 <= subspace_dim < n and warmup >= subspace_dim; else false, naming the field in *why.
-inline bool SubspaceSizesValid(int subspace_dim, int warmup, int n, std::string* why) {
-  const auto fail = Refuser(why);
-  if (subspace_dim < 1) return fail("subspace_dim (k) = " + Str(subspace_dim) + " must be >= 1");
+/// Returns true if subspace_dim < n and warmup >= subspace_dim; else false, refusing through fail.
+template <class Fail>
+bool SubspaceSizesValid(int subspace_dim, int warmup, int n, const Fail& fail) {
   if (subspace_dim >= n) {
-    return fail("subspace_dim (k) = " + Str(subspace_dim) + " must be < the dimension n = " + Str(n));
+    return fail("subspace_dim", Str(subspace_dim), "must be < the dimension n = " + Str(n));
   }
   if (warmup < subspace_dim) {
-    return fail("warmup (Tw) = " + Str(warmup) + " must be >= subspace_dim (k) = " + Str(subspace_dim));
+    return fail("warmup", Str(warmup), "must be >= subspace_dim = " + Str(subspace_dim));
   }
   return true;
 }

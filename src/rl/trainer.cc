@@ -8,6 +8,7 @@
 #include <span>
 #include <stdexcept>
 
+#include "core/validation.h"
 #include "sges/core/finite.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
@@ -66,20 +67,34 @@ ReturnSummary RunEvaluation(RolloutObjective* objective, const Eigen::VectorXd& 
 
 }  // namespace
 
-bool TrainerOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& msg) {
-    if (why) *why = msg;
-    return false;
-  };
-  if (max_timesteps < 0) return fail("max_timesteps = " + Str(max_timesteps) + " must be >= 0");
-  if (max_iterations < 0) return fail("max_iterations = " + Str(max_iterations) + " must be >= 0");
-  if (max_timesteps == 0 && max_iterations == 0) return fail("max_timesteps or max_iterations must be set");
-  if (eval_every < 1) return fail("eval_every = " + Str(eval_every) + " must be >= 1");
-  if (eval_episodes < 0) return fail("eval_episodes = " + Str(eval_episodes) + " must be >= 0");
-  if (episode_steps < 0) return fail("episode_steps = " + Str(episode_steps) + " must be >= 0");
-  if (pair_resets != PairResets::kShared && pair_resets != PairResets::kIndependent) {
-    return fail("pair_resets = " + Str(static_cast<int>(pair_resets)) +
-                " is not a PairResets (shared or independent)");
+const OptionsDescription<TrainerOptions>& TrainerOptions::Description() {
+  using O = TrainerOptions;
+  static const auto d =
+      OptionsDescription<O>("TrainerOptions")
+          .Add(&O::seed, "seed", "seed", "Run seed: the reset noise is a function of it")
+          .Add(&O::max_timesteps, "max_timesteps", "timesteps",
+               "Training step budget (0: none, --iterations stops the run)", NumberRange::AtLeast(0))
+          .Add(&O::max_iterations, "max_iterations", "iterations", "Iteration cap (0: none)",
+               NumberRange::AtLeast(0))
+          .Add(&O::eval_every, "eval_every", "eval-every", "Evaluate every N iterations",
+               NumberRange::AtLeast(1))
+          .Add(&O::eval_episodes, "eval_episodes", "eval-episodes", "Evaluation episodes (0: no evaluation)",
+               NumberRange::AtLeast(0))
+          .Add(&O::episode_steps, "episode_steps", "episode-steps", "Episode step cap (0: the task's, 1000)",
+               NumberRange::AtLeast(0))
+          .AddChoice(&O::pair_resets, "pair_resets", "pair-resets",
+                     "Starts of a pair's two rollouts: shared (one reset seed per pair) or independent (one "
+                     "per rollout: the authors' code, ARS)",
+                     "PairResets",
+                     {{PairResets::kShared, "shared"}, {PairResets::kIndependent, "independent"}});
+  return d;
+}
+
+bool TrainerOptions::IsValid(Refusal* why) const {
+  const auto fail = internal::Refuser(why, Description());
+  if (Refusal r = Description().Check(*this)) return fail(std::move(r));
+  if (max_timesteps == 0 && max_iterations == 0) {
+    return fail("max_timesteps", "0", "needs a max_iterations when it is 0 (the training would never stop)");
   }
   return true;
 }
@@ -93,8 +108,7 @@ Trainer::Trainer(std::unique_ptr<Environment> env, std::unique_ptr<Strategy> str
       filter_(objective_.environment().observation_size()),
       rollouts_(std::make_unique<Rollouts>(this)),
       evaluations_(std::make_unique<Evaluations>(this)) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("TrainerOptions: " + why);
+  internal::Validated("TrainerOptions", options);
   if (!strategy_) throw std::invalid_argument("Trainer: strategy is null");
   if (!evaluator_) throw std::invalid_argument("Trainer: evaluator is null");
   if (strategy_->dimension() != objective_.dimension()) {

@@ -58,19 +58,13 @@ TEST(Cli, UnknownFlagExitsTwoNamingIt) {
 TEST(Cli, BadValuesExitTwoNamingFieldAndValue) {
   Outcome o = Sges("run --sigma -1 --seed 1 --dim 10 --k 3 --budget 100");
   EXPECT_EQ(o.status, 2);
-  EXPECT_TRUE(HasLine(o.output, "sges: --sigma: GradientEsOptions: sigma = -1 must be a finite number > 0"))
-      << o.output;
+  EXPECT_TRUE(HasLine(o.output, "sges: --sigma: sigma = -1 must be a finite number > 0")) << o.output;
   o = Sges("run --algo nope --seed 1");
   EXPECT_EQ(o.status, 2);
-  EXPECT_TRUE(
-      HasLine(o.output,
-              "sges: --algo: algo: unknown value 'nope' (expected one of es, sges, ges, asebo, cmaes, "
-              "sep-cmaes)"))
-      << o.output;
+  EXPECT_TRUE(HasLine(o.output, "sges: --algo: nope not in {es,sges,ges,asebo,cmaes,sep-cmaes}")) << o.output;
   o = Sges("run --k 0 --seed 1 --dim 10 --budget 100");
   EXPECT_EQ(o.status, 2);
-  EXPECT_TRUE(HasLine(o.output, "sges: --k: SelfGuidedOptions: subspace_dim (k) = 0 must be >= 1"))
-      << o.output;
+  EXPECT_TRUE(HasLine(o.output, "sges: --k: subspace_dim = 0 must be >= 1")) << o.output;
   o = Sges("run --dim abc");
   EXPECT_EQ(o.status, 2);
   EXPECT_TRUE(HasLine(o.output, "sges: Could not convert: --dim = abc")) << o.output;
@@ -91,10 +85,7 @@ TEST(Cli, BadValuesExitTwoNamingFieldAndValue) {
       << o.output;
   o = Sges("run --func ackley --seed 1");
   EXPECT_EQ(o.status, 2);
-  EXPECT_TRUE(
-      HasLine(o.output,
-              "sges: --func: function: unknown value 'ackley' (expected sphere, rosenbrock, rastrigin or "
-              "lunacek)"))
+  EXPECT_TRUE(HasLine(o.output, "sges: --func: ackley not in {sphere,rosenbrock,rastrigin,lunacek}"))
       << o.output;
   // CLI11 alone reads -1 into the unsigned seed as 2^64 - 1.
   o = Sges("run --seed -1 --dim 10 --k 3 --budget 100");
@@ -154,24 +145,27 @@ TEST(Cli, RefusedRunOptionsWriteNothing) {
     std::string flags;
     std::string expected;
   };
-  for (const Case& c :
-       std::vector<Case>{{"--variance-every -1", "--variance-every: -1 must be >= 1"},
-                         {"--variance-repeats 1", "--variance-repeats: 1 must be 0 (off) or >= 2"},
-                         {"--max-iterations -1", "--max-iterations: -1 must be >= 0 (0: none)"},
-                         {"--progress -5", "--progress: -5 must be >= 0 (0: none)"},
-                         {"--target nan", "--target: nan must be a number below inf"},
-                         {"--target inf", "--target: inf must be a number below inf"},
-                         // options the algorithm does not use: config.json would record them as null
-                         {"--algo es --alpha-max inf", "--alpha-max: inf must be a finite number"},
-                         {"--algo sges --ges-alpha nan", "--ges-alpha: nan must be a finite number"},
-                         {"--algo cmaes --lr inf", "--lr: inf must be a finite number"},
-                         {"--algo cmaes --cmaes-pop -7", "--cmaes-pop: -7 must be 0 (2 * --pop) or >= 2"},
-                         {"--algo cmaes --cmaes-pop 1", "--cmaes-pop: 1 must be 0 (2 * --pop) or >= 2"},
-                         {"--algo cmaes --pop 0", "--pop: 0 must be from 1 to 1073741823 for CMA-ES"},
-                         // sigma0 = 0 is the library's "default"; on the command line it ran silently
-                         {"--algo cmaes --sigma 0", "--sigma: 0 must be a finite number > 0"},
-                         {"--algo sep-cmaes --sigma -1", "--sigma: -1 must be a finite number > 0"},
-                         {"--algo sep-cmaes --pop 1073741824", "--pop: 1073741824 must be from 1 to"}}) {
+  for (const Case& c : std::vector<Case>{
+           {"--variance-every -1", "--variance-every: -1 must be >= 1"},
+           {"--variance-repeats 1", "--variance-repeats: 1 must be 0 (off) or >= 2"},
+           {"--max-iterations -1", "--max-iterations: -1 must be >= 0 (0: none)"},
+           {"--progress -5", "--progress: -5 must be >= 0 (0: none)"},
+           {"--target nan", "--target: nan must be a number below inf"},
+           {"--target inf", "--target: inf must be a number below inf"},
+           // options the algorithm does not use are checked all the same
+           {"--algo es --alpha-max inf", "--alpha-max: AlphaRuleOptions: alpha_max = inf must be in (0, 1)"},
+           {"--algo sges --ges-alpha nan", "--ges-alpha: GuidedOptions: alpha = nan must be in [0, 1]"},
+           {"--algo cmaes --lr inf", "--lr: StepOptions: learning_rate = inf must be a finite number > 0"},
+           {"--algo cmaes --cmaes-pop -7",
+            "--cmaes-pop: CmaesOptions: population = -7 must be >= 2 (or 0 for 2 * --pop)"},
+           {"--algo cmaes --cmaes-pop 1",
+            "--cmaes-pop: CmaesOptions: population = 1 must be >= 2 (or 0 for 2 * --pop)"},
+           {"--algo cmaes --pop 0", "--pop: GradientEsOptions: num_directions = 0 must be >= 1"},
+           // sigma0 = 0 is the library's "default"; on the command line it ran silently
+           {"--algo cmaes --sigma 0", "--sigma: sigma = 0 must be a finite number > 0"},
+           {"--algo sep-cmaes --sigma -1", "--sigma: sigma = -1 must be a finite number > 0"},
+           {"--algo sep-cmaes --pop 1073741824",
+            "--pop: CmaesOptions: population = 1073741824 must be <= 1073741823 (lambda is 2 * pop)"}}) {
     SCOPED_TRACE(c.flags);
     const Outcome o = Sges("run --dim 10 --k 3 --budget 200 " + c.flags + " --out " + out);
     EXPECT_EQ(o.status, 2) << o.output;
@@ -278,13 +272,13 @@ TEST(Cli, BadValueInAConfigExitsTwoNamingTheFile) {
     std::string expected;
   };
   int i = 0;
-  for (const Case& c : std::vector<Case>{
-           {R"("dim": "abc")", "Could not convert: --dim = abc"},
-           {R"("dim": -3)", "--dim: -3 must be >= 1"},
-           {R"("seed": "x")", "--seed: 'x' must be a whole number"},
-           {R"("algo": "cmaes", "cmaes-pop": 1, "dim": 5)", "--cmaes-pop: 1 must be 0 (2 * --pop)"},
-           {R"("dim": 10, "k": 3, "variance-repeats": 1)",
-            "--variance-repeats: 1 must be 0 (off) or >= 2"}}) {
+  for (const Case& c : std::vector<Case>{{R"("dim": "abc")", "Could not convert: --dim = abc"},
+                                         {R"("dim": -3)", "--dim: -3 must be >= 1"},
+                                         {R"("seed": "x")", "--seed: 'x' must be a whole number"},
+                                         {R"("algo": "cmaes", "cmaes-pop": 1, "dim": 5)",
+                                          "--cmaes-pop: CmaesOptions: population = 1 must be >= 2"},
+                                         {R"("dim": 10, "k": 3, "variance-repeats": 1)",
+                                          "--variance-repeats: 1 must be 0 (off) or >= 2"}}) {
     SCOPED_TRACE(c.options);
     const std::string file = (dir / ("bad" + std::to_string(i++) + ".json")).string();
     std::ofstream(file) << R"({"command": "run", "options": {"budget": 100, )" << c.options << "}}";
@@ -332,53 +326,52 @@ TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
     std::string expected;
   };
   int i = 0;
-  for (
-      const Case& c : std::vector<Case>{
-          {R"("sigma": "nan")", "--sigma: GradientEsOptions: sigma = nan must be a finite number > 0"},
-          {R"("pop": 0)", "--pop: GradientEsOptions: num_directions (P) = 0 must be >= 1"},
-          {R"("elite": 60)",
-           "--elite, --pop: GradientEsOptions: num_elite (b) = 60 must be in [0, num_directions = 50]"},
-          {R"("noise-table": -5)", "--noise-table: NoiseTable: size (-5) must be >= 1"},
-          {R"("noise-table": 5)",
-           "--noise-table, --dim: GradientEsOptions: noise_table_size = 5 must be >= the dimension n = 1000"},
-          {R"("normalization": "bogus")", "--normalization: normalization: unknown value 'bogus'"},
-          {R"("lr": -0.5)", "--lr: StepOptions: learning_rate = -0.5 must be a finite number > 0"},
-          {R"("step": "momentum", "momentum": 1.5)",
-           "--momentum: StepOptions: momentum = 1.5 must be in [0, 1)"},
-          {R"("step": "bogus")", "--step: step: unknown value 'bogus'"},
-          {R"("k": 0)", "--k: SelfGuidedOptions: subspace_dim (k) = 0 must be >= 1"},
-          {R"("dim": 10)",
-           "--k, --dim: SelfGuidedOptions: subspace_dim (k) = 20 must be < the dimension n = 10"},
-          {R"("alpha-min": 0.9, "alpha-max": 0.8)",
-           "--alpha-min, --alpha-max: SelfGuidedOptions: alpha_min (0.9) must be <= alpha_max (0.8)"},
-          {R"("delta": 0.5)", "--delta: SelfGuidedOptions: delta = 0.5 must be > 1"},
-          {R"("exploration": "bogus")", "--exploration: exploration: unknown value 'bogus'"},
-          {R"("algo": "bogus")", "--algo: algo: unknown value 'bogus'"},
-          {R"("func": "ackley")", "--func: function: unknown value 'ackley'"},
-          {R"("algo": "ges", "ges-alpha": 2)", "--ges-alpha: GuidedOptions: alpha (a) = 2 must be in [0, 1]"},
-          {R"("algo": "asebo", "asebo-threshold": 1.5)",
-           "--asebo-threshold: AseboSamplerOptions: threshold = 1.5 must be in (0, 1]"},
-          {R"("algo": "asebo", "asebo-min-components": 0)",
-           "--asebo-min-components: AseboSamplerOptions: min_components = 0 must be >= 1"},
-          {R"("algo": "asebo", "asebo-alpha0": 0)",
-           "--asebo-alpha0: AseboSamplerOptions: alpha0 = 0 must be in (0, 1]"},
-          {R"("algo": "asebo", "asebo-truncation": 1)",
-           "--asebo-truncation: AseboSamplerOptions: truncation = 1 must be in [0, 1)"},
-          {R"("algo": "asebo", "asebo-ratio": "bogus")", "--asebo-ratio: asebo ratio: unknown value 'bogus'"},
-          {R"("algo": "asebo", "asebo-complement": "bogus")",
-           "--asebo-complement: asebo complement: unknown value 'bogus'"},
-          {R"("algo": "asebo", "warmup": 0)", "--warmup: AseboSamplerOptions: warmup = 0 must be >= 1"},
-          // Refused by the CLI's own check (naming --sigma) since 996ac81; the file is named all the same.
-          {R"("algo": "cmaes", "sigma": -1)", "--sigma: -1 must be a finite number > 0"},
-          {R"("algo": "cmaes", "eigen-gap": -1)",
-           "--eigen-gap: CmaesOptions: eigen_gap = -1 must be a finite number >= 0"},
-          {R"("algo": "sep-cmaes", "cmaes-threads": 0)",
-           "--cmaes-threads: CmaesOptions: threads = 0 must be between 1 and 4096"},
-          {R"("algo": "cmaes", "cmaes-max-cond": -1)",
-           "--cmaes-max-cond: CmaesOptions: max_condition = -1 must be 0 (no stop) or a finite number >= 1"},
-          {R"("cmaes-max-cond": 0.5)",  // checked for every algorithm: config.json records it for all
-           "--cmaes-max-cond: CmaesOptions: max_condition = 0.5 must be 0 (no stop) or a finite number >= "
-           "1"}}) {
+  for (const Case& c : std::vector<Case>{
+           {R"("sigma": "nan")", "--sigma: sigma = nan must be a finite number > 0"},
+           {R"("pop": 0)", "--pop: GradientEsOptions: num_directions = 0 must be >= 1"},
+           {R"("elite": 60)",
+            "--elite: GradientEsOptions: num_elite = 60 must be in [0, num_directions = 50]"},
+           {R"("noise-table": -5)", "--noise-table: GradientEsOptions: noise_table_size = -5 must be >= 1"},
+           {R"("noise-table": 5)",
+            "--noise-table: GradientEsOptions: noise_table_size = 5 must be >= the dimension n = 1000"},
+           {R"("normalization": "bogus")", "--normalization: bogus not in {gaussian,exact-norm}"},
+           {R"("lr": -0.5)", "--lr: StepOptions: learning_rate = -0.5 must be a finite number > 0"},
+           {R"("step": "momentum", "momentum": 1.5)",
+            "--momentum: StepOptions: momentum = 1.5 must be in [0, 1)"},
+           {R"("step": "bogus")", "--step: bogus not in {sgd,momentum,adam}"},
+           {R"("k": 0)", "--k: subspace_dim = 0 must be >= 1"},
+           {R"("dim": 10)", "--k: SelfGuidedOptions: subspace_dim = 20 must be < the dimension n = 10"},
+           {R"("alpha-min": 0.9, "alpha-max": 0.8)",
+            "--alpha-min: SelfGuidedOptions: alpha.alpha_min = 0.9 must be <= alpha_max = 0.8"},
+           {R"("delta": 0.5)", "--delta: AlphaRuleOptions: delta = 0.5 must be a finite number > 1"},
+           {R"("exploration": "bogus")", "--exploration: bogus not in {full,complement}"},
+           {R"("algo": "bogus")", "--algo: bogus not in {es,sges,ges,asebo,cmaes,sep-cmaes}"},
+           {R"("func": "ackley")", "--func: ackley not in {sphere,rosenbrock,rastrigin,lunacek}"},
+           {R"("algo": "ges", "ges-alpha": 2)", "--ges-alpha: GuidedOptions: alpha = 2 must be in [0, 1]"},
+           {R"("algo": "asebo", "asebo-threshold": 1.5)",
+            "--asebo-threshold: AseboSamplerOptions: threshold = 1.5 must be in (0, 1]"},
+           {R"("algo": "asebo", "asebo-min-components": 0)",
+            "--asebo-min-components: AseboSamplerOptions: min_components = 0 must be >= 1"},
+           {R"("algo": "asebo", "asebo-alpha0": 0)",
+            "--asebo-alpha0: AseboSamplerOptions: alpha0 = 0 must be in (0, 1]"},
+           {R"("algo": "asebo", "asebo-truncation": 1)",
+            "--asebo-truncation: AseboSamplerOptions: truncation = 1 must be in [0, 1)"},
+           {R"("algo": "asebo", "asebo-ratio": "bogus")",
+            "--asebo-ratio: bogus not in {in-over-out,out-over-in}"},
+           {R"("algo": "asebo", "asebo-complement": "bogus")",
+            "--asebo-complement: bogus not in {full,history}"},
+           {R"("algo": "asebo", "warmup": 0)", "--warmup: warmup = 0 must be >= 1"},
+           {R"("algo": "cmaes", "sigma": -1)", "--sigma: sigma = -1 must be a finite number > 0"},
+           {R"("algo": "cmaes", "eigen-gap": -1)",
+            "--eigen-gap: CmaesOptions: eigen_gap = -1 must be a finite number >= 0"},
+           {R"("algo": "sep-cmaes", "cmaes-threads": 0)",
+            "--cmaes-threads: CmaesOptions: threads = 0 must be in [1, 4096]"},
+           {R"("algo": "cmaes", "cmaes-max-cond": -1)",
+            "--cmaes-max-cond: CmaesOptions: max_condition = -1 must be a finite number >= 1 (or 0 for no "
+            "stop)"},
+           {R"("cmaes-max-cond": 0.5)",  // checked for every algorithm
+            "--cmaes-max-cond: CmaesOptions: max_condition = 0.5 must be a finite number >= 1 (or 0 for no "
+            "stop)"}}) {
     SCOPED_TRACE(c.options);
     const std::string file = (dir / ("lib" + std::to_string(i++) + ".json")).string();
     std::ofstream(file) << R"({"command": "run", "options": {"seed": 1, "budget": 100, )" << c.options
@@ -392,12 +385,12 @@ TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
   const std::string file = (dir / "sigma.json").string();
   std::ofstream(file) << R"({"command": "run", "options": {"seed": 1, "budget": 100, "sigma": -1, "k": 5}})";
   for (const auto& [flags, expected] : std::vector<std::pair<std::string, std::string>>{
-           {"--sigma -2", "sges: --sigma: GradientEsOptions: sigma = -2 must be a finite number > 0"},
+           {"--sigma -2", "sges: --sigma: sigma = -2 must be a finite number > 0"},
            {"--sigma 0.1 --warmup 3",
-            "sges: --warmup, --k: SelfGuidedOptions: warmup (Tw) = 3 must be >= subspace_dim (k) = 5"},
-           {"--sigma 0.1 --dim 4", "sges: --config: '" + file +
-                                       "': --k, --dim: SelfGuidedOptions: subspace_dim (k) = 5 must be < "
-                                       "the dimension n = 4"}}) {
+            "sges: --warmup: SelfGuidedOptions: warmup = 3 must be >= subspace_dim = 5"},
+           {"--sigma 0.1 --dim 4",
+            "sges: --config: '" + file +
+                "': --k: SelfGuidedOptions: subspace_dim = 5 must be < the dimension n = 4"}}) {
     SCOPED_TRACE(flags);
     const Outcome o = Sges("run --config " + file + " " + flags);
     EXPECT_EQ(o.status, 2) << o.output;
@@ -425,8 +418,8 @@ TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
   o = Sges("compare --config " + (dir / "compare.json").string() + " --out " + (dir / "cmp").string());
   EXPECT_EQ(o.status, 2) << o.output;
   EXPECT_NE(o.output.find("sges: --config: '" + (dir / "compare.json").string() +
-                          "': --algos es with --k 20: GradientEsOptions: noise_table_size = 5 must be >= the "
-                          "dimension n = 50"),
+                          "': --algos es with --k 20: --noise-table: GradientEsOptions: noise_table_size = 5 "
+                          "must be >= the dimension n = 50"),
             std::string::npos)
       << o.output;
   std::filesystem::remove_all(dir);

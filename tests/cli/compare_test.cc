@@ -239,23 +239,24 @@ TEST(Compare, UsageErrorsExitTwoNamingTheProblem) {
     std::string args;
     std::string expected;
   };
-  for (const Case& c : std::vector<Case>{{" --algos es,nope,zzz --k 5", "nope, zzz"},
-                                         {" --funcs sphere,ackley --k 5", "ackley"},
-                                         {" --seeds 5..1 --k 5", "--seeds"},
-                                         {" --seeds 1,x --k 5", "--seeds"},
-                                         {" --lrs 0.5,-1 --k 5", "--lrs"},
-                                         {" --budget 1.5 --k 5", "--budget"},
-                                         // every run ended at iteration 0, and the report said nothing
-                                         {" --pop 101 --k 5",
-                                          "--budget: 200 is less than one iteration's 202 evaluations (2 x "
-                                          "--pop): every run would end before its first iteration"},
-                                         {" --threads -1 --k 5", "--threads"},
-                                         {" --variance-repeats 1 --k 5", "--variance-repeats"},
-                                         {" --bogus 3 --k 5", "--bogus"},
-                                         {" --k 50", "subspace_dim (k) = 50"},
-                                         // 2 * --pop overflowed into the library's lambda >= 2 check.
-                                         {" --algos cmaes --pop 1073741824 --k 5",
-                                          "--pop: 1073741824 must be from 1 to 1073741823 for CMA-ES"}}) {
+  for (const Case& c :
+       std::vector<Case>{{" --algos es,nope,zzz --k 5", "nope, zzz"},
+                         {" --funcs sphere,ackley --k 5", "ackley"},
+                         {" --seeds 5..1 --k 5", "--seeds"},
+                         {" --seeds 1,x --k 5", "--seeds"},
+                         {" --lrs 0.5,-1 --k 5", "--lrs"},
+                         {" --budget 1.5 --k 5", "--budget"},
+                         // every run ended at iteration 0, and the report said nothing
+                         {" --pop 101 --k 5",
+                          "--budget: 200 is less than one iteration's 202 evaluations (2 x "
+                          "--pop): every run would end before its first iteration"},
+                         {" --threads -1 --k 5", "--threads"},
+                         {" --variance-repeats 1 --k 5", "--variance-repeats"},
+                         {" --bogus 3 --k 5", "--bogus"},
+                         {" --k 50", "--k: GuidedOptions: subspace_dim = 50 must be < the dimension n = 20"},
+                         // 2 * --pop overflowed into the library's lambda >= 2 check.
+                         {" --algos cmaes --pop 1073741824 --k 5",
+                          "--pop: CmaesOptions: population = 1073741824 must be <= 1073741823"}}) {
     const Outcome o = Sges(base + c.args);
     EXPECT_EQ(o.status, 2) << c.args << "\n" << o.output;
     EXPECT_NE(o.output.find(c.expected), std::string::npos) << c.args << "\n" << o.output;
@@ -383,7 +384,7 @@ TEST(Compare, CmaesMaxConditionStopsRunsAndTheReportSaysSo) {
   EXPECT_NE(o.output.find("already complete"), std::string::npos) << o.output;
   o = Sges(CmaesGrid(TempDir("max_cond_bad"), "--cmaes-max-cond -1"));
   EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("max_condition = -1 must be 0 (no stop) or a finite number >= 1"),
+  EXPECT_NE(o.output.find("max_condition = -1 must be a finite number >= 1 (or 0 for no stop)"),
             std::string::npos)
       << o.output;
   fs::remove_all(dir);

@@ -208,19 +208,20 @@ TEST_F(TrainCli, BadBudgetsAndFlagsExitTwoNamingThem) {
     std::string expected;
   };
   // A cast of inf or 1e30 to int64 was undefined, and the message showed the wrapped value.
-  for (const Case& c :
-       std::vector<Case>{{"--timesteps inf", "--timesteps: inf must be a whole number from 0 to 9e18"},
-                         {"--timesteps 1e30", "--timesteps: 1e+30 must be a whole number from 0 to 9e18"},
-                         {"--timesteps -5", "--timesteps: -5 must be a whole number from 0 to 9e18"},
-                         {"--timesteps 0 --iterations 0",
-                          "--timesteps 0 and --iterations 0: the training would never stop"},
-                         {"--iterations -1", "--iterations: -1 must be >= 0 (0: none)"},
-                         {"--eval-every 0", "--eval-every: 0 must be >= 1"},
-                         {"--eval-episodes -1", "--eval-episodes: -1 must be >= 0 (0: no evaluation)"},
-                         {"--episode-steps -1", "--episode-steps: -1 must be >= 0 (0: the task's)"},
-                         // options the algorithm does not use: config.json would record them as null
-                         {"--algo es --alpha-max inf", "--alpha-max: inf must be a finite number"},
-                         {"--algo cmaes --lr nan", "--lr: nan must be a finite number"}}) {
+  for (const Case& c : std::vector<Case>{
+           {"--timesteps inf", "--timesteps: TrainerOptions: max_timesteps = inf must be an integer from"},
+           {"--timesteps 1e30", "--timesteps: TrainerOptions: max_timesteps = 1e+30 must be an integer from"},
+           {"--timesteps -5", "--timesteps: TrainerOptions: max_timesteps = -5 must be >= 0"},
+           {"--timesteps 0 --iterations 0",
+            "--timesteps: TrainerOptions: max_timesteps = 0 needs a max_iterations when it is 0"},
+           {"--iterations -1", "--iterations: TrainerOptions: max_iterations = -1 must be >= 0"},
+           {"--eval-every 0", "--eval-every: TrainerOptions: eval_every = 0 must be >= 1"},
+           {"--eval-episodes -1", "--eval-episodes: TrainerOptions: eval_episodes = -1 must be >= 0"},
+           {"--episode-steps -1", "--episode-steps: TrainerOptions: episode_steps = -1 must be >= 0"},
+           // options the algorithm does not use are checked all the same
+           {"--algo es --alpha-max inf", "--alpha-max: AlphaRuleOptions: alpha_max = inf must be in (0, 1)"},
+           {"--algo cmaes --lr nan", "--lr: StepOptions: learning_rate = nan must be a finite number > 0"},
+           {"--algo bogus", "--algo: bogus not in {sges,es,ars,ges,asebo,cmaes,sep-cmaes}"}}) {
     SCOPED_TRACE(c.flags);
     const sges_test::Outcome o = Sges(base + " " + c.flags);
     EXPECT_EQ(o.status, 2) << o.output;
@@ -241,7 +242,8 @@ TEST_F(TrainCli, BadBudgetsAndFlagsExitTwoNamingThem) {
   std::ofstream(config) << R"({"command": "train", "options": {"env": "Swimmer-v2", "timesteps": 1e30}})";
   o = Sges("train --config " + config.string() + " --seed 1 --quiet --out " + dir.string());
   EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("--timesteps: 1e+30 must be a whole number from 0 to 9e18"), std::string::npos)
+  EXPECT_NE(o.output.find("--timesteps: TrainerOptions: max_timesteps = 1e+30 must be an integer from"),
+            std::string::npos)
       << o.output;
   const sges_test::Outcome help = Sges("train --help");
   EXPECT_NE(
@@ -264,17 +266,15 @@ TEST_F(TrainCli, LibraryRefusalOfAConfigValueNamesTheFile) {
   int i = 0;
   for (const Case& c : std::vector<Case>{
            {R"("lr": -1)", "--lr: StepOptions: learning_rate = -1 must be a finite number > 0"},
-           {R"("sigma": "nan")", "--sigma: GradientEsOptions: sigma = nan must be a finite number > 0"},
+           {R"("sigma": "nan")", "--sigma: sigma = nan must be a finite number > 0"},
            {R"("pop": 2, "elite": 3)",
-            "--elite, --pop: GradientEsOptions: num_elite (b) = 3 must be in [0, num_directions = 2]"},
+            "--elite: GradientEsOptions: num_elite = 3 must be in [0, num_directions = 2]"},
            {R"("momentum": 1)", "--momentum: StepOptions: momentum = 1 must be in [0, 1)"},
-           {R"("k": 4, "warmup": 1)",
-            "--warmup, --k: SelfGuidedOptions: warmup (Tw) = 1 must be >= subspace_dim (k) = 4"},
-           {R"("alpha-max": 1)", "--alpha-max: SelfGuidedOptions: alpha_max (kappa1) = 1 must be in (0, 1)"},
-           {R"("algo": "bogus")", "--algo: algo: unknown value 'bogus'"},
-           {R"("algo": "asebo", "warmup": 0)", "--warmup: AseboSamplerOptions: warmup = 0 must be >= 1"},
-           // Refused by the CLI's own check (naming --sigma) since 996ac81; the file is named all the same.
-           {R"("algo": "cmaes", "sigma": -2)", "--sigma: -2 must be a finite number > 0"},
+           {R"("k": 4, "warmup": 1)", "--warmup: SelfGuidedOptions: warmup = 1 must be >= subspace_dim = 4"},
+           {R"("alpha-max": 1)", "--alpha-max: AlphaRuleOptions: alpha_max = 1 must be in (0, 1)"},
+           {R"("algo": "bogus")", "--algo: bogus not in {sges,es,ars,ges,asebo,cmaes,sep-cmaes}"},
+           {R"("algo": "asebo", "warmup": 0)", "--warmup: warmup = 0 must be >= 1"},
+           {R"("algo": "cmaes", "sigma": -2)", "--sigma: sigma = -2 must be a finite number > 0"},
            {R"("env": "Bogus-v2")", "--env: MakeEnvironment: unknown environment 'Bogus-v2'"}}) {
     SCOPED_TRACE(c.options);
     const std::string file = (dir / ("lib" + std::to_string(i++) + ".json")).string();
@@ -305,7 +305,7 @@ TEST_F(TrainCli, LibraryRefusalOfAConfigValueNamesTheFile) {
   o = Sges("train --resume " + out.string());
   EXPECT_EQ(o.status, 2) << o.output;
   EXPECT_NE(o.output.find("sges: --resume: '" + (out / "config.json").string() +
-                          "': --sigma: GradientEsOptions: sigma = -0.5 must be a finite number > 0"),
+                          "': --sigma: sigma = -0.5 must be a finite number > 0"),
             std::string::npos)
       << o.output;
 }
@@ -430,10 +430,10 @@ TEST_F(TrainCli, AlgorithmSettingsReachTheStrategy) {
   nlohmann::json config = nlohmann::json::parse(sges_test::ReadFile(old / "config.json"));
   const std::string checkpoint = (old / "checkpoint.ckpt").string();
   nlohmann::json state = sges::ReadCheckpoint(checkpoint);
-  for (const std::string& key : added) {
-    ASSERT_EQ(config["options"].erase(key), 1u) << key;
-    ASSERT_EQ(state["options"].erase(key), 1u) << key;
+  for (const std::string& key : added) {  // those of them that a Guided ES run records
+    EXPECT_EQ(config["options"].erase(key), state["options"].erase(key)) << key;
   }
+  EXPECT_FALSE(config["options"].contains("ges-alpha"));
   std::ofstream(old / "config.json", std::ios::trunc) << config.dump(2) << "\n";
   sges::WriteCheckpoint(checkpoint, state);
   sges_test::Outcome o = Sges("train --resume " + old.string() + " --iterations 3 --quiet");
@@ -485,8 +485,8 @@ TEST_F(TrainCli, TheAuthorsCodesChoicesAndArsReachTheRun) {
   EXPECT_EQ(c["options"]["algo"], "ars");
   EXPECT_EQ(c["options"]["step"], "sgd");
   EXPECT_EQ(c["options"]["pair-resets"], "independent");
-  EXPECT_EQ(c["resolved"]["normalization"], "gaussian");
-  EXPECT_EQ(config_of(es)["resolved"]["normalization"], "exact-norm");
+  EXPECT_EQ(c["options"]["normalization"], "gaussian");
+  EXPECT_EQ(config_of(es)["options"]["normalization"], "exact-norm");
   EXPECT_NE(rows(ars)[3], rows(es)[3]);
   // authors-code: the three choices, and on Swimmer the blended directions.
   const fs::path authors = Dir("authors");
@@ -497,7 +497,7 @@ TEST_F(TrainCli, TheAuthorsCodesChoicesAndArsReachTheRun) {
   EXPECT_EQ(o["empty-group"], "skip");
   EXPECT_EQ(o["pair-resets"], "independent");
   EXPECT_EQ(o["mixing"], "blend");
-  EXPECT_EQ(config_of(authors)["resolved"]["normalization"], "exact-norm");
+  EXPECT_EQ(config_of(authors)["options"]["normalization"], "exact-norm");
   // A flag still overrides the preset's choice.
   const fs::path off = Dir("authors_off");
   ASSERT_EQ(

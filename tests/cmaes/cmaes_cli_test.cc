@@ -135,7 +135,10 @@ TEST(CmaesCliErrors, BadOptionsExitTwoNamingTheField) {
   Outcome o = Sges("run --algo cmaes --cmaes-pop 1 --seed 1 --dim 5 --budget 100");
   EXPECT_EQ(o.status, 2);
   // The CLI's bound, not the library's hint "(or 0 for 4 + floor(3 ln n))": --cmaes-pop 0 means 2 * --pop.
-  EXPECT_NE(o.output.find("--cmaes-pop: 1 must be 0 (2 * --pop) or >= 2"), std::string::npos) << o.output;
+  EXPECT_NE(
+      o.output.find("--cmaes-pop: CmaesOptions: population = 1 must be >= 2 (or 0 for 2 * --pop)"),
+      std::string::npos)
+      << o.output;
   EXPECT_EQ(o.output.find("floor(3 ln n)"), std::string::npos) << o.output;
   o = Sges("run --algo sep-cmaes --eigen-gap -3 --seed 1 --dim 5 --budget 100");
   EXPECT_EQ(o.status, 2);
@@ -143,15 +146,15 @@ TEST(CmaesCliErrors, BadOptionsExitTwoNamingTheField) {
       << o.output;
   o = Sges("run --algo cmaes --cmaes-threads 0 --seed 1 --dim 5 --budget 100");
   EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("sges: --cmaes-threads: CmaesOptions: threads = 0 must be between 1 and 4096"),
+  EXPECT_NE(o.output.find("sges: --cmaes-threads: CmaesOptions: threads = 0 must be in [1, 4096]"),
             std::string::npos)
       << o.output;
   for (const char* bad : {"-1", "0.5", "inf", "nan"}) {
     o = Sges(std::string("run --algo sep-cmaes --cmaes-max-cond ") + bad + " --seed 1 --dim 5 --budget 100");
     EXPECT_EQ(o.status, 2) << bad;
-    EXPECT_NE(
-        o.output.find(std::string("max_condition = ") + bad + " must be 0 (no stop) or a finite number"),
-        std::string::npos)
+    EXPECT_NE(o.output.find(std::string("max_condition = ") + bad +
+                            " must be a finite number >= 1 (or 0 for no stop)"),
+              std::string::npos)
         << o.output;
   }
 }

@@ -385,14 +385,15 @@ TEST(Cmaes, InvalidOptionsThrowNamingTheField) {
   add("max_condition", [](CmaesOptions& o) { o.max_condition = std::numeric_limits<double>::infinity(); });
   add("max_condition", [](CmaesOptions& o) { o.max_condition = std::numeric_limits<double>::quiet_NaN(); });
   for (const Case& c : cases) {
-    std::string why;
+    Refusal why;
     EXPECT_FALSE(c.options.IsValid(&why)) << c.field;
-    EXPECT_NE(why.find(c.field), std::string::npos) << why;
+    EXPECT_EQ(why.field, c.field) << why.Text();
     try {
       Cmaes cma(Eigen::VectorXd::Zero(4), c.options);
       ADD_FAILURE() << "no throw for " << c.field;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(c.field), std::string::npos) << e.what();
+    } catch (const OptionError& e) {
+      EXPECT_EQ(e.type(), "CmaesOptions");
+      EXPECT_EQ(e.field(), c.field) << e.what();
     }
   }
   EXPECT_THROW(Cmaes(Eigen::VectorXd(), CmaesOptions{}), std::invalid_argument);
@@ -400,9 +401,12 @@ TEST(Cmaes, InvalidOptionsThrowNamingTheField) {
   EXPECT_TRUE(CmaesOptions{}.IsValid(nullptr));
   CmaesOptions o;
   o.max_condition = -1.0;
-  std::string why;
+  Refusal why;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why, "max_condition = -1 must be 0 (no stop) or a finite number >= 1 (a condition number)");
+  EXPECT_EQ(why.field, "max_condition");
+  EXPECT_EQ(why.key, "cmaes-max-cond");
+  EXPECT_EQ(why.value, "-1");
+  EXPECT_EQ(why.reason, "must be a finite number >= 1 (or 0 for no stop)");
   EXPECT_EQ(CmaesOptions{}.max_condition, 1e14);  // pycma's tolconditioncov
   for (const double fine : {0.0, 1.0, 1e14, 1e300}) {
     o.max_condition = fine;

@@ -159,10 +159,10 @@ TEST(SepCmaes, InvalidOptionsThrowNamingTheField) {
   try {
     SepCmaes sep(Eigen::VectorXd::Zero(3), o);
     ADD_FAILURE() << "no throw";
-  } catch (const std::invalid_argument& e) {
+  } catch (const OptionError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "CmaesOptions: max_condition = -1 must be 0 (no stop) or a finite number >= 1 (a condition "
-              "number)");
+              "CmaesOptions: max_condition = -1 must be a finite number >= 1 (or 0 for no stop)");
+    EXPECT_EQ(e.key(), "cmaes-max-cond");
   }
 }
 

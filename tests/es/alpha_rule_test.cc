@@ -80,9 +80,12 @@ TEST(AlphaRule, EmptyGroupNamesRoundTripAndOthersAreRefused) {
   EXPECT_THROW(EmptyGroupFromString("ignore"), std::invalid_argument);
   AlphaRuleOptions o;
   o.empty_group = static_cast<EmptyGroup>(5);
-  std::string why;
+  Refusal why;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why, "empty_group = 5 is not an EmptyGroup (favour or skip)");
+  EXPECT_EQ(why.field, "empty_group");
+  EXPECT_EQ(why.value, "5");
+  EXPECT_EQ(why.reason, "is not an EmptyGroup (favour or skip)");
+  EXPECT_EQ(why.key, "empty-group");
 }
 
 TEST(AlphaRule, OnProgressRisesOnImprovementAndFallsOtherwise) {
@@ -99,27 +102,42 @@ TEST(AlphaRule, OnProgressRisesOnImprovementAndFallsOtherwise) {
 // The whole reason is checked: the field, its value and the bound, not a field name that any message about
 // alpha could contain.
 TEST(AlphaRule, InvalidOptionsNameTheFieldAndValue) {
-  std::string why;
+  Refusal why;
   AlphaRuleOptions o;
   o.alpha_min = 0.8;  // above alpha_max = 0.7
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why, "alpha_min (0.8) must be <= alpha_max (0.7)");
+  EXPECT_EQ(why.field, "alpha_min");
+  EXPECT_EQ(why.value, "0.8");
+  EXPECT_EQ(why.reason, "must be <= alpha_max = 0.7");
+  EXPECT_EQ(why.key, "alpha-min");
   o = {};
   o.delta = 1.0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why, "delta = 1 must be > 1");
+  EXPECT_EQ(why.field, "delta");
+  EXPECT_EQ(why.value, "1");
+  EXPECT_EQ(why.reason, "must be a finite number > 1");
+  EXPECT_EQ(why.key, "delta");
   o = {};
   o.alpha_max = 1.0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why, "alpha_max (kappa1) = 1 must be in (0, 1)");
+  EXPECT_EQ(why.field, "alpha_max");
+  EXPECT_EQ(why.value, "1");
+  EXPECT_EQ(why.reason, "must be in (0, 1)");
+  EXPECT_EQ(why.key, "alpha-max");
   o = {};
   o.alpha_min = 0.0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why, "alpha_min (kappa2) = 0 must be in (0, 1)");
+  EXPECT_EQ(why.field, "alpha_min");
+  EXPECT_EQ(why.value, "0");
+  EXPECT_EQ(why.reason, "must be in (0, 1)");
+  EXPECT_EQ(why.key, "alpha-min");
   o = {};
   o.alpha0 = 1.5;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why, "alpha0 = 1.5 must be in (0, 1)");
+  EXPECT_EQ(why.field, "alpha0");
+  EXPECT_EQ(why.value, "1.5");
+  EXPECT_EQ(why.reason, "must be in (0, 1)");
+  EXPECT_EQ(why.key, "alpha0");
 }
 
 }  // namespace

@@ -400,7 +400,7 @@ TEST(AseboSampler, InvalidOptionsThrowNamingFieldAndValue) {
   EXPECT_EQ(message(o), "AseboSamplerOptions: min_components = 0 must be >= 1");
   o = {};
   o.subspace_dim = 0;
-  EXPECT_EQ(message(o), "AseboSamplerOptions: subspace_dim (k) = 0 must be >= 1");
+  EXPECT_EQ(message(o), "AseboSamplerOptions: subspace_dim = 0 must be >= 1");
   o = {};
   o.warmup = 0;
   EXPECT_EQ(message(o), "AseboSamplerOptions: warmup = 0 must be >= 1");

@@ -408,10 +408,10 @@ TEST(GradientEs, InvalidOptionsThrowNamingFieldAndValue) {
   EXPECT_EQ(message(o), "GradientEsOptions: sigma = -1 must be a finite number > 0");
   o = {};
   o.num_directions = 0;
-  EXPECT_EQ(message(o), "GradientEsOptions: num_directions (P) = 0 must be >= 1");
+  EXPECT_EQ(message(o), "GradientEsOptions: num_directions = 0 must be >= 1");
   o = {};
   o.num_elite = 51;
-  EXPECT_EQ(message(o), "GradientEsOptions: num_elite (b) = 51 must be in [0, num_directions = 50]");
+  EXPECT_EQ(message(o), "GradientEsOptions: num_elite = 51 must be in [0, num_directions = 50]");
   StepOptions s;
   s.learning_rate = -0.1;
   EXPECT_EQ(message({}, s), "StepOptions: learning_rate = -0.1 must be a finite number > 0");
@@ -423,15 +423,19 @@ TEST(GradientEs, InvalidOptionsThrowNamingFieldAndValue) {
 TEST(GradientEs, NormalizationOutsideTheEnumIsRefusedNamingTheValue) {
   GradientEsOptions o;
   o.normalization = static_cast<Normalization>(9);
-  std::string why;
+  Refusal why;
   EXPECT_FALSE(o.IsValid(kN, &why));
-  EXPECT_EQ(why, "normalization = 9 is not a Normalization (gaussian or exact-norm)");
+  EXPECT_EQ(why.field, "normalization");
+  EXPECT_EQ(why.value, "9");
+  EXPECT_EQ(why.reason, "is not a Normalization (gaussian or exact-norm)");
+  EXPECT_EQ(why.key, "normalization");
   try {
     MakeVanillaEs(Eigen::VectorXd::Zero(kN), VanillaEsOptions{o, {}}, Table());
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "GradientEsOptions: normalization = 9 is not a Normalization (gaussian or exact-norm)");
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.type(), "GradientEsOptions");
+    EXPECT_EQ(e.field(), "normalization");
+    EXPECT_EQ(e.value(), "9");
   }
   StepOptions step;
   step.kind = static_cast<StepKind>(3);

@@ -302,17 +302,17 @@ TEST(GuidedSampler, InvalidOptionsThrowNamingFieldAndValue) {
     return testing::InvalidArgumentMessage([&] { GuidedSampler s(n, o); });
   };
   GuidedOptions o = Options(1.5);
-  EXPECT_EQ(message(o), "GuidedOptions: alpha (a) = 1.5 must be in [0, 1]");
+  EXPECT_EQ(message(o), "GuidedOptions: alpha = 1.5 must be in [0, 1]");
   o = Options(0.5);
   o.subspace_dim = 0;
-  EXPECT_EQ(message(o), "GuidedOptions: subspace_dim (k) = 0 must be >= 1");
+  EXPECT_EQ(message(o), "GuidedOptions: subspace_dim = 0 must be >= 1");
   o = Options(0.5);
   o.warmup = 1;
   EXPECT_EQ(message(o),
-            "GuidedOptions: warmup (Tw) = 1 must be >= subspace_dim (k) = " + std::to_string(o.subspace_dim));
+            "GuidedOptions: warmup = 1 must be >= subspace_dim = " + std::to_string(o.subspace_dim));
   o = Options(0.5);
   o.subspace_dim = o.warmup = 1'000'000'000;  // rejected before anything is allocated
-  EXPECT_EQ(message(o), "GuidedOptions: subspace_dim (k) = 1000000000 must be < the dimension n = 10");
+  EXPECT_EQ(message(o), "GuidedOptions: subspace_dim = 1000000000 must be < the dimension n = 10");
   GuidedSampler s(kN, Options(0.5));
   EXPECT_THROW(s.SetSurrogates(Eigen::MatrixXd::Ones(kN + 1, 1)), std::invalid_argument);
   EXPECT_THROW(s.SetSurrogates(Eigen::MatrixXd::Constant(kN, 1, NAN)), std::invalid_argument);

@@ -163,33 +163,37 @@ TEST(SelfGuidedSampler, InvalidOptionsThrowNamingTheField) {
   };
   SelfGuidedOptions o;
   o.subspace_dim = 0;
-  EXPECT_EQ(message(o, 100), "SelfGuidedOptions: subspace_dim (k) = 0 must be >= 1");
+  EXPECT_EQ(message(o, 100), "SelfGuidedOptions: subspace_dim = 0 must be >= 1");
   o = {};
-  EXPECT_EQ(message(o, 20), "SelfGuidedOptions: subspace_dim (k) = 20 must be < the dimension n = 20");
+  EXPECT_EQ(message(o, 20), "SelfGuidedOptions: subspace_dim = 20 must be < the dimension n = 20");
   o = {};
   o.warmup = 5;
-  EXPECT_EQ(message(o, 100), "SelfGuidedOptions: warmup (Tw) = 5 must be >= subspace_dim (k) = 20");
+  EXPECT_EQ(message(o, 100), "SelfGuidedOptions: warmup = 5 must be >= subspace_dim = 20");
   o = {};
   o.alpha.alpha_min = 0.9;
-  EXPECT_EQ(message(o, 100), "SelfGuidedOptions: alpha_min (0.9) must be <= alpha_max (0.7)");
+  EXPECT_EQ(message(o, 100), "SelfGuidedOptions: alpha.alpha_min = 0.9 must be <= alpha_max = 0.7");
   o = {};
   o.alpha.delta = 0.99;
-  EXPECT_EQ(message(o, 100), "SelfGuidedOptions: delta = 0.99 must be > 1");
+  EXPECT_EQ(message(o, 100), "SelfGuidedOptions: alpha.delta = 0.99 must be a finite number > 1");
 }
 
 // An exploration cast in from an integer would draw full-space directions while ToString named it complement.
 TEST(SelfGuidedSampler, ExplorationOutsideTheEnumIsRefusedNamingTheValue) {
   SelfGuidedOptions o;
   o.exploration = static_cast<Exploration>(2);
-  std::string why;
+  Refusal why;
   EXPECT_FALSE(o.IsValid(100, &why));
-  EXPECT_EQ(why, "exploration = 2 is not an Exploration (full or complement)");
+  EXPECT_EQ(why.field, "exploration");
+  EXPECT_EQ(why.value, "2");
+  EXPECT_EQ(why.reason, "is not an Exploration (full or complement)");
+  EXPECT_EQ(why.key, "exploration");
   try {
     SelfGuidedSampler s(100, o);
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "SelfGuidedOptions: exploration = 2 is not an Exploration (full or complement)");
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.type(), "SelfGuidedOptions");
+    EXPECT_EQ(e.field(), "exploration");
+    EXPECT_EQ(e.value(), "2");
   }
   o.exploration = Exploration::kComplement;
   EXPECT_TRUE(o.IsValid(100, &why));
@@ -371,14 +375,17 @@ TEST(SelfGuidedSampler, BlendMovesAlphaWithTheBestValueAndFallsBackBelowOnePerce
 TEST(SelfGuidedSampler, BlendNeedsFullSpaceExplorationAndNamesParse) {
   SelfGuidedOptions o = BlendOptions(0.5, 0.1);
   o.exploration = Exploration::kComplement;
-  std::string why;
+  Refusal why;
   EXPECT_FALSE(o.IsValid(kN, &why));
-  EXPECT_EQ(why,
-            "mixing = blend takes its other part from the full space: exploration = complement must be full");
+  EXPECT_EQ(why.field, "exploration");
+  EXPECT_EQ(why.value, "complement");
+  EXPECT_EQ(why.reason, "must be full with mixing = blend (it takes its other part from the full space)");
   o = BlendOptions(0.5, 0.1);
   o.mixing = static_cast<Mixing>(4);
   EXPECT_FALSE(o.IsValid(kN, &why));
-  EXPECT_EQ(why, "mixing = 4 is not a Mixing (choose or blend)");
+  EXPECT_EQ(why.field, "mixing");
+  EXPECT_EQ(why.value, "4");
+  EXPECT_EQ(why.reason, "is not a Mixing (choose or blend)");
   for (Mixing m : {Mixing::kChoose, Mixing::kBlend}) EXPECT_EQ(MixingFromString(ToString(m)), m);
   EXPECT_THROW(MixingFromString("mix"), std::invalid_argument);
 }

@@ -113,19 +113,28 @@ TEST(StepRule, AdamMatchesTheFormulasOverManySteps) {
 }
 
 TEST(StepRule, InvalidOptionsNameTheField) {
-  std::string why;
+  Refusal why;
   StepOptions o;
   o.learning_rate = 0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why, "learning_rate = 0 must be a finite number > 0");
+  EXPECT_EQ(why.field, "learning_rate");
+  EXPECT_EQ(why.value, "0");
+  EXPECT_EQ(why.reason, "must be a finite number > 0");
+  EXPECT_EQ(why.key, "lr");
   o = {};
   o.momentum = 1.0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why, "momentum = 1 must be in [0, 1)");
+  EXPECT_EQ(why.field, "momentum");
+  EXPECT_EQ(why.value, "1");
+  EXPECT_EQ(why.reason, "must be in [0, 1)");
+  EXPECT_EQ(why.key, "momentum");
   o = {};
   o.beta2 = -0.5;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why, "beta2 = -0.5 must be in [0, 1)");
+  EXPECT_EQ(why.field, "beta2");
+  EXPECT_EQ(why.value, "-0.5");
+  EXPECT_EQ(why.reason, "must be in [0, 1)");
+  EXPECT_EQ(why.key, "adam-beta2");
   try {
     StepKindFromString("rmsprop");
     ADD_FAILURE() << "no exception";
@@ -214,18 +223,24 @@ TEST(StepRule, AdamFollowsTheSameStepsAtExtremeScales) {
 TEST(StepRule, KindOutsideTheEnumIsRefusedNamingTheValue) {
   StepOptions o;
   o.kind = static_cast<StepKind>(7);
-  std::string why;
+  Refusal why;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why, "kind = 7 is not a StepKind (sgd, momentum or adam)");
+  EXPECT_EQ(why.field, "kind");
+  EXPECT_EQ(why.value, "7");
+  EXPECT_EQ(why.reason, "is not a StepKind (sgd, momentum or adam)");
+  EXPECT_EQ(why.key, "step");
   try {
     StepRule rule(3, o);
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const OptionError& e) {
     EXPECT_EQ(std::string(e.what()), "StepOptions: kind = 7 is not a StepKind (sgd, momentum or adam)");
+    EXPECT_EQ(e.key(), "step");
   }
   o.kind = static_cast<StepKind>(-1);
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why, "kind = -1 is not a StepKind (sgd, momentum or adam)");
+  EXPECT_EQ(why.field, "kind");
+  EXPECT_EQ(why.value, "-1");
+  EXPECT_EQ(why.reason, "is not a StepKind (sgd, momentum or adam)");
   for (StepKind kind : {StepKind::kSgd, StepKind::kMomentum, StepKind::kAdam}) {
     o.kind = kind;
     EXPECT_TRUE(o.IsValid(&why)) << ToString(kind);

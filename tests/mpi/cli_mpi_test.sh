@@ -134,7 +134,7 @@ case "$case_name" in
     "${mpirun[@]}" -np 2 "$sges" run --config bad.json > c.log 2>&1
     status=$?
     [[ $status == 2 ]] || fail "config: exit status $status, expected 2: $(cat c.log)"
-    expected="sges: --config: 'bad.json': --pop: GradientEsOptions: num_directions (P) = 0 must be >= 1"
+    expected="sges: --config: 'bad.json': --pop: GradientEsOptions: num_directions = 0 must be >= 1"
     [[ $(grep -cF -- "$expected" c.log) == 1 ]] || fail "config: not printed exactly once: $(cat c.log)"
     if grep -q "^sges: rank" c.log; then fail "config: the ranks' messages differ: $(cat c.log)"; fi
     ;;

@@ -61,8 +61,8 @@ TEST(PaperOptions, TrainerHasThePresetsBudget) {
   EXPECT_EQ(t.max_iterations, 600);
   EXPECT_EQ(t.eval_every, TrainerOptions{}.eval_every);
   EXPECT_EQ(t.eval_episodes, TrainerOptions{}.eval_episodes);
-  std::string why;
-  EXPECT_TRUE(t.IsValid(&why)) << why;
+  Refusal why;
+  EXPECT_TRUE(t.IsValid(&why)) << why.Text();
 }
 
 TEST(PaperOptions, EveryPresetGivesOptionsTheFactoriesAccept) {
@@ -75,8 +75,8 @@ TEST(PaperOptions, EveryPresetGivesOptionsTheFactoriesAccept) {
     v.es.noise_table_size = NoiseTable::kBlockSize;
     EXPECT_NO_THROW(MakeSges(x0, s)) << p.env;
     EXPECT_NO_THROW(MakeVanillaEs(x0, v)) << p.env;
-    std::string why;
-    EXPECT_TRUE(PaperTrainerOptions(p, 1).IsValid(&why)) << p.env << ": " << why;
+    Refusal why;
+    EXPECT_TRUE(PaperTrainerOptions(p, 1).IsValid(&why)) << p.env << ": " << why.Text();
   }
 }
 

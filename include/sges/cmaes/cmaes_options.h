@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <string>
 
+#include "sges/core/options_description.h"
+
 namespace sges {
 
 /// Options shared by Cmaes and SepCmaes; zero values are "derive from n" as documented per field.
@@ -18,8 +20,10 @@ struct CmaesOptions {
   /// Stop (StopReason) once the condition number of C exceeds this, pycma's tolconditioncov; 0: never.
   double max_condition = 1e14;
 
+  /// Returns the description of the fields: keys, docs, defaults and checks.
+  static const OptionsDescription<CmaesOptions>& Description();
   /// Returns true if usable; otherwise writes the offending field and its value to why.
-  bool IsValid(std::string* why) const;
+  bool IsValid(Refusal* why = nullptr) const;
   /// Returns lambda for dimension n (population, or 4 + floor(3 ln n) if it is 0).
   int ResolvedPopulation(int n) const;
   /// Returns sigma0 for dimension n (sigma0, or 0.01 / sqrt(n) if it is 0).

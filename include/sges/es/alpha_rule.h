@@ -4,6 +4,8 @@
 #include <optional>
 #include <string>
 
+#include "sges/core/options_description.h"
+
 namespace sges {
 
 /// What the alpha rule does in an iteration where one group of directions is empty.
@@ -26,8 +28,10 @@ struct AlphaRuleOptions {
   bool adaptive = true;    ///< false keeps alpha at alpha0 (the fixed-alpha ablation of Fig. 4a).
   EmptyGroup empty_group = EmptyGroup::kFavour;  ///< The update when a group is empty.
 
+  /// Returns the description of the fields: keys, docs, defaults and checks.
+  static const OptionsDescription<AlphaRuleOptions>& Description();
   /// Returns true if the options are usable; otherwise writes the offending field and value to why.
-  bool IsValid(std::string* why) const;
+  bool IsValid(Refusal* why = nullptr) const;
 };
 
 /// Returns the next alpha from the mean min(f+, f-) of the subspace group and of the other group.

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "sges/core/options_description.h"
 #include "sges/es/decayed_covariance.h"
 #include "sges/es/direction_sampler.h"
 
@@ -52,8 +53,10 @@ struct AseboSamplerOptions {
   double truncation = 1e-3;  ///< Covariance truncation budget (DecayedCovariance).
   bool fixed_norm = true;    ///< Rescale every direction to norm sqrt(n), as ASEBO does.
 
+  /// Returns the description of the fields: keys, docs, defaults and checks.
+  static const OptionsDescription<AseboSamplerOptions>& Description();
   /// Returns true if usable for dimension n; otherwise writes the offending field and value to why.
-  bool IsValid(int n, std::string* why) const;
+  bool IsValid(int n, Refusal* why = nullptr) const;
 };
 
 /// ASEBO's sampler: r principal components of C <- lambda C + (1 - lambda) g g^T explaining `threshold`

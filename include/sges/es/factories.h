@@ -3,8 +3,8 @@
 
 #include <memory>
 
-#include "sges/es/gradient_es.h"
 #include "sges/es/asebo_sampler.h"
+#include "sges/es/gradient_es.h"
 #include "sges/es/guided_sampler.h"
 #include "sges/es/self_guided_sampler.h"
 
@@ -14,6 +14,9 @@ namespace sges {
 struct VanillaEsOptions {
   GradientEsOptions es;  ///< Estimator options (seed, P, sigma, ...).
   StepOptions step;      ///< Step rule.
+
+  /// Returns the description of the fields of all parts, under the keys of their own descriptions.
+  static const OptionsDescription<VanillaEsOptions>& Description();
 };
 
 /// Options of SGES.
@@ -21,6 +24,9 @@ struct SgesOptions {
   GradientEsOptions es;       ///< Estimator options (seed, P, sigma, ...).
   SelfGuidedOptions sampler;  ///< Subspace size, warm-up, exploration, alpha rule.
   StepOptions step;           ///< Step rule.
+
+  /// Returns the description of the fields of all parts, under the keys of their own descriptions.
+  static const OptionsDescription<SgesOptions>& Description();
 };
 
 /// Options of Guided ES.
@@ -28,6 +34,9 @@ struct GuidedEsOptions {
   GradientEsOptions es;   ///< Estimator options (seed, P, sigma, ...).
   GuidedOptions sampler;  ///< Subspace size, warm-up, a, surrogate source.
   StepOptions step;       ///< Step rule.
+
+  /// Returns the description of the fields of all parts, under the keys of their own descriptions.
+  static const OptionsDescription<GuidedEsOptions>& Description();
 };
 
 /// Options of ASEBO.
@@ -35,6 +44,9 @@ struct AseboOptions {
   GradientEsOptions es;         ///< Estimator options (seed, P during the warm-up, sigma, ...).
   AseboSamplerOptions sampler;  ///< Memory k, warm-up, explained-variance threshold, ratio rule, ...
   StepOptions step;             ///< Step rule.
+
+  /// Returns the description of the fields of all parts, under the keys of their own descriptions.
+  static const OptionsDescription<AseboOptions>& Description();
 };
 
 /// Builds Vanilla ES (GradientEs + IsotropicSampler) at x0; throws std::invalid_argument on bad options.

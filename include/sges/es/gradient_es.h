@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sges/core/noise_table.h"
+#include "sges/core/options_description.h"
 #include "sges/es/direction_sampler.h"
 #include "sges/es/step_rule.h"
 #include "sges/strategy.h"
@@ -24,8 +25,10 @@ struct GradientEsOptions {
   Normalization normalization = Normalization::kGaussian;    ///< How directions are scaled.
   std::int64_t noise_table_size = NoiseTable::kDefaultSize;  ///< Entries of the shared noise table.
 
+  /// Returns the description of the fields: keys, docs, defaults and checks.
+  static const OptionsDescription<GradientEsOptions>& Description();
   /// Returns true if usable for dimension n; otherwise writes the offending field and value to why.
-  bool IsValid(int n, std::string* why) const;
+  bool IsValid(int n, Refusal* why = nullptr) const;
 };
 
 /// The antithetic ES loop: Ask draws P directions from the sampler and asks for x +/- sigma eps; Tell
@@ -105,7 +108,7 @@ class GradientEs final : public Strategy {
   CandidateBatch probe_batch_;
   Eigen::VectorXd estimate_;
   Eigen::VectorXd next_estimate_;  // Tell's estimate, swapped into estimate_ once it is known to be finite
-  std::vector<double> weights_;  // Estimate's weight per kept direction
+  std::vector<double> weights_;    // Estimate's weight per kept direction
   std::vector<double> best_;
   std::vector<int> order_;
   Eigen::VectorXd scratch_;

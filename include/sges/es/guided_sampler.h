@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sges/core/options_description.h"
 #include "sges/es/direction_sampler.h"
 #include "sges/es/gradient_archive.h"
 
@@ -24,8 +25,10 @@ struct GuidedOptions {
   /// Optional: called at every Ask with the iteration; surrogates it returns replace the archive.
   SurrogateSource surrogates;
 
+  /// Returns the description of the fields: keys, docs, defaults and checks.
+  static const OptionsDescription<GuidedOptions>& Description();
   /// Returns true if usable for dimension n; otherwise writes the offending field and value to why.
-  bool IsValid(int n, std::string* why) const;
+  bool IsValid(int n, Refusal* why = nullptr) const;
 };
 
 /// Draws eps = sqrt(a) e + sqrt(n (1 - a) / r) U z, e ~ N(0, I_n), z ~ N(0, I_r) (noise-table slices).

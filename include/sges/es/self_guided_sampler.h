@@ -44,8 +44,10 @@ struct SelfGuidedOptions {
   /// direction and leaves alpha unchanged.
   bool feedback_lag = false;
 
+  /// Returns the description of the fields: keys, docs, defaults and checks.
+  static const OptionsDescription<SelfGuidedOptions>& Description();
   /// Returns true if usable for dimension n; otherwise writes the offending field and value to why.
-  bool IsValid(int n, std::string* why) const;
+  bool IsValid(int n, Refusal* why = nullptr) const;
 };
 
 /// Draws each direction from span(U) with probability alpha, otherwise from the complement or full space.

@@ -7,6 +7,8 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
+#include "sges/core/options_description.h"
+
 namespace sges {
 
 /// The kinds of step rule.
@@ -30,8 +32,10 @@ struct StepOptions {
   double beta2 = 0.999;            ///< Adam's second-moment decay.
   double epsilon = 1e-8;           ///< Adam's denominator guard.
 
+  /// Returns the description of the fields: keys, docs, defaults and checks.
+  static const OptionsDescription<StepOptions>& Description();
   /// Returns true if usable; otherwise writes the offending field and value to why.
-  bool IsValid(std::string* why) const;
+  bool IsValid(Refusal* why = nullptr) const;
 };
 
 /// Moves the iterate against a gradient estimate; holds the rule's moments.

@@ -8,6 +8,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
+#include "sges/core/options_description.h"
 #include "sges/eval/evaluator.h"
 #include "sges/loop/loop.h"
 #include "sges/rl/environment.h"
@@ -27,8 +28,10 @@ struct TrainerOptions {
   int episode_steps = 0;            ///< Step cap of an episode (0: the task's limit, 1000).
   PairResets pair_resets = PairResets::kShared;  ///< Where the members of a training pair start.
 
+  /// Returns the description of the fields: keys, docs, defaults and checks.
+  static const OptionsDescription<TrainerOptions>& Description();
   /// Returns true if usable; otherwise writes the offending field and value to why.
-  bool IsValid(std::string* why) const;
+  bool IsValid(Refusal* why = nullptr) const;
 };
 
 /// Mean, spread and extremes of evaluation returns.
