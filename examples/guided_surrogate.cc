@@ -75,7 +75,7 @@ sges::GuidedEsOptions Options(double learning_rate) {
   o.es.seed = 1;
   o.es.num_directions = kPairs;
   o.es.sigma = 0.01;
-  o.sampler.alpha = 0.5;  // half of E|eps|^2 in the surrogate's direction
+  o.sampler.isotropic_weight = 0.5;  // half of E|eps|^2 in the surrogate's direction
   o.step.learning_rate = learning_rate;
   return o;
 }

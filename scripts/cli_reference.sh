@@ -87,7 +87,7 @@ suits a function depends on the function; see "How to choose sigma and eta" in t
 `--out DIR` writes `DIR/history.csv`, `DIR/config.json` and `DIR/checkpoint.ckpt`. The history has one row
 per iteration (`iteration,evaluations,loss,alpha,subspace_fraction,cosine,variance,seconds`), appended and
 flushed as the run goes. `--resume PATH` continues a run from its checkpoint; a larger `--budget` or
-`--max-iterations` extends it. Flags that only one algorithm reads (`--cmaes-*`, `--ges-alpha`,
+`--max-iterations` extends it. Flags that only one algorithm reads (`--cmaes-*`, `--lambda`, `--ges-isotropic-weight`,
 `--asebo-*`) are checked but ignored by the others.
 
 EOF

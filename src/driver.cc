@@ -37,7 +37,7 @@ bool RunOptions::IsValid(std::string* why) const {
   for (std::size_t i = 0; i < observers.size(); ++i) {
     if (!observers[i]) return fail("observers[" + Str(static_cast<std::int64_t>(i)) + "] is null");
   }
-  if (non_finite != NonFinitePolicy::kStop && non_finite != NonFinitePolicy::kSkipPair) {
+  if (non_finite != NonFinitePolicy::kStop && non_finite != NonFinitePolicy::kSkip) {
     return fail("non_finite = " + Str(static_cast<int>(non_finite)) +
                 " is not a NonFinitePolicy (stop or skip)");
   }

@@ -161,7 +161,7 @@ TEST(Minimize, SkipPolicyLeavesTheBadPairOut) {
   o.es.sigma = 0.01;
   RunOptions run;
   run.max_evaluations = 400;
-  run.non_finite = NonFinitePolicy::kSkipPair;
+  run.non_finite = NonFinitePolicy::kSkip;
   const RunResult r = Minimize(f, Eigen::VectorXd::Ones(n), o, run, 1);
   EXPECT_EQ(r.termination, Termination::kBudgetExhausted);
   EXPECT_TRUE(r.final_x.allFinite());
@@ -239,7 +239,7 @@ TEST(Minimize, WrongSizedStartOrBadRunOptionsThrow) {
   }
 }
 
-// A policy cast in from an integer would behave as kSkipPair without saying so.
+// A policy cast in from an integer would behave as kSkip without saying so.
 TEST(Minimize, NonFinitePolicyOutsideTheEnumIsRefusedNamingTheValue) {
   const Sphere f(10);
   RunOptions run;
@@ -253,7 +253,7 @@ TEST(Minimize, NonFinitePolicyOutsideTheEnumIsRefusedNamingTheValue) {
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "RunOptions: non_finite = 4 is not a NonFinitePolicy (stop or skip)");
   }
-  run.non_finite = NonFinitePolicy::kSkipPair;
+  run.non_finite = NonFinitePolicy::kSkip;
   EXPECT_TRUE(run.IsValid(&why));
 }
 
@@ -290,7 +290,7 @@ TEST(Minimize, MinusInfinityAtTheIterateIsNoTargetReached) {
   EXPECT_EQ(r.termination, Termination::kNonFiniteValue);
   EXPECT_EQ(r.iterations, 1);
   EXPECT_NE(r.message.find("returned -inf at the iterate after iteration 1"), std::string::npos) << r.message;
-  run.non_finite = NonFinitePolicy::kSkipPair;
+  run.non_finite = NonFinitePolicy::kSkip;
   EXPECT_EQ(Minimize(f, Eigen::VectorXd::Ones(4), o, run).termination, Termination::kBudgetExhausted);
 }
 

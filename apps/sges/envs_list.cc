@@ -12,8 +12,8 @@ void PrintEnvironments(std::ostream& out) {
 #if SGES_HAS_MUJOCO
   out << "environments (--env), the Gym v2 locomotion tasks on MuJoCo:\n";
   char line[256];
-  std::snprintf(line, sizeof(line), "  %-15s %5s %5s %10s %9s %8s\n", "name", "obs", "act", "frame_skip", "timestep",
-                "max_steps");
+  std::snprintf(line, sizeof(line), "  %-15s %5s %5s %10s %9s %8s\n", "name", "obs", "act", "frame_skip",
+                "timestep", "max_steps");
   out << line;
   for (const auto& e : mujoco::ListEnvironments()) {
     std::snprintf(line, sizeof(line), "  %-15s %5d %5d %10d %9g %8d\n", e.name.c_str(), e.observation_size,

@@ -72,7 +72,8 @@ std::vector<CLI::ConfigItem> JsonConfig::from_config(std::istream& input) const 
     }
     if (sub != nullptr) {
       const CLI::Option* option = sub->get_option_no_throw("--" + item.name);
-      if (option != nullptr && option->empty()) sources_.try_emplace("--" + item.name, name);
+      // Under the option's own name, which messages use, also for an earlier name the file gives it by.
+      if (option != nullptr && option->empty()) sources_.try_emplace("--" + option->get_single_name(), name);
     }
     items.push_back(std::move(item));
   }

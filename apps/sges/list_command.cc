@@ -18,8 +18,9 @@ void AddListCommand(CLI::App* app, CommandAction* action) {
       if (all || *what == "algorithms") {
         std::cout << "algorithms (--algo):\n";
         for (const auto& e : Algorithms()) std::printf("  %-10s %s\n", e.name.c_str(), e.description.c_str());
-        std::cout << "  defaults (the paper's black-box setting): --pop 50 --k 20 --warmup k --sigma 0.01/sqrt(n)"
-                     " --lr 0.5/n --alpha0 0.5 --delta 1.005 --alpha-min 0.3 --alpha-max 0.7 --exploration full\n";
+        std::cout
+            << "  defaults (the paper's black-box setting): --pop 50 --k 20 --warmup k --sigma 0.01/sqrt(n)"
+               " --lr 0.5/n --alpha0 0.5 --delta 1.005 --alpha-min 0.3 --alpha-max 0.7 --exploration full\n";
       }
       if (all || *what == "functions") {
         std::cout << "functions (--func), Nevergrad 0.3.0 forms, default --dim 1000 --budget 100000:\n";

@@ -36,7 +36,7 @@ O EsOptions(const StrategySettings& s) {
   return o;
 }
 
-// CMA-ES: lambda = 2 * pop (P antithetic pairs are 2P evaluations) unless --cmaes-pop gives it (its 0 means
+// CMA-ES: lambda = 2 * pop (P antithetic pairs are 2P evaluations) unless --lambda gives it (its 0 means
 // 2 * pop here too, as config files have always recorded it), and sigma0 = the ES family's sigma.
 CmaesOptions CmaOptions(const StrategySettings& s) {
   CmaesOptions o;
@@ -79,11 +79,11 @@ StrategyFactory CmaFactory() {
   };
 }
 
-// CMA-ES's fields as the command line reads them: a --cmaes-pop of 0 is 2 * --pop.
+// CMA-ES's fields as the command line reads them: a --lambda of 0 is 2 * --pop.
 std::vector<OptionField> CmaFields() {
   std::vector<OptionField> fields = CmaesOptions::Description().fields();
   for (OptionField& f : fields) {
-    if (f.key == "cmaes-pop") f.range.special_meaning = "2 * --pop";
+    if (f.key == "lambda") f.range.special_meaning = "2 * --pop";
   }
   return fields;
 }
@@ -100,10 +100,10 @@ const std::vector<AlgorithmEntry>& Algorithms() {
        GuidedEsOptions::Description().fields(), EsFactory<GuidedEsOptions>(MakeGuidedEs)},
       {"asebo", "ASEBO: directions around the principal subspace of a decayed gradient covariance",
        AseboOptions::Description().fields(), EsFactory<AseboOptions>(MakeAsebo)},
-      {"cmaes", "CMA-ES: full covariance, lambda = 2P, sigma0 = sigma, lazy eigendecomposition",
-       CmaFields(), CmaFactory<Cmaes>()},
-      {"sep-cmaes", "sep-CMA-ES: diagonal covariance, O(n lambda) per iteration",
-       CmaFields(), CmaFactory<SepCmaes>()},
+      {"cmaes", "CMA-ES: full covariance, lambda = 2P, sigma0 = sigma, lazy eigendecomposition", CmaFields(),
+       CmaFactory<Cmaes>()},
+      {"sep-cmaes", "sep-CMA-ES: diagonal covariance, O(n lambda) per iteration", CmaFields(),
+       CmaFactory<SepCmaes>()},
   };
   return entries;
 }

@@ -100,7 +100,7 @@ int Run(const RunFlags& flags) {
   if (flags.non_finite == "stop") {
     policy = NonFinitePolicy::kStop;
   } else if (flags.non_finite == "skip") {
-    policy = NonFinitePolicy::kSkipPair;
+    policy = NonFinitePolicy::kSkip;
   } else {
     throw UsageError("--non-finite: unknown value '" + flags.non_finite + "' (expected stop or skip)");
   }
@@ -297,7 +297,7 @@ int Run(const RunFlags& flags) {
 namespace {
 // The defaults of `sges run` that follow from the dimension (registry.h), as --help shows them.
 const std::map<std::string, std::string> kDerivedDefaults = {
-    {"sigma", "0.01/sqrt(n)"}, {"lr", "0.5/n"}, {"warmup", "k"}, {"cmaes-pop", "2 * --pop"}};
+    {"sigma", "0.01/sqrt(n)"}, {"lr", "0.5/n"}, {"warmup", "k"}, {"lambda", "2 * --pop"}};
 }  // namespace
 
 void AddRunCommand(CLI::App* app, CommandAction* action) {

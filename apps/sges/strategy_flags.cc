@@ -29,7 +29,9 @@ void OptionFlags::Add(CLI::App* app, const std::vector<OptionField>& fields,
     if (known) continue;
     auto flag = std::make_unique<Flag>();
     flag->field = field;
-    const std::string name = "--" + field.key;
+    std::string name = "--" + field.key;
+    for (const std::string& alias : field.aliases)
+      name += ",--" + alias;  // renamed: the old flag still works
     const auto given_default = defaults.find(field.key);
     const std::string shown =
         given_default != defaults.end() ? given_default->second : ToText(field.default_value);

@@ -14,9 +14,9 @@ const OptionsDescription<CmaesOptions>& CmaesOptions::Description() {
   static const auto d =
       OptionsDescription<O>("CmaesOptions")
           .Add(&O::seed, "seed", "seed", "Run seed: every candidate is a function of it")
-          .Add(&O::population, "population", "cmaes-pop",
-               "CMA-ES population lambda (candidates per iteration)",
+          .Add(&O::population, "population", "lambda", "CMA-ES population lambda: candidates per iteration",
                NumberRange::AtLeast(2).Or(0, "4 + floor(3 ln n)"))
+          .Alias("cmaes-pop")
           .Add(&O::sigma0, "sigma0", "sigma", "Initial step size sigma0",
                NumberRange::Above(0).Or(0, "0.01 / sqrt(n)"))
           .Add(&O::active, "active", "cmaes-active", "CMA-ES: negative weights for the lambda - mu worst")

@@ -47,8 +47,10 @@ const OptionsDescription<AseboSamplerOptions>& AseboSamplerOptions::Description(
                NumberRange{.min = 0, .max = 1, .min_open = true})
           .Add(&O::min_components, "min_components", "asebo-min-components",
                "ASEBO: at least this many components", NumberRange::AtLeast(1))
-          .Add(&O::alpha0, "alpha0", "asebo-alpha0", "ASEBO: a after the warm-up",
+          .Add(&O::isotropic_weight0, "isotropic_weight0", "asebo-isotropic-weight0",
+               "ASEBO: isotropic weight a after the warm-up",
                NumberRange{.min = 0, .max = 1, .min_open = true})
+          .Alias("asebo-alpha0")
           .AddChoice(&O::ratio, "ratio", "asebo-ratio",
                      "ASEBO: a from in-over-out (the SGES paper) or out-over-in (ASEBO)", kRatios.type,
                      kRatios.values)
@@ -74,7 +76,7 @@ AseboSampler::AseboSampler(int n, const AseboSamplerOptions& options)
     : n_(n),
       options_(internal::Validated("AseboSamplerOptions", options, n)),
       cov_(n, 1.0 - 1.0 / options.subspace_dim, options.truncation, options.min_components),
-      a_(options.alpha0) {}
+      a_(options.isotropic_weight0) {}
 
 int AseboSampler::NumDirections(int requested) const {
   return mode_ == AseboMode::kWarmup || r_ == 0 ? requested : r_;

@@ -14,7 +14,7 @@ inline void AppendBufferColumns(int m, int n, Normalization normalization, Direc
   for (int i = 0; i < m; ++i) {
     out->raw.push_back(out->buffer.col(i).data());
     out->scale.push_back(exact ? std::sqrt(static_cast<double>(n)) / out->buffer.col(i).norm() : 1.0);
-    out->origin.push_back(Origin::kFull);
+    out->origin.push_back(Origin::kFullSpace);
   }
 }
 

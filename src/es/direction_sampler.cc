@@ -79,7 +79,7 @@ void AppendFullSpaceDirection(const double* raw, const SampleRequest& request, i
   }
   out->raw.push_back(raw);
   out->scale.push_back(scale);
-  out->origin.push_back(Origin::kFull);
+  out->origin.push_back(Origin::kFullSpace);
 }
 
 void AppendFullSpaceDirections(const SampleRequest& request, const TableSlices& slices, int n,

@@ -12,7 +12,7 @@ namespace sges {
 namespace {
 const internal::EnumNames<Origin> kOrigins{
     "Origin",
-    {{Origin::kFull, "full"}, {Origin::kSubspace, "subspace"}, {Origin::kComplement, "complement"}}};
+    {{Origin::kFullSpace, "full"}, {Origin::kSubspace, "subspace"}, {Origin::kComplement, "complement"}}};
 const internal::EnumNames<Normalization> kNormalizations{
     "Normalization", {{Normalization::kGaussian, "gaussian"}, {Normalization::kExactNorm, "exact-norm"}}};
 }  // namespace

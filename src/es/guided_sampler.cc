@@ -24,8 +24,10 @@ const OptionsDescription<GuidedOptions>& GuidedOptions::Description() {
                NumberRange::AtLeast(1))
           .Add(&O::warmup, "warmup", "warmup", "Warm-up iterations Tw >= k of plain ES",
                NumberRange::AtLeast(1))
-          .Add(&O::alpha, "alpha", "ges-alpha", "Guided ES: weight a of the isotropic part",
-               NumberRange::Closed(0, 1));
+          .Add(&O::isotropic_weight, "isotropic_weight", "ges-isotropic-weight",
+               "Guided ES: weight a of the isotropic part (1 - a goes to the subspace)",
+               NumberRange::Closed(0, 1))
+          .Alias("ges-alpha");
   return d;
 }
 
@@ -45,7 +47,7 @@ bool GuidedSampler::subspace_active() const {
 
 int GuidedSampler::subspace_rank() const { return subspace_active() ? guide().rank() : 0; }
 
-double GuidedSampler::alpha() const { return subspace_active() ? 1.0 - options_.alpha : 0.0; }
+double GuidedSampler::alpha() const { return subspace_active() ? 1.0 - options_.isotropic_weight : 0.0; }
 
 Eigen::MatrixXd GuidedSampler::Basis() const {
   if (!subspace_active()) return Eigen::MatrixXd(n_, 0);
@@ -92,14 +94,14 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
       ClearSurrogates();
     }
   }
-  if (!subspace_active() || options_.alpha == 1.0) {
+  if (!subspace_active() || options_.isotropic_weight == 1.0) {
     AppendFullSpaceDirections(request, TableSlices(request, n_), n_, out);
     return;
   }
   const GradientArchive& guide = this->guide();
   const int r = guide.rank();
   const int m = request.count;
-  const double a = options_.alpha;
+  const double a = options_.isotropic_weight;
   const double sub_scale = std::sqrt(static_cast<double>(n_) * (1.0 - a) / r);
   const double full_scale = std::sqrt(a);
   // All the noise of the m directions is one slice of the table, m (r + n) entries long (the slice of
@@ -130,11 +132,11 @@ void GuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) {
 }
 
 void GuidedSampler::ApplyInverseCovariance(Origin origin, Eigen::Ref<Eigen::VectorXd> v) const {
-  if (!subspace_active() || options_.alpha == 1.0) return;
+  if (!subspace_active() || options_.isotropic_weight == 1.0) return;
   // Cov(eps) = a I + b P_U with b = n (1 - a) / r, so Cov^-1 = (1/a) I + (1/(a + b) - 1/a) P_U; with a = 0
   // every direction lies in span(U) and the pseudo-inverse (1/b) P_U is used.
   const GradientArchive& guide = this->guide();
-  const double a = options_.alpha;
+  const double a = options_.isotropic_weight;
   const double b = static_cast<double>(n_) * (1.0 - a) / guide.rank();
   Eigen::VectorXd coords(guide.rank());
   guide.ProjectCoordinates(v, coords);

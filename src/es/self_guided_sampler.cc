@@ -159,7 +159,7 @@ void SelfGuidedSampler::Sample(const SampleRequest& request, DirectionSet* out) 
   const bool exact = request.normalization == Normalization::kExactNorm;
   int next_sub = 0, next_comp = num_sub;
   for (int i = first; i < out->size(); ++i) {
-    if (out->origin[i] == Origin::kFull) continue;
+    if (out->origin[i] == Origin::kFullSpace) continue;
     const int col = out->origin[i] == Origin::kSubspace ? next_sub++ : next_comp++;
     out->raw[i] = out->buffer.col(col).data();
     if (exact) {

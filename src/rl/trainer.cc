@@ -192,7 +192,7 @@ TrainRecord Trainer::Step() {
     // Rollout values pass to Tell as they are (a strategy skips a non-finite pair); the loss at the iterate
     // is not measured (the evaluation episodes are the policy's measure).
     loop_ = std::make_unique<Loop>(*strategy_, objective_, *evaluator_,
-                                   LoopSettings{NonFinitePolicy::kSkipPair, /*record_loss=*/false});
+                                   LoopSettings{NonFinitePolicy::kSkip, /*record_loss=*/false});
     loop_->Observe(rollouts_.get());
     loop_->Observe(evaluations_.get());
     loop_->Start();

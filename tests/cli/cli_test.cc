@@ -154,12 +154,13 @@ TEST(Cli, RefusedRunOptionsWriteNothing) {
            {"--target inf", "--target: inf must be a number below inf"},
            // options the algorithm does not use are checked all the same
            {"--algo es --alpha-max inf", "--alpha-max: AlphaRuleOptions: alpha_max = inf must be in (0, 1)"},
-           {"--algo sges --ges-alpha nan", "--ges-alpha: GuidedOptions: alpha = nan must be in [0, 1]"},
+           {"--algo sges --ges-alpha nan",  // the flag's earlier name
+            "--ges-isotropic-weight: GuidedOptions: isotropic_weight = nan must be in [0, 1]"},
            {"--algo cmaes --lr inf", "--lr: StepOptions: learning_rate = inf must be a finite number > 0"},
-           {"--algo cmaes --cmaes-pop -7",
-            "--cmaes-pop: CmaesOptions: population = -7 must be >= 2 (or 0 for 2 * --pop)"},
+           {"--algo cmaes --lambda -7",
+            "--lambda: CmaesOptions: population = -7 must be >= 2 (or 0 for 2 * --pop)"},
            {"--algo cmaes --cmaes-pop 1",
-            "--cmaes-pop: CmaesOptions: population = 1 must be >= 2 (or 0 for 2 * --pop)"},
+            "--lambda: CmaesOptions: population = 1 must be >= 2 (or 0 for 2 * --pop)"},
            {"--algo cmaes --pop 0", "--pop: GradientEsOptions: num_directions = 0 must be >= 1"},
            // sigma0 = 0 is the library's "default"; on the command line it ran silently
            {"--algo cmaes --sigma 0", "--sigma: sigma = 0 must be a finite number > 0"},
@@ -276,7 +277,7 @@ TEST(Cli, BadValueInAConfigExitsTwoNamingTheFile) {
                                          {R"("dim": -3)", "--dim: -3 must be >= 1"},
                                          {R"("seed": "x")", "--seed: 'x' must be a whole number"},
                                          {R"("algo": "cmaes", "cmaes-pop": 1, "dim": 5)",
-                                          "--cmaes-pop: CmaesOptions: population = 1 must be >= 2"},
+                                          "--lambda: CmaesOptions: population = 1 must be >= 2"},
                                          {R"("dim": 10, "k": 3, "variance-repeats": 1)",
                                           "--variance-repeats: 1 must be 0 (off) or >= 2"}}) {
     SCOPED_TRACE(c.options);
@@ -347,13 +348,14 @@ TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
            {R"("exploration": "bogus")", "--exploration: bogus not in {full,complement}"},
            {R"("algo": "bogus")", "--algo: bogus not in {es,sges,ges,asebo,cmaes,sep-cmaes}"},
            {R"("func": "ackley")", "--func: ackley not in {sphere,rosenbrock,rastrigin,lunacek}"},
-           {R"("algo": "ges", "ges-alpha": 2)", "--ges-alpha: GuidedOptions: alpha = 2 must be in [0, 1]"},
+           {R"("algo": "ges", "ges-alpha": 2)",
+            "--ges-isotropic-weight: GuidedOptions: isotropic_weight = 2 must be in [0, 1]"},
            {R"("algo": "asebo", "asebo-threshold": 1.5)",
             "--asebo-threshold: AseboSamplerOptions: threshold = 1.5 must be in (0, 1]"},
            {R"("algo": "asebo", "asebo-min-components": 0)",
             "--asebo-min-components: AseboSamplerOptions: min_components = 0 must be >= 1"},
            {R"("algo": "asebo", "asebo-alpha0": 0)",
-            "--asebo-alpha0: AseboSamplerOptions: alpha0 = 0 must be in (0, 1]"},
+            "--asebo-isotropic-weight0: AseboSamplerOptions: isotropic_weight0 = 0 must be in (0, 1]"},
            {R"("algo": "asebo", "asebo-truncation": 1)",
             "--asebo-truncation: AseboSamplerOptions: truncation = 1 must be in [0, 1)"},
            {R"("algo": "asebo", "asebo-ratio": "bogus")",

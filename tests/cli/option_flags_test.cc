@@ -132,7 +132,7 @@ TEST(OptionFlags, EveryStrategyFieldIsAFlagThatReachesConfigJsonAndNamesItselfWh
       if (f.key == "seed" || !seen.insert(f.key).second) continue;
       SCOPED_TRACE(a.name + " --" + f.key);
       EXPECT_TRUE(help.find("--" + f.key + " ") != std::string::npos ||
-                  help.find("--" + f.key + ",--no-" + f.key) != std::string::npos);
+                  help.find("--" + f.key + ",") != std::string::npos);
       std::string base = "run --algo " + a.name + " --func sphere --dim 30 --budget 40 --seed 1";
       if (f.key != "k") base += " --k 3";
       if (f.key != "pop") base += " --pop 4";
@@ -169,7 +169,7 @@ TEST(OptionFlags, TrainHasAFlagForEveryTrainerAndStrategyField) {
   for (const OptionField& f : fields) {
     if (f.key == "seed") continue;
     EXPECT_TRUE(help.find("--" + f.key + " ") != std::string::npos ||
-                help.find("--" + f.key + ",--no-" + f.key) != std::string::npos)
+                help.find("--" + f.key + ",") != std::string::npos)
         << f.key;
   }
 }

@@ -399,9 +399,12 @@ TEST_F(TrainCli, AlgorithmSettingsReachTheStrategy) {
   };
   // Each pair: the default and a setting of the same algorithm; after the 8 warm-up iterations they differ.
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"--algo ges", "--ges-alpha 0.2"}, {"--algo asebo", "--asebo-ratio out-over-in"},
-      {"--algo sges", "--step adam"},    {"--algo sges", "--pair-resets independent"},
-      {"--algo sges", "--mixing blend"}, {"--algo cmaes", "--eigen-gap 1"}};
+      {"--algo ges", "--ges-isotropic-weight 0.2"},
+      {"--algo asebo", "--asebo-ratio out-over-in"},
+      {"--algo sges", "--step adam"},
+      {"--algo sges", "--pair-resets independent"},
+      {"--algo sges", "--mixing blend"},
+      {"--algo cmaes", "--eigen-gap 1"}};
   for (const auto& [algo, setting] : cases) {
     SCOPED_TRACE(algo + " " + setting);
     const fs::path plain = Dir("settings_plain"), set = Dir("settings_set");
@@ -422,18 +425,29 @@ TEST_F(TrainCli, AlgorithmSettingsReachTheStrategy) {
   // A run recorded before these flags existed: neither its config nor its checkpoint has them.
   const fs::path old = Dir("settings_old");
   ASSERT_EQ(Sges(base + "--algo ges --iterations 2 --out " + old.string()).status, 0);
-  const std::vector<std::string> added = {
-      "step",         "ges-alpha",        "asebo-threshold", "asebo-min-components",
-      "asebo-ratio",  "asebo-complement", "asebo-alpha0",    "asebo-truncation",
-      "cmaes-pop",    "eigen-gap",        "cmaes-threads",   "noise-table",
-      "feedback-lag", "empty-group",      "pair-resets",     "mixing"};
+  const std::vector<std::string> added = {"step",
+                                          "ges-isotropic-weight",
+                                          "asebo-threshold",
+                                          "asebo-min-components",
+                                          "asebo-ratio",
+                                          "asebo-complement",
+                                          "asebo-isotropic-weight0",
+                                          "asebo-truncation",
+                                          "lambda",
+                                          "eigen-gap",
+                                          "cmaes-threads",
+                                          "noise-table",
+                                          "feedback-lag",
+                                          "empty-group",
+                                          "pair-resets",
+                                          "mixing"};
   nlohmann::json config = nlohmann::json::parse(sges_test::ReadFile(old / "config.json"));
   const std::string checkpoint = (old / "checkpoint.ckpt").string();
   nlohmann::json state = sges::ReadCheckpoint(checkpoint);
   for (const std::string& key : added) {  // those of them that a Guided ES run records
     EXPECT_EQ(config["options"].erase(key), state["options"].erase(key)) << key;
   }
-  EXPECT_FALSE(config["options"].contains("ges-alpha"));
+  EXPECT_FALSE(config["options"].contains("ges-isotropic-weight"));
   std::ofstream(old / "config.json", std::ios::trunc) << config.dump(2) << "\n";
   sges::WriteCheckpoint(checkpoint, state);
   sges_test::Outcome o = Sges("train --resume " + old.string() + " --iterations 3 --quiet");

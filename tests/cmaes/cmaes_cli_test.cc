@@ -47,7 +47,7 @@ TEST_P(CmaesCli, RunsAndItsConfigReRunsTheSameHistory) {
   EXPECT_EQ(first.size(), 302u);  // header, the start and 300 iterations
   std::ifstream config(dir / "run.config.json");
   const std::string text((std::istreambuf_iterator<char>(config)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("\"cmaes-pop\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"lambda\""), std::string::npos) << text;
   EXPECT_NE(text.find("\"eigen-gap\""), std::string::npos) << text;
   // The config re-runs the same history (with one thread for the products: the history is the same).
   const std::string again = (dir / "again.csv").string();
@@ -135,9 +135,8 @@ TEST(CmaesCliErrors, BadOptionsExitTwoNamingTheField) {
   Outcome o = Sges("run --algo cmaes --cmaes-pop 1 --seed 1 --dim 5 --budget 100");
   EXPECT_EQ(o.status, 2);
   // The CLI's bound, not the library's hint "(or 0 for 4 + floor(3 ln n))": --cmaes-pop 0 means 2 * --pop.
-  EXPECT_NE(
-      o.output.find("--cmaes-pop: CmaesOptions: population = 1 must be >= 2 (or 0 for 2 * --pop)"),
-      std::string::npos)
+  EXPECT_NE(o.output.find("--lambda: CmaesOptions: population = 1 must be >= 2 (or 0 for 2 * --pop)"),
+            std::string::npos)
       << o.output;
   EXPECT_EQ(o.output.find("floor(3 ln n)"), std::string::npos) << o.output;
   o = Sges("run --algo sep-cmaes --eigen-gap -3 --seed 1 --dim 5 --budget 100");

@@ -354,7 +354,7 @@ TEST(Cmaes, SkipPolicyRunsThroughNanRegions) {
   SerialEvaluator ev;
   RunOptions run;
   run.max_evaluations = 5'000;
-  run.non_finite = NonFinitePolicy::kSkipPair;
+  run.non_finite = NonFinitePolicy::kSkip;
   const RunResult r = Minimize(cma, f, ev, run);
   std::printf("sphere n=8 with a NaN half-space: final loss %.3g\n", r.final_loss);
   EXPECT_EQ(r.termination, Termination::kBudgetExhausted);

@@ -161,6 +161,33 @@ TEST(OptionsDescription, TwoFieldsWithOneKeyAreALogicError) {
   EXPECT_THROW(d.Add(&Two::b, "b", "x", "b"), std::logic_error);
 }
 
+// A renamed field keeps its old key: Set, SetText and FromJson take it, ToJson writes the new one.
+TEST(OptionsDescription, AnAliasIsTheFieldsEarlierKey) {
+  struct Renamed {
+    int lambda = 4;
+  };
+  const auto d = OptionsDescription<Renamed>("Renamed")
+                     .Add(&Renamed::lambda, "lambda", "lambda", "candidates", NumberRange::AtLeast(2))
+                     .Alias("pop");
+  Renamed o;
+  d.SetText(&o, "pop", "6");
+  EXPECT_EQ(o.lambda, 6);
+  d.FromJson({{"pop", 8}}, &o);
+  EXPECT_EQ(o.lambda, 8);
+  EXPECT_EQ(d.ToJson(o).dump(), R"({"lambda":8})");
+  ASSERT_NE(d.Find("pop"), nullptr);
+  EXPECT_EQ(d.Find("pop")->key, "lambda");
+  try {
+    d.Set(&o, "pop", std::int64_t{1});
+    ADD_FAILURE() << "accepted";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.key(), "lambda");  // refusals name the field's own key
+  }
+  OptionsDescription<Renamed> twice("Renamed");
+  twice.Add(&Renamed::lambda, "lambda", "lambda", "candidates");
+  EXPECT_THROW(twice.Alias("lambda"), std::logic_error);
+}
+
 TEST(NumberRange, TextSaysWhatIsAccepted) {
   EXPECT_EQ(NumberRange::Above(0).Text(false), "a finite number > 0");
   EXPECT_EQ(NumberRange::AtLeast(1).Text(true), ">= 1");

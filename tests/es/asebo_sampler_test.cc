@@ -199,7 +199,7 @@ TEST(AseboSampler, SecondMomentMatchesTheCovarianceOnBothSidesOfOne) {
     // Sigma^-1 undoes Sigma.
     const Eigen::VectorXd v = InitialPoint(8, n);
     Eigen::VectorXd w = sigma * v;
-    s.ApplyInverseCovariance(Origin::kFull, w);
+    s.ApplyInverseCovariance(Origin::kFullSpace, w);
     EXPECT_LT((w - v).norm(), 1e-12 * v.norm());
   }
 }
@@ -405,8 +405,8 @@ TEST(AseboSampler, InvalidOptionsThrowNamingFieldAndValue) {
   o.warmup = 0;
   EXPECT_EQ(message(o), "AseboSamplerOptions: warmup = 0 must be >= 1");
   o = {};
-  o.alpha0 = 0.0;
-  EXPECT_EQ(message(o), "AseboSamplerOptions: alpha0 = 0 must be in (0, 1]");
+  o.isotropic_weight0 = 0.0;
+  EXPECT_EQ(message(o), "AseboSamplerOptions: isotropic_weight0 = 0 must be in (0, 1]");
   o = {};
   o.truncation = 1.0;
   EXPECT_EQ(message(o), "AseboSamplerOptions: truncation = 1 must be in [0, 1)");

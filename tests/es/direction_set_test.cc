@@ -16,7 +16,7 @@ DirectionSet Three(const double* raw) {
   for (int i = 0; i < 3; ++i) {
     set.raw.push_back(raw);
     set.scale.push_back(1.0);
-    set.origin.push_back(Origin::kFull);
+    set.origin.push_back(Origin::kFullSpace);
   }
   return set;
 }
@@ -65,7 +65,7 @@ TEST(DirectionSet, ToStringNamesAValueOutsideTheEnumAsInvalid) {
     EXPECT_EQ(NormalizationFromString(ToString(n)), n);
   }
   EXPECT_EQ(ToString(static_cast<Origin>(3)), "invalid Origin (3)");
-  EXPECT_EQ(ToString(Origin::kFull), "full");
+  EXPECT_EQ(ToString(Origin::kFullSpace), "full");
   EXPECT_EQ(ToString(Origin::kSubspace), "subspace");
   EXPECT_EQ(ToString(Origin::kComplement), "complement");
 }

@@ -36,7 +36,7 @@ GuidedOptions Options(double a) {
   GuidedOptions o;
   o.subspace_dim = kK;
   o.warmup = kK;
-  o.alpha = a;
+  o.isotropic_weight = a;
   return o;
 }
 
@@ -215,7 +215,7 @@ TEST(GuidedSampler, SurrogateCallbackIsAskedAtEveryIteration) {
   req.table = &Table();
   s.Sample(req, &set);
   EXPECT_FALSE(s.has_surrogates());
-  EXPECT_EQ(set.origin[0], Origin::kFull);
+  EXPECT_EQ(set.origin[0], Origin::kFullSpace);
   EXPECT_EQ(asked, (std::vector<std::int64_t>{0, 1}));
 }
 
@@ -229,7 +229,7 @@ TEST(GuidedSampler, InverseCovarianceUndoesTheCovariance) {
     const Eigen::VectorXd v =
         a > 0 ? Eigen::VectorXd(InitialPoint(11, kN)) : Eigen::VectorXd(u * Eigen::Vector2d(1, -2));
     Eigen::VectorXd w = sigma * v;
-    s.ApplyInverseCovariance(Origin::kFull, w);
+    s.ApplyInverseCovariance(Origin::kFullSpace, w);
     EXPECT_LT((w - v).norm(), 1e-12 * v.norm()) << "a = " << a;
   }
 }
@@ -302,7 +302,7 @@ TEST(GuidedSampler, InvalidOptionsThrowNamingFieldAndValue) {
     return testing::InvalidArgumentMessage([&] { GuidedSampler s(n, o); });
   };
   GuidedOptions o = Options(1.5);
-  EXPECT_EQ(message(o), "GuidedOptions: alpha = 1.5 must be in [0, 1]");
+  EXPECT_EQ(message(o), "GuidedOptions: isotropic_weight = 1.5 must be in [0, 1]");
   o = Options(0.5);
   o.subspace_dim = 0;
   EXPECT_EQ(message(o), "GuidedOptions: subspace_dim = 0 must be >= 1");
@@ -364,7 +364,7 @@ TEST(GuidedEs, NoiseLongerThanTheTableStartsAtANewPlaceEachIteration) {
   o.es.noise_table_size = NoiseTable::kBlockSize;
   o.sampler.subspace_dim = 2;
   o.sampler.warmup = 2;
-  o.sampler.alpha = 1.0;  // the directions are the table's e alone
+  o.sampler.isotropic_weight = 1.0;  // the directions are the table's e alone
   auto es = MakeGuidedEs(InitialPoint(1, n), o);
   std::vector<Eigen::VectorXd> first;
   for (int t = 0; t < 5; ++t) {

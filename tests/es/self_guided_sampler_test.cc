@@ -144,7 +144,7 @@ TEST(SelfGuidedSampler, WarmupDrawsOnlyFullSpace) {
   req.count = 30;
   req.table = &table;
   s.Sample(req, &set);
-  for (Origin origin : set.origin) EXPECT_EQ(origin, Origin::kFull);
+  for (Origin origin : set.origin) EXPECT_EQ(origin, Origin::kFullSpace);
   EXPECT_DOUBLE_EQ(s.alpha(), o.alpha.alpha0);  // no alpha updates during the warm-up
 }
 
@@ -255,7 +255,7 @@ TEST(SelfGuidedSampler, FeedbackLagDrawsFromTheStateOfOneIterationEarlier) {
   EXPECT_FALSE(lag.drawing_from_subspace());
   EXPECT_TRUE(plain.drawing_from_subspace());
   const DirectionSet third = DrawSet(lag, table, 2, 40);
-  for (Origin origin : third.origin) EXPECT_EQ(origin, Origin::kFull);
+  for (Origin origin : third.origin) EXPECT_EQ(origin, Origin::kFullSpace);
   int plain_subspace = 0;
   for (Origin origin : DrawSet(plain, table, 2, 40).origin) plain_subspace += origin == Origin::kSubspace;
   EXPECT_GT(plain_subspace, 0);
@@ -369,7 +369,7 @@ TEST(SelfGuidedSampler, BlendMovesAlphaWithTheBestValueAndFallsBackBelowOnePerce
   // Drive alpha below 0.01 with iterations that never improve.
   for (int t = 0; t < 100; ++t) Feed(s, InitialPoint(50 + t, kN), DrawSet(s, table, 4 + t, 3), {10, 10, 10});
   ASSERT_LT(s.alpha(), 0.01);
-  for (Origin origin : DrawSet(s, table, 200, 10).origin) EXPECT_EQ(origin, Origin::kFull);
+  for (Origin origin : DrawSet(s, table, 200, 10).origin) EXPECT_EQ(origin, Origin::kFullSpace);
 }
 
 TEST(SelfGuidedSampler, BlendNeedsFullSpaceExplorationAndNamesParse) {

@@ -23,6 +23,8 @@ if(TARGET sges_cli)
   foreach(case IN LISTS SGES_MPI_CLI_CASES)
     add_test(NAME mpi.cli.${case}
              COMMAND bash ${SGES_MPI_CLI_TEST} ${case} $<TARGET_FILE:sges_cli> ${SGES_MPI_RUN})
-    set_tests_properties(mpi.cli.${case} PROPERTIES LABELS mpi TIMEOUT 60)
+    # Alone they take 2-20 s; with the rest of the suite on 2 cores, oversubscribed ranks of the two stop
+    # cases (a run of thousands of iterations, interrupted, then resumed) have taken over 60 s.
+    set_tests_properties(mpi.cli.${case} PROPERTIES LABELS mpi TIMEOUT 180)
   endforeach()
 endif()

@@ -62,11 +62,12 @@ struct NumberRange {
 
 /// One field of an options struct as users see it.
 struct OptionField {
-  std::string name;    ///< Its path in the described struct: "warmup", "sampler.alpha.delta".
-  std::string owner;   ///< The struct that declares it ("AlphaRuleOptions").
-  std::string member;  ///< Its name in that struct ("delta").
-  std::string key;     ///< Flag "--key", JSON key, Python keyword (with '_' for '-').
-  std::string doc;     ///< One line for --help and docstrings.
+  std::string name;                  ///< Its path in the described struct: "warmup", "sampler.alpha.delta".
+  std::string owner;                 ///< The struct that declares it ("AlphaRuleOptions").
+  std::string member;                ///< Its name in that struct ("delta").
+  std::string key;                   ///< Flag "--key", JSON key, Python keyword (with '_' for '-').
+  std::vector<std::string> aliases;  ///< Earlier keys of a renamed field, still accepted.
+  std::string doc;                   ///< One line for --help and docstrings.
   OptionKind kind = OptionKind::kDouble;  ///< What it holds.
   std::string choice_type;                ///< kChoice: the enum's name ("StepKind").
   std::vector<std::string> choices;       ///< kChoice: the accepted names.
@@ -197,6 +198,15 @@ class OptionsDescription {
     return *this;
   }
 
+  /// Gives the field declared last an earlier key, still accepted where its key is (a renamed option).
+  OptionsDescription& Alias(std::string old_key) {
+    if (entries_.empty() || EntryOf(old_key) != nullptr) {
+      throw std::logic_error(type_ + ": alias '" + old_key + "' has no field or names another");
+    }
+    entries_.back().field.aliases.push_back(std::move(old_key));
+    return *this;
+  }
+
   /// Returns the struct's name.
   const std::string& type() const { return type_; }
 
@@ -208,7 +218,7 @@ class OptionsDescription {
     return out;
   }
 
-  /// Returns the field with this key, or null.
+  /// Returns the field with this key (or alias), or null.
   const OptionField* Find(std::string_view key) const {
     const Entry* e = EntryOf(key);
     return e == nullptr ? nullptr : &e->field;
@@ -295,6 +305,9 @@ class OptionsDescription {
   const Entry* EntryOf(std::string_view key) const {
     for (const auto& e : entries_) {
       if (e.field.key == key) return &e;
+      for (const auto& alias : e.field.aliases) {
+        if (alias == key) return &e;
+      }
     }
     return nullptr;
   }

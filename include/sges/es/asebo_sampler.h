@@ -43,11 +43,11 @@ enum class AseboMode {
 
 /// Options of the ASEBO sampler; the defaults are the SGES paper's ASEBO baseline.
 struct AseboSamplerOptions {
-  int subspace_dim = 20;     ///< k: covariance memory (decay lambda = 1 - 1/k).
-  int warmup = 20;           ///< Iterations of plain ES before the PCA is used (the authors use k).
-  double threshold = 0.995;  ///< Share of the variance the kept principal components must explain.
-  int min_components = 10;   ///< Lower bound on r (capped by the rank available).
-  double alpha0 = 0.5;       ///< a for the first iteration after the warm-up.
+  int subspace_dim = 20;           ///< k: covariance memory (decay lambda = 1 - 1/k).
+  int warmup = 20;                 ///< Iterations of plain ES before the PCA is used (the authors use k).
+  double threshold = 0.995;        ///< Share of the variance the kept principal components must explain.
+  int min_components = 10;         ///< Lower bound on r (capped by the rank available).
+  double isotropic_weight0 = 0.5;  ///< a (the isotropic weight) for the first iteration after the warm-up.
   AseboRatio ratio = AseboRatio::kInOverOut;                 ///< How a adapts.
   AseboComplement complement = AseboComplement::kFullSpace;  ///< What "out" of the subspace means for a.
   double truncation = 1e-3;  ///< Covariance truncation budget (DecayedCovariance).

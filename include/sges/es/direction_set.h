@@ -9,7 +9,7 @@ namespace sges {
 
 /// Where a direction was drawn from.
 enum class Origin {
-  kFull,        ///< The whole space, N(0, I_n).
+  kFullSpace,   ///< The whole space, N(0, I_n).
   kSubspace,    ///< The gradient subspace span(U).
   kComplement,  ///< The orthogonal complement of span(U).
 };

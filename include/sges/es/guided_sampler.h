@@ -21,7 +21,7 @@ using SurrogateSource = std::function<Eigen::MatrixXd(std::int64_t iteration)>;
 struct GuidedOptions {
   int subspace_dim = 20;  ///< k: number of past estimates spanning the guiding subspace (self-guided mode).
   int warmup = 20;        ///< Tw >= k: iterations of plain Vanilla ES while the archive fills.
-  double alpha = 0.5;     ///< a in [0, 1]: weight of the isotropic part (1 - a goes to the subspace).
+  double isotropic_weight = 0.5;  ///< a in [0, 1]: weight of the isotropic part (1 - a goes to the subspace).
   /// Optional: called at every Ask with the iteration; surrogates it returns replace the archive.
   SurrogateSource surrogates;
 

@@ -17,8 +17,8 @@ namespace sges {
 
 /// What to do when the objective returns NaN or infinity.
 enum class NonFinitePolicy {
-  kStop,      ///< End the run with kNonFiniteValue, naming the iteration and evaluation.
-  kSkipPair,  ///< Leave the pair (or sample) out of the update and go on.
+  kStop,  ///< End the run with kNonFiniteValue, naming the iteration and evaluation.
+  kSkip,  ///< Leave the evaluation out of the update and go on: its pair (ES family) or candidate (CMA-ES).
 };
 
 /// What the loop itself does, apart from its observers.
