@@ -42,7 +42,11 @@ const OptionsDescription<GradientEsOptions>& GradientEsOptions::Description() {
                      "Direction scaling: gaussian or exact-norm", "Normalization",
                      {{Normalization::kGaussian, "gaussian"}, {Normalization::kExactNorm, "exact-norm"}})
           .Add(&O::noise_table_size, "noise_table_size", "noise-table", "Entries of the shared noise table",
-               NumberRange::AtLeast(1));
+               NumberRange::AtLeast(1))
+          .AddChoice(&O::fitness_shaping, "fitness_shaping", "fitness-shaping",
+                     "What the estimate reads: the values (none) or their centered ranks in [-0.5, 0.5] "
+                     "(centered-ranks, OpenAI-ES)",
+                     "FitnessShaping", FitnessShapingNames());
   return d;
 }
 
@@ -180,22 +184,39 @@ bool GradientEs::Estimate(const DirectionSet& dirs, std::span<const double> valu
     g->setZero(n);
     return true;
   }
+  // With centered ranks the estimate reads, in place of each value of a kept pair, its rank among them.
+  const double* v = values.data();
+  if (options_.fitness_shaping == FitnessShaping::kCenteredRanks) {
+    kept_values_.clear();
+    for (int i : order_) {
+      kept_values_.push_back(values[2 * i]);
+      kept_values_.push_back(values[2 * i + 1]);
+    }
+    ranks_.resize(kept_values_.size());
+    CenteredRanks(kept_values_, ranks_);
+    shaped_.assign(values.size(), 0.0);
+    for (int q = 0; q < kept; ++q) {
+      const auto at = 2 * static_cast<std::size_t>(order_[static_cast<std::size_t>(q)]);
+      shaped_[at] = ranks_[2 * static_cast<std::size_t>(q)];
+      shaped_[at + 1] = ranks_[2 * static_cast<std::size_t>(q) + 1];
+    }
+    v = shaped_.data();
+  }
   double divisor = 2.0 * options_.sigma * kept;
   if (options_.normalize_by_std) {
     double mean = 0.0;
-    for (int i : order_) mean += values[2 * i] + values[2 * i + 1];
+    for (int i : order_) mean += v[2 * i] + v[2 * i + 1];
     mean /= 2.0 * kept;
     double var = 0.0;
     for (int i : order_) {
-      var += (values[2 * i] - mean) * (values[2 * i] - mean) +
-             (values[2 * i + 1] - mean) * (values[2 * i + 1] - mean);
+      var += (v[2 * i] - mean) * (v[2 * i] - mean) + (v[2 * i + 1] - mean) * (v[2 * i + 1] - mean);
     }
     const double sd = std::sqrt(var / (2.0 * kept));
     if (sd > 0.0 && std::isfinite(sd)) divisor *= sd;
   }
   weights_.clear();
   for (int i : order_) {
-    weights_.push_back((values[2 * i] - values[2 * i + 1]) / divisor * dirs.scale[i]);
+    weights_.push_back((v[2 * i] - v[2 * i + 1]) / divisor * dirs.scale[i]);
     if (!std::isfinite(weights_.back())) return false;  // g as it was
   }
   g->setZero(n);

@@ -34,7 +34,10 @@ const OptionsDescription<StepOptions>& StepOptions::Description() {
                NumberRange::RightOpen(0, 1))
           .Add(&O::beta1, "beta1", "adam-beta1", "Adam's first-moment decay", NumberRange::RightOpen(0, 1))
           .Add(&O::beta2, "beta2", "adam-beta2", "Adam's second-moment decay", NumberRange::RightOpen(0, 1))
-          .Add(&O::epsilon, "epsilon", "adam-epsilon", "Adam's denominator guard", NumberRange::Above(0));
+          .Add(&O::epsilon, "epsilon", "adam-epsilon", "Adam's denominator guard", NumberRange::Above(0))
+          .Add(&O::weight_decay, "weight_decay", "weight-decay",
+               "L2 weight decay c: the step rule follows g + c x (OpenAI-ES; 0: none)",
+               NumberRange::AtLeast(0));
   return d;
 }
 
@@ -50,7 +53,16 @@ StepRule::StepRule(int n, const StepOptions& options)
   if (options.kind == StepKind::kAdam) v_ = Eigen::VectorXd::Zero(n);
 }
 
-void StepRule::Apply(const Eigen::Ref<const Eigen::VectorXd>& g, Eigen::Ref<Eigen::VectorXd> x) {
+void StepRule::Apply(const Eigen::Ref<const Eigen::VectorXd>& estimate, Eigen::Ref<Eigen::VectorXd> x) {
+  if (options_.weight_decay > 0.0) {
+    decayed_ = estimate + options_.weight_decay * x;
+    Step(decayed_, x);
+  } else {
+    Step(estimate, x);
+  }
+}
+
+void StepRule::Step(const Eigen::Ref<const Eigen::VectorXd>& g, Eigen::Ref<Eigen::VectorXd> x) {
   const double lr = options_.learning_rate;
   ++steps_;
   switch (options_.kind) {

@@ -28,6 +28,30 @@ TEST(StepRule, SgdMovesAgainstTheGradient) {
   EXPECT_NEAR(x[1], 4.0, 1e-15);
 }
 
+// Weight decay c steps along g + c x, whatever the rule: here SGD, x <- x - lr (g + c x).
+TEST(StepRule, WeightDecayAddsCTimesTheIterateToTheEstimate) {
+  StepOptions o;
+  o.learning_rate = 0.5;
+  o.weight_decay = 0.25;
+  StepRule r(2, o);
+  Eigen::VectorXd x(2), g(2);
+  x << 4, -8;
+  g << 1, 1;
+  r.Apply(g, x);
+  EXPECT_EQ(x[0], 4 - 0.5 * (1 + 0.25 * 4));    // 2.5: every term is exact in binary
+  EXPECT_EQ(x[1], -8 - 0.5 * (1 + 0.25 * -8));  // -7.5
+  o.kind = StepKind::kMomentum;
+  o.momentum = 0.5;
+  StepRule m(1, o);
+  Eigen::VectorXd y = Eigen::VectorXd::Constant(1, 2.0), h = Eigen::VectorXd::Zero(1);
+  m.Apply(h, y);  // v = 0.5 (0 + 0.25 * 2) = 0.25; y = 2 - 0.5 * 0.25
+  EXPECT_EQ(y[0], 1.875);
+  o.weight_decay = -1;
+  Refusal why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why.key, "weight-decay");
+}
+
 TEST(StepRule, MomentumIsTheAuthorsExponentialAverage) {
   StepOptions o;
   o.kind = StepKind::kMomentum;

@@ -9,6 +9,7 @@
 #include "sges/core/noise_table.h"
 #include "sges/core/options_description.h"
 #include "sges/es/direction_sampler.h"
+#include "sges/es/fitness_shaping.h"
 #include "sges/es/step_rule.h"
 #include "sges/strategy.h"
 
@@ -24,6 +25,7 @@ struct GradientEsOptions {
   bool inverse_covariance = false;          ///< Weight directions by Sigma^-1 (the paper's Eq. 5).
   Normalization normalization = Normalization::kGaussian;    ///< How directions are scaled.
   std::int64_t noise_table_size = NoiseTable::kDefaultSize;  ///< Entries of the shared noise table.
+  FitnessShaping fitness_shaping = FitnessShaping::kNone;    ///< What the estimate reads of the values.
 
   /// Returns the description of the fields: keys, docs, defaults and checks.
   static const OptionsDescription<GradientEsOptions>& Description();
@@ -109,6 +111,7 @@ class GradientEs final : public Strategy {
   Eigen::VectorXd estimate_;
   Eigen::VectorXd next_estimate_;  // Tell's estimate, swapped into estimate_ once it is known to be finite
   std::vector<double> weights_;    // Estimate's weight per kept direction
+  std::vector<double> kept_values_, ranks_, shaped_;  // centered ranks: the kept pairs' values, ranks
   std::vector<double> best_;
   std::vector<int> order_;
   Eigen::VectorXd scratch_;

@@ -31,6 +31,7 @@ struct StepOptions {
   double beta1 = 0.9;              ///< Adam's first-moment decay.
   double beta2 = 0.999;            ///< Adam's second-moment decay.
   double epsilon = 1e-8;           ///< Adam's denominator guard.
+  double weight_decay = 0.0;       ///< L2 weight decay c: every rule steps along g + c x (0: none).
 
   /// Returns the description of the fields: keys, docs, defaults and checks.
   static const OptionsDescription<StepOptions>& Description();
@@ -43,7 +44,7 @@ class StepRule {
  public:
   /// Creates the rule for dimension n; throws std::invalid_argument on invalid options.
   StepRule(int n, const StepOptions& options);
-  /// Updates x (n) in place from the estimate g (n).
+  /// Updates x (n) in place from the estimate g (n), plus weight_decay x.
   void Apply(const Eigen::Ref<const Eigen::VectorXd>& g, Eigen::Ref<Eigen::VectorXd> x);
   /// Returns the options.
   const StepOptions& options() const { return options_; }
@@ -59,10 +60,13 @@ class StepRule {
   // Keeps Adam's squares finite: v_ times 4^v_exponent_ is the second moment, and estimates enter it times
   // 2^-v_exponent_; 0 (no scaling) until an estimate's entries reach 2^kAdamLargestExponent.
   void RescaleSecondMoment(const Eigen::Ref<const Eigen::VectorXd>& g);
+  // The rule's step along g.
+  void Step(const Eigen::Ref<const Eigen::VectorXd>& g, Eigen::Ref<Eigen::VectorXd> x);
 
   StepOptions options_;
-  Eigen::VectorXd m_;  // momentum or Adam first moment
-  Eigen::VectorXd v_;  // Adam second moment, times 4^-v_exponent_
+  Eigen::VectorXd decayed_;  // g + weight_decay x, when there is weight decay
+  Eigen::VectorXd m_;        // momentum or Adam first moment
+  Eigen::VectorXd v_;        // Adam second moment, times 4^-v_exponent_
   int v_exponent_ = 0;
   std::int64_t steps_ = 0;
 };
