@@ -12,7 +12,7 @@
 #include "commands.h"
 #include "json_config.h"
 #include "parallel.h"
-#include "run_paths.h"
+#include "sges/session/run_files.h"
 #include "sges/checkpoint.h"
 #include "sges/config.h"
 #include "sges/core/option_error.h"
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
       const std::string& command = args.back();
       const std::string config = command == "train"     ? resume + "/config.json"
                                  : command == "compare" ? resume + "/compare.json"
-                                                        : sges::cli::RunPaths::For(resume).config;
+                                                        : sges::RunFiles::ForRun(resume).config;
       std::error_code error;
       if (!std::filesystem::exists(config, error)) {
         std::cerr << "sges: --resume: '" << resume << "' holds nothing to resume (no " << config << ")\n";

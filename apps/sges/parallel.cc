@@ -312,4 +312,13 @@ int RunCommand(const CommandAction& action, const FailureDescriber& describe) {
   return status;
 }
 
+OutputRank SessionRanks() {
+  OutputRank ranks;
+  ranks.is_output = [] { return IsOutputRank(); };
+  ranks.on_output = [](const std::function<void()>& write) { OnOutputRank(write); };
+  ranks.agree = [](bool value) { return FromOutputRank(value); };
+  ranks.agree_number = [](std::uint64_t value) { return FromOutputRank(value); };
+  return ranks;
+}
+
 }  // namespace sges::cli

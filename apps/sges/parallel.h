@@ -15,6 +15,7 @@
 
 #include "commands.h"
 #include "sges/eval/evaluator.h"
+#include "sges/session/output_rank.h"
 
 namespace sges::cli {
 
@@ -57,6 +58,9 @@ void OnOutputRank(const std::function<void()>& write);
 /// Returns the signal that stopped the run on some rank (the highest of every rank's StopSignal(), 0 if
 /// none; collective with several ranks): a stop agreed after a signal to one rank reports it everywhere.
 int AgreedStopSignal();
+/// Returns the hooks through which a RunSession writes on the output rank only: IsOutputRank, OnOutputRank
+/// and FromOutputRank.
+OutputRank SessionRanks();
 /// Gives a failure of a command its exit status and the line to print for it ("sges: ...").
 using FailureDescriber = std::function<std::pair<int, std::string>(std::exception_ptr)>;
 /// Runs action and returns its exit status; an exception is printed as describe says and gives its status.

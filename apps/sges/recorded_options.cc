@@ -15,11 +15,4 @@ void RequireFiniteNumbers(const nlohmann::json& options) {
   }
 }
 
-bool SameRun(const nlohmann::json& recorded, const nlohmann::json& now) {
-  for (const auto& [key, value] : now.items()) {
-    if (recorded.contains(key) && recorded.at(key) != value) return false;
-  }
-  return true;
-}
-
 }  // namespace sges::cli

@@ -11,9 +11,4 @@ namespace sges::cli {
 /// ("--alpha-max inf" with --algo es), which the run would record and then could not resume.
 void RequireFiniteNumbers(const nlohmann::json& options);
 
-/// Returns true if a checkpoint recorded with options recorded belongs to the run now describes: every option
-/// of now that recorded has is equal. A key recorded lacks was added since (its config.json lacked it too, so
-/// --resume gave it its default); a key now lacks is not an option of the algorithm, and cannot change it.
-bool SameRun(const nlohmann::json& recorded, const nlohmann::json& now);
-
 }  // namespace sges::cli

@@ -6,21 +6,20 @@
 #include <limits>
 #include <memory>
 #include <optional>
-#include <random>
 
 #include "commands.h"
 #include "json_config.h"
 #include "parallel.h"
 #include "recorded_options.h"
-#include "run_paths.h"
 #include "sges/checkpoint.h"
 #include "sges/cmaes/cmaes_options.h"
 #include "sges/config.h"
-#include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 #include "sges/driver.h"
 #include "sges/history_csv.h"
+#include "sges/session/resume_budget.h"
+#include "sges/session/run_session.h"
 #include "sges/problems/functions.h"
 #include "sges_git_commit.h"
 #include "signals.h"
@@ -64,31 +63,11 @@ nlohmann::json ResolvedOptions(const RunFlags& flags, nlohmann::json strategy_op
   return options;
 }
 
-// The options that define the run: everything but the thread count, the checkpoint period and the budget.
-// The budget (evaluations and iterations) only says where a run stops: a resumed one may be given a larger
-// budget, and goes on exactly as a run given that budget from the start would have.
-nlohmann::json Identity(nlohmann::json options) {
-  options.erase("checkpoint-every");
-  options.erase("threads");
-  options.erase("budget");
-  options.erase("max-iterations");
-  return options;
-}
-
-bool SameBudget(const nlohmann::json& a, const nlohmann::json& b) {
-  return a.at("budget") == b.at("budget") && a.at("max-iterations") == b.at("max-iterations");
-}
-
-// Whether a run that ended on its budget would go on under the new one: more evaluations for a run that
-// used up its evaluations, an iteration limit raised or lifted for one that reached it.
-bool BudgetGrew(const std::string& ended, const nlohmann::json& before, const nlohmann::json& now) {
-  if (ended == ToString(Termination::kBudgetExhausted))
-    return now.at("budget").get<double>() > before.at("budget").get<double>();
-  if (ended != ToString(Termination::kMaxIterations)) return false;
-  const std::int64_t old_limit = JsonInteger<std::int64_t>(before.at("max-iterations"));
-  const std::int64_t new_limit = JsonInteger<std::int64_t>(now.at("max-iterations"));
-  return new_limit == 0 || new_limit > old_limit;
-}
+// The options that only say where a run stops: a resumed one may be given a larger budget (evaluations and
+// iterations), and goes on exactly as a run given that budget from the start would have.
+const std::vector<std::string> kBudgetKeys = {"budget", "max-iterations"};
+// The options that do not change the run's results.
+const std::vector<std::string> kFreeKeys = {"checkpoint-every", "threads"};
 
 int Run(const RunFlags& flags) {
   BudgetFlag(flags.budget);
@@ -117,21 +96,18 @@ int Run(const RunFlags& flags) {
   if (flags.progress < 0) throw UsageError("--progress: " + Str(flags.progress) + " must be >= 0 (0: none)");
   const bool resume = !flags.resume.empty();
   const std::string out = resume ? flags.resume : flags.out;
-  const RunPaths paths = out.empty() ? RunPaths{} : RunPaths::For(out);
-  if (!resume && !out.empty() && !flags.force &&
-      FromOutputRank(std::filesystem::exists(paths.history) || std::filesystem::exists(paths.config))) {
-    throw UsageError("--out: '" + out +
-                     "' already holds a run (pass --force to overwrite it, --resume to continue it)");
-  }
-  nlohmann::json checkpoint;
-  if (resume) checkpoint = ReadCheckpoint(paths.checkpoint);
-  std::uint64_t seed;
-  if (flags.seed) {
-    seed = *flags.seed;
-  } else {
-    std::random_device rd;
-    seed = FromOutputRank((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
-  }
+  RunSession session({.command = "run",
+                      .out = out,
+                      .files = out.empty() ? RunFiles{} : RunFiles::ForRun(out),
+                      .resume = resume,
+                      .force = flags.force,
+                      .budget_keys = kBudgetKeys,
+                      .free_keys = kFreeKeys,
+                      .checkpoint_every = flags.checkpoint_every,
+                      .ranks = SessionRanks()});
+  const RunFiles& paths = session.options().files;
+  session.Open();
+  const std::uint64_t seed = session.Seed(flags.seed);
   auto f = MakeBenchmarkFunction(flags.func, flags.dim);
   const StrategySettings settings{flags.algo, seed, flags.dim, flags.strategy.Given()};
   auto table = NoiseTable::Shared(seed, NoiseTableSize(settings), flags.threads);
@@ -143,13 +119,8 @@ int Run(const RunFlags& flags) {
 
   std::optional<RunResult> previous;
   if (resume) {
-    if (checkpoint.value("kind", "") != "run")
-      throw CheckpointError(paths.checkpoint + ": not a checkpoint of sges run");
-    if (!SameRun(Identity(checkpoint.at("options")), Identity(options))) {
-      throw CheckpointError(paths.checkpoint +
-                            ": the checkpoint belongs to another run (its options differ from " +
-                            paths.config + ")");
-    }
+    session.CheckBelongs(options);
+    const nlohmann::json& checkpoint = session.checkpoint();
     try {
       strategy->LoadState(checkpoint.at("strategy"));
       const nlohmann::json& saved = checkpoint.at("result");
@@ -161,7 +132,7 @@ int Run(const RunFlags& flags) {
         const std::int64_t rows = JsonCounter(saved.at("iterations")) + 1;
         std::vector<IterationRecord> history;
         try {
-          history = ReadHistoryCsvFile(paths.history, rows);
+          history = ReadHistoryCsvFile(paths.rows, rows);
         } catch (const std::runtime_error& e) {
           throw CheckpointError(paths.checkpoint + ": its history cannot be read: " + e.what());
         }
@@ -175,29 +146,11 @@ int Run(const RunFlags& flags) {
     } catch (const std::invalid_argument& e) {
       throw CheckpointError(paths.checkpoint + ": " + e.what());
     }
-    const std::string ended = checkpoint.at("result").at("termination").get<std::string>();
-    const bool unfinished =
-        ended == ToString(Termination::kNotRun) || ended == ToString(Termination::kUserStopped);
-    // A budget under what the run has already spent cannot be met: an unfinished run is refused, a finished
-    // one is left as it is.
-    const std::int64_t spent = previous->evaluations, done = previous->iterations;
-    const bool passed = static_cast<double>(spent) > flags.budget ||
-                        (flags.max_iterations > 0 && done > flags.max_iterations);
-    if (passed && unfinished) {
-      throw UsageError(static_cast<double>(spent) > flags.budget
-                           ? "--budget: " + Str(flags.budget) + " is below the " + Str(spent) +
-                                 " evaluations the run in " + out + " has already spent"
-                           : "--max-iterations: " + Str(flags.max_iterations) + " is below the " + Str(done) +
-                                 " iterations the run in " + out + " has already done");
-    }
-    if (!unfinished && (passed || !BudgetGrew(ended, checkpoint.at("options"), options))) {
-      const std::string hint = ended == ToString(Termination::kBudgetExhausted)
-                                   ? "; to run on, resume with a larger --budget"
-                               : ended == ToString(Termination::kMaxIterations)
-                                   ? "; to run on, resume with a larger --max-iterations (0: none)"
-                               : ended == ToString(Termination::kStrategyStopped) ? "; " + previous->message
-                                                                                  : "";
-      std::printf("sges run: %s is already complete (%s)%s\n", out.c_str(), ended.c_str(), hint.c_str());
+    const ResumeVerdict verdict =
+        ResumeOfRun(*previous, checkpoint.at("result").at("termination").get<std::string>(),
+                    checkpoint.at("options"), options, out);
+    if (verdict.complete) {
+      std::printf("sges run: %s\n", verdict.message.c_str());
       return 0;
     }
   }
@@ -228,41 +181,19 @@ int Run(const RunFlags& flags) {
     };
   }
   std::optional<HistoryCsvAppender> history;
-  if (!out.empty()) {
-    // Rank 0 writes; every rank learns whether it could, and fails with it if not.
-    OnOutputRank([&] {
-      if (!paths.directory.empty()) std::filesystem::create_directories(paths.directory);
-      // Temporaries left by a run killed while it wrote one of its files (never read, but they would pile
-      // up): those of this run's files whose process is gone, and nothing else of a directory other runs may
-      // share.
-      for (const std::string& file : {paths.history, paths.config, paths.checkpoint})
-        RemoveStaleTemporaries(file);
-      const nlohmann::json doc = {{"command", "run"},
-                                  {"version", SGES_VERSION},
-                                  {"commit", SGES_GIT_COMMIT},
-                                  {"seed", seed},
-                                  {"options", options}};
-      // A resume with a new budget records it, so that the next --resume without flags keeps it.
-      if (!resume || !SameBudget(checkpoint.at("options"), options))
-        WriteFileAtomically(paths.config, doc.dump(2) + "\n");
-    });
+  if (session.has_output()) {
+    session.Begin(seed, options, {{"commit", SGES_GIT_COMMIT}});
     // history.csv grows a row per iteration (a killed run keeps every row it completed); the checkpoint holds
     // the state and the counters, whose size does not grow with the run.
     OnOutputRank([&] {
-      history.emplace(paths.history, previous ? previous->history : std::vector<IterationRecord>{});
+      history.emplace(paths.rows, previous ? previous->history : std::vector<IterationRecord>{});
     });
     run.on_row = [&](const IterationRecord& row) { OnOutputRank([&] { history->Append(row); }); };
-    run.on_checkpoint = [&](const RunResult& so_far, const Strategy& s) {
-      OnOutputRank([&] {
-        nlohmann::json state;
-        s.SaveState(&state);
-        WriteCheckpoint(paths.checkpoint, {{"format", "sges-checkpoint"},
-                                           {"kind", "run"},
-                                           {"options", options},
-                                           {"strategy", state},
-                                           {"result", ToJsonWithoutHistory(so_far)}});
-      });
-    };
+    session.AttachTo(&run, [](const RunResult& so_far, const Strategy& s) {
+      nlohmann::json state;
+      s.SaveState(&state);
+      return nlohmann::json{{"strategy", std::move(state)}, {"result", ToJsonWithoutHistory(so_far)}};
+    });
   }
   const RunResult result = Minimize(*strategy, *f, *evaluator, run, previous ? &*previous : nullptr);
 
@@ -322,7 +253,8 @@ void AddRunCommand(CLI::App* app, CommandAction* action) {
                   "checkpoint.ckpt)");
   cmd->add_flag("--force", flags->force, "Overwrite a run already in --out");
   cmd->add_option("--checkpoint-every", flags->checkpoint_every,
-                  "Checkpoint every N iterations (0: only at the end and on SIGINT/SIGTERM)")
+                  "A checkpoint at most every N iterations, as fast as the disk allows; the last one always "
+                  "(at the end, on SIGINT/SIGTERM and on failure; 0: only the last)")
       ->capture_default_str();
   cmd->add_option("--resume", flags->resume,
                   "Continue the run in this --out path from its checkpoint (a larger --budget or "

@@ -7,7 +7,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <random>
 #include <set>
 #include <sstream>
 
@@ -20,11 +19,12 @@
 #include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
-#include "sges/core/output_lock.h"
 #include "sges/es/factories.h"
 #include "sges/rl/paper_options.h"
 #include "sges/rl/presets.h"
 #include "sges/rl/trainer.h"
+#include "sges/session/resume_budget.h"
+#include "sges/session/run_session.h"
 #include "sges_git_commit.h"
 #include "signals.h"
 #include "strategy_flags.h"
@@ -145,21 +145,11 @@ rl::TrainRecord RowFromJson(const nlohmann::json& j) {
   return r;
 }
 
-// The options that make a run what it is: all but the thread counts, the checkpoint period and the budget.
-// The budget only says where a training stops: a resumed one may be given a larger budget, and goes on
+// The options that only say where a training stops: a resumed one may be given a larger budget, and goes on
 // exactly as a run given that budget from the start would have.
-nlohmann::json Identity(nlohmann::json options) {
-  options.erase("threads");
-  options.erase("cmaes-threads");  // the same results on any number
-  options.erase("checkpoint-every");
-  options.erase("timesteps");
-  options.erase("iterations");
-  return options;
-}
-
-bool SameBudget(const nlohmann::json& a, const nlohmann::json& b) {
-  return a.at("timesteps") == b.at("timesteps") && a.at("iterations") == b.at("iterations");
-}
+const std::vector<std::string> kBudgetKeys = {"timesteps", "iterations"};
+// The options that do not change the results: the thread counts and the checkpoint period.
+const std::vector<std::string> kFreeKeys = {"threads", "cmaes-threads", "checkpoint-every"};
 
 void WriteProgressRow(std::ofstream& out, const rl::TrainRecord& r) {
   out << ProgressLine(r) << '\n';
@@ -210,13 +200,7 @@ int Train(const TrainFlags& f) {
   const bool paper = f.preset != "none";  // the preset's numbers apply
   const bool authors = f.preset == "authors-code";
   const rl::RlPreset preset = authors ? rl::AuthorsCodePreset(env->name()) : rl::PresetFor(env->name());
-  std::uint64_t seed;
-  if (f.seed) {
-    seed = *f.seed;
-  } else {
-    std::random_device rd;
-    seed = FromOutputRank((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
-  }
+  const std::uint64_t seed = DrawSeed(f.seed, SessionRanks());
   // The authors' settings for the task (rl/paper_options.h): with --preset none our P, b, sigma, eta, k and
   // Tw stand in for the task's, and the conventions the authors' code uses on every task stay. ars is Vanilla
   // ES with ARS V2-t's conventions: Gaussian directions, plain SGD and a reset per rollout.
@@ -272,17 +256,17 @@ int Train(const TrainFlags& f) {
       : f.out.empty()
           ? std::filesystem::path("runs") / (env->name() + "-" + f.algo + "-" + std::to_string(seed))
           : std::filesystem::path(f.out);
-  const std::string checkpoint_path = (dir / "checkpoint.ckpt").string();
-  // The output rank alone writes the directory, and takes the lock; every rank learns whether it got it.
-  std::optional<OutputLock> lock;
-  bool busy = false;
-  if (resume && IsOutputRank() && std::filesystem::is_directory(dir)) busy = lock.emplace(dir).busy();
-  if (FromOutputRank(busy)) throw UsageError(DirectoryInUse("--resume", dir));
-  nlohmann::json checkpoint;
-  if (resume) checkpoint = ReadCheckpoint(checkpoint_path);
-  if (!resume && FromOutputRank(std::filesystem::exists(dir / "config.json")) && !f.force) {
-    throw UsageError("--out: '" + dir.string() + "' already holds a run (pass --force to overwrite it)");
-  }
+  RunSession session({.command = "train",
+                      .out = dir.string(),
+                      .files = RunFiles::InDirectory(dir.string(), "progress.csv", {"policy.json"}),
+                      .resume = resume,
+                      .force = f.force,
+                      .budget_keys = kBudgetKeys,
+                      .free_keys = kFreeKeys,
+                      .checkpoint_every = f.checkpoint_every,
+                      .ranks = SessionRanks()});
+  const std::string& checkpoint_path = session.options().files.checkpoint;
+  session.Open();
 
   auto evaluator = MakeRunEvaluator(f.threads);
   auto table = NoiseTable::Shared(seed, NoiseTableSize(settings), f.threads);
@@ -303,23 +287,12 @@ int Train(const TrainFlags& f) {
                   {"checkpoint-every", f.checkpoint_every}});
   RequireFiniteNumbers(options);  // after the library's checks, whose messages say more
   // Only now that every option has been accepted, so that a refused one leaves no empty directory behind.
-  OnOutputRank([&] {
-    std::filesystem::create_directories(dir);
-    if (!lock) busy = lock.emplace(dir).busy();
-  });
-  if (FromOutputRank(busy)) throw UsageError(DirectoryInUse("--out", dir));
+  session.Lock();
 
-  const nlohmann::json config = {{"command", "train"}, {"version", SGES_VERSION}, {"commit", SGES_GIT_COMMIT},
-                                 {"seed", seed},       {"options", options},      {"parameters", n}};
   std::vector<std::string> kept;  // progress.csv's lines of the iterations the checkpoint holds
   if (resume) {
-    if (checkpoint.value("kind", "") != "train")
-      throw CheckpointError(checkpoint_path + ": not a checkpoint of sges train");
-    if (!SameRun(Identity(checkpoint.at("options")), Identity(options))) {
-      throw CheckpointError(checkpoint_path +
-                            ": the checkpoint belongs to another run (its options differ from " +
-                            (dir / "config.json").string() + ")");
-    }
+    session.CheckBelongs(options);
+    const nlohmann::json& checkpoint = session.checkpoint();
     try {
       trainer.LoadState(checkpoint.at("trainer"));
       if (checkpoint.contains("progress")) {  // a version that kept the rows in the checkpoint
@@ -335,50 +308,17 @@ int Train(const TrainFlags& f) {
     if (trainer.Done()) {
       // Done under the new budget: a run that had not reached its own (killed or interrupted) is refused, as
       // sges run refuses a budget below what a run has spent; a finished one is left as it is.
-      const nlohmann::json& before = checkpoint.at("options");
-      const std::int64_t old_timesteps = JsonInteger<std::int64_t>(before.at("timesteps"));
-      const std::int64_t old_iterations = JsonInteger<std::int64_t>(before.at("iterations"));
-      const std::int64_t done_timesteps = trainer.timesteps(),
-                         done_iterations = trainer.strategy().iteration();
-      // A strategy that stopped itself (CMA-ES's condition number) finished its run whatever the budget.
-      const std::string stopped = trainer.StopReason();
-      const bool finished = !stopped.empty() || (old_timesteps > 0 && done_timesteps >= old_timesteps) ||
-                            (old_iterations > 0 && done_iterations >= old_iterations);
-      if (!finished) {
-        const bool by_timesteps = t.max_timesteps > 0 && done_timesteps >= t.max_timesteps;
-        const std::string passed = by_timesteps
-                                       ? "--timesteps: " + Str(t.max_timesteps) + " is not above the " +
-                                             Str(done_timesteps) + " timesteps"
-                                       : "--iterations: " + Str(t.max_iterations) + " is not above the " +
-                                             Str(done_iterations) + " iterations";
-        throw UsageError(passed + " that the unfinished run in " + dir.string() +
-                         " has already done; nothing was done (resume without it to finish the run under its "
-                         "own budget, or with a larger one)");
-      }
-      if (!stopped.empty()) {
-        std::printf("sges train: %s is already complete (%lld timesteps, %lld iterations): %s\n",
-                    dir.string().c_str(), static_cast<long long>(trainer.timesteps()),
-                    static_cast<long long>(trainer.strategy().iteration()), stopped.c_str());
-        return 0;
-      }
-      std::printf(
-          "sges train: %s is already complete (%lld timesteps, %lld iterations); to train on, resume with a "
-          "larger --timesteps or --iterations\n",
-          dir.string().c_str(), static_cast<long long>(trainer.timesteps()),
-          static_cast<long long>(trainer.strategy().iteration()));
+      const ResumeVerdict verdict = ResumeOfTraining(
+          {trainer.timesteps(), trainer.strategy().iteration(), trainer.StopReason()}, checkpoint.at("options"),
+          t.max_timesteps, t.max_iterations, dir.string());
+      std::printf("sges train: %s\n", verdict.message.c_str());
       return 0;
     }
   }
-  // A resume with a new budget records it, so that the next --resume without flags keeps it.
-  const bool write_config = !resume || !SameBudget(checkpoint.at("options"), options);
+  session.Begin(seed, options, {{"commit", SGES_GIT_COMMIT}, {"parameters", n}});
   std::ofstream progress;  // stays closed on ranks other than 0: only rank 0 writes files
   // Rank 0 writes the files; every rank learns whether it could (OnOutputRank), and fails with it if not.
   OnOutputRank([&] {
-    // Temporaries left by a run killed while it wrote one of its files (never read, but they would pile up):
-    // those of its own files whose process is gone, and nothing else.
-    for (const char* name : {"config.json", "policy.json", "checkpoint.ckpt"})
-      RemoveStaleTemporaries((dir / name).string());
-    if (write_config) WriteFileAtomically((dir / "config.json").string(), config.dump(2) + "\n");
     // The file grows a row per iteration. On resume the rows after the checkpoint (if the run was killed)
     // are dropped: the file restarts from it. Written at once, so that a run killed during its first
     // iteration leaves a progress.csv with its header.
@@ -394,15 +334,11 @@ int Train(const TrainFlags& f) {
         [&] { WriteFileAtomically((dir / "policy.json").string(), trainer.PolicyJson(meta).dump() + "\n"); });
   };
 
-  auto save_checkpoint = [&] {
-    OnOutputRank([&] {
-      // The state only: progress.csv holds the rows, so a checkpoint's size does not grow with the run.
-      nlohmann::json state;
-      trainer.SaveState(&state);
-      WriteCheckpoint(
-          checkpoint_path,
-          {{"format", "sges-checkpoint"}, {"kind", "train"}, {"options", options}, {"trainer", state}});
-    });
+  // The state only: progress.csv holds the rows, so a checkpoint's size does not grow with the run.
+  const auto state = [&] {
+    nlohmann::json saved;
+    trainer.SaveState(&saved);
+    return nlohmann::json{{"trainer", std::move(saved)}};
   };
   double last_eval = LastEvaluation(kept);
   const std::atomic<bool>* stop = AgreedStop(InstallStopHandlers());
@@ -414,8 +350,11 @@ int Train(const TrainFlags& f) {
     });
     if (row.eval.episodes > 0) last_eval = row.eval.mean;
     if (row.iteration % f.save_every == 0 || trainer.Done()) save_policy();
-    if ((f.checkpoint_every > 0 && row.iteration % f.checkpoint_every == 0) || trainer.Done())
-      save_checkpoint();
+    if (trainer.Done()) {
+      session.FinalCheckpoint(state);
+    } else if (session.CheckpointDue(row.iteration)) {
+      session.Checkpoint(state);
+    }
     if (!f.quiet) {
       double frac = 0;
       if (t.max_timesteps > 0) frac = std::max(frac, double(row.timesteps) / t.max_timesteps);
@@ -430,7 +369,7 @@ int Train(const TrainFlags& f) {
     }
   }
   if (stop->load()) {
-    save_checkpoint();
+    session.FinalCheckpoint(state);
     save_policy();
     // Every rank stopped after the same iteration, but the signal may have reached only one of them.
     const int signal = AgreedStopSignal();
@@ -528,7 +467,8 @@ void AddTrainCommand(CLI::App* app, CommandAction* action) {
   f->options.Add(cmd, fields, {"seed"}, PresetDefaults());
   cmd->add_flag("--quiet", f->quiet, "No progress line");
   cmd->add_option("--checkpoint-every", f->checkpoint_every,
-                  "Checkpoint every N iterations (also at the end and on SIGINT/SIGTERM; 0: only then)")
+                  "A checkpoint at most every N iterations, as fast as the disk allows; the last one always "
+                  "(at the end and on SIGINT/SIGTERM; 0: only the last)")
       ->capture_default_str();
   cmd->add_option("--resume", f->resume, "Continue the run in this directory from its checkpoint")
       ->excludes("--out")
