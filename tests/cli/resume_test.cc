@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -111,6 +112,9 @@ void DrainReports(int fd) {
 // run can reach the end of its iteration, checkpoint and exit.
 void SignalAfterFirstCheckpoint(const ReportingRun& run, const fs::path& dir, int sig) {
   ASSERT_TRUE(ReadReportsUntil(run.reports, 201)) << "the run ended before iteration 201";
+  // Written in the background: it lands soon after, while the run goes on until the pipe is full.
+  for (int i = 0; i < 3000 && !fs::exists(dir / "checkpoint.ckpt"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ASSERT_TRUE(fs::exists(dir / "checkpoint.ckpt"));
   const int capacity = fcntl(run.reports, F_GETPIPE_SZ);
   ASSERT_GT(capacity, 0);
@@ -127,6 +131,44 @@ TEST(Resume, KilledRunResumesBitIdentically) {
   SignalAfterFirstCheckpoint(run, killed, SIGKILL);
   EXPECT_EQ(Wait(run.pid), 128 + SIGKILL);
   ASSERT_EQ(Sges({"run", "--resume", killed.string(), "--threads", "2"}), 0);
+  EXPECT_EQ(History(killed), History(full));
+}
+
+// With a checkpoint after every iteration, written in the background as fast as the disk allows, a run
+// killed at random points resumes to the history of an uninterrupted run: a checkpoint on disk is always one
+// whole state, and history.csv holds at least its rows.
+TEST(Resume, RunKilledAtRandomPointsWithACheckpointEveryIterationResumesBitIdentically) {
+  std::vector<std::string> every = kRun;
+  *(std::find(every.begin(), every.end(), "--checkpoint-every") + 1) = "1";
+  const fs::path full = Dir("full_every"), killed = Dir("killed_every");
+  ASSERT_EQ(Sges(With(every, {"--out", full.string()})), 0);
+  std::mt19937 random(std::random_device{}());
+  std::int64_t resumed_from = 0;
+  for (int kill = 0; kill < 2; ++kill) {
+    // The first kill in the first half, the second after it: each leaves more done.
+    const int at = static_cast<int>(resumed_from) + 50 + static_cast<int>(random() % 2000);
+    SCOPED_TRACE("killed after the report of iteration " + std::to_string(at));
+    const ReportingRun run =
+        SpawnReporting(kill == 0 ? With(every, {"--out", killed.string()})
+                                 : std::vector<std::string>{"run", "--resume", killed.string()});
+    ASSERT_TRUE(ReadReportsUntil(run.reports, at)) << "the run ended before iteration " << at;
+    // A checkpoint past the start lands in the background while the run goes on (until the pipe is full).
+    const fs::path file = killed / "checkpoint.ckpt";
+    const auto checkpointed = [&] {
+      return fs::exists(file) && sges::ReadCheckpoint(file.string()).at("result").at("iterations") > resumed_from;
+    };
+    for (int i = 0; i < 3000 && !checkpointed(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const int capacity = fcntl(run.reports, F_GETPIPE_SZ);
+    ASSERT_EQ(::kill(run.pid, SIGKILL), 0);
+    close(run.reports);
+    EXPECT_EQ(Wait(run.pid), 128 + SIGKILL);
+    const std::int64_t iteration =
+        sges::ReadCheckpoint(file.string()).at("result").at("iterations").get<std::int64_t>();
+    EXPECT_GT(iteration, resumed_from);            // checkpoints were written while it ran
+    EXPECT_LE(iteration, at + 1 + capacity / 50);  // it went on for at most a pipe's capacity of reports
+    resumed_from = iteration;
+  }
+  ASSERT_EQ(Sges({"run", "--resume", killed.string()}), 0);
   EXPECT_EQ(History(killed), History(full));
 }
 
