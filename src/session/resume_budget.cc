@@ -22,7 +22,8 @@ bool BudgetGrew(const std::string& ended, const nlohmann::json& before, const nl
 
 ResumeVerdict ResumeOfRun(const RunResult& previous, const std::string& ended, const nlohmann::json& before,
                           const nlohmann::json& now, const std::string& out) {
-  const bool unfinished = ended == ToString(Termination::kNotRun) || ended == ToString(Termination::kUserStopped);
+  const bool unfinished =
+      ended == ToString(Termination::kNotRun) || ended == ToString(Termination::kUserStopped);
   const double budget = now.at("budget").get<double>();
   const std::int64_t max_iterations = JsonInteger<std::int64_t>(now.at("max-iterations"));
   // A budget under what the run has already spent cannot be met: an unfinished run is refused, a finished
@@ -33,8 +34,8 @@ ResumeVerdict ResumeOfRun(const RunResult& previous, const std::string& ended, c
   if (passed && unfinished) {
     throw SessionError(over_budget ? "--budget: " + Str(budget) + " is below the " + Str(spent) +
                                          " evaluations the run in " + out + " has already spent"
-                                   : "--max-iterations: " + Str(max_iterations) + " is below the " + Str(done) +
-                                         " iterations the run in " + out + " has already done");
+                                   : "--max-iterations: " + Str(max_iterations) + " is below the " +
+                                         Str(done) + " iterations the run in " + out + " has already done");
   }
   if (unfinished || (!passed && BudgetGrew(ended, before, now))) return {};
   const std::string hint = ended == ToString(Termination::kBudgetExhausted)
@@ -47,7 +48,8 @@ ResumeVerdict ResumeOfRun(const RunResult& previous, const std::string& ended, c
 }
 
 ResumeVerdict ResumeOfTraining(const TrainingCounts& done, const nlohmann::json& before,
-                               std::int64_t max_timesteps, std::int64_t max_iterations, const std::string& out) {
+                               std::int64_t max_timesteps, std::int64_t max_iterations,
+                               const std::string& out) {
   const std::int64_t old_timesteps = JsonInteger<std::int64_t>(before.at("timesteps"));
   const std::int64_t old_iterations = JsonInteger<std::int64_t>(before.at("iterations"));
   // A strategy that stopped itself (CMA-ES's condition number) finished its run whatever the budget.

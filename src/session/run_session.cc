@@ -16,7 +16,8 @@ namespace {
 // Checkpoints a Loop for a session: when the session says one is due after an iteration, and at the end.
 class SessionCheckpointer : public Observer {
  public:
-  SessionCheckpointer(RunSession* session, std::function<nlohmann::json(const RunResult&, const Strategy&)> state)
+  SessionCheckpointer(RunSession* session,
+                      std::function<nlohmann::json(const RunResult&, const Strategy&)> state)
       : session_(session), state_(std::move(state)) {}
   std::optional<Stop> OnIteration(const Loop& loop) override {
     if (session_->CheckpointDue(loop.result().history.back().iteration)) {
@@ -52,8 +53,8 @@ void RunSession::Open() {
     return;
   }
   if (options_.force) return;
-  const bool holds = ranks.is_output() &&
-                     (std::filesystem::exists(files.rows) || std::filesystem::exists(files.config));
+  const bool holds =
+      ranks.is_output() && (std::filesystem::exists(files.rows) || std::filesystem::exists(files.config));
   if (ranks.agree(holds)) {
     throw SessionError("--out: '" + options_.out +
                        "' already holds a run (pass --force to overwrite it, --resume to continue it)");

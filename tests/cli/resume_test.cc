@@ -150,7 +150,7 @@ TEST(Resume, RunKilledAtRandomPointsWithACheckpointEveryIterationResumesBitIdent
     SCOPED_TRACE("killed after the report of iteration " + std::to_string(at));
     const ReportingRun run =
         SpawnReporting(kill == 0 ? With(every, {"--out", killed.string()})
-                                 : std::vector<std::string>{"run", "--resume", killed.string()});
+                                 : std::vector<std::string>{"run", "--resume", killed.string(), "--progress", "1"});
     ASSERT_TRUE(ReadReportsUntil(run.reports, at)) << "the run ended before iteration " << at;
     // A checkpoint past the start lands in the background while the run goes on (until the pipe is full).
     const fs::path file = killed / "checkpoint.ckpt";

@@ -35,7 +35,8 @@ TEST(ResumeOfRun, AFinishedRunGoesOnOnlyIfTheBudgetItEndedOnGrew) {
   EXPECT_FALSE(ResumeOfRun(Spent(1000, 10), "budget_exhausted", kBefore, more, "d").complete);
   const ResumeVerdict same = ResumeOfRun(Spent(1000, 10), "budget_exhausted", kBefore, kBefore, "d");
   EXPECT_TRUE(same.complete);
-  EXPECT_EQ(same.message, "d is already complete (budget_exhausted); to run on, resume with a larger --budget");
+  EXPECT_EQ(same.message,
+            "d is already complete (budget_exhausted); to run on, resume with a larger --budget");
   EXPECT_TRUE(ResumeOfRun(Spent(1000, 10), "target_reached", kBefore, more, "d").complete);
   const nlohmann::json limited = {{"budget", 1000.0}, {"max-iterations", 10}};
   EXPECT_FALSE(ResumeOfRun(Spent(500, 10), "max_iterations", limited, kBefore, "d").complete);
@@ -46,9 +47,10 @@ TEST(ResumeOfTraining, AFinishedTrainingIsCompleteAndAnUnfinishedOneRefused) {
   const nlohmann::json before = {{"timesteps", 1000}, {"iterations", 0}};
   const ResumeVerdict done = ResumeOfTraining({1200, 6, ""}, before, 1000, 0, "d");
   EXPECT_TRUE(done.complete);
-  EXPECT_EQ(done.message,
-            "d is already complete (1200 timesteps, 6 iterations); to train on, resume with a larger --timesteps "
-            "or --iterations");
+  EXPECT_EQ(
+      done.message,
+      "d is already complete (1200 timesteps, 6 iterations); to train on, resume with a larger --timesteps "
+      "or --iterations");
   EXPECT_EQ(ResumeOfTraining({300, 2, "condition"}, before, 200, 0, "d").message,
             "d is already complete (300 timesteps, 2 iterations): condition");
   EXPECT_THROW(ResumeOfTraining({300, 2, ""}, before, 200, 0, "d"), SessionError);

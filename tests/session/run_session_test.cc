@@ -127,7 +127,8 @@ TEST(RunSession, AResumeRecordsANewBudgetOnly) {
   RunSession grown(resume);
   grown.Open();
   grown.Begin(3, larger);
-  EXPECT_EQ(nlohmann::json::parse(ReadFile((dir / "config.json").string())).at("options").at("budget"), 500.0);
+  EXPECT_EQ(nlohmann::json::parse(ReadFile((dir / "config.json").string())).at("options").at("budget"),
+            500.0);
 }
 
 // With a checkpoint due every iteration, a state is made only when the writer can take it, and every state

@@ -35,6 +35,7 @@ struct TrainingCounts {
 /// its own limit, or whose strategy stopped, is complete; one that had not is refused (SessionError naming
 /// the flag), as ResumeOfRun refuses a budget already passed.
 ResumeVerdict ResumeOfTraining(const TrainingCounts& done, const nlohmann::json& before,
-                               std::int64_t max_timesteps, std::int64_t max_iterations, const std::string& out);
+                               std::int64_t max_timesteps, std::int64_t max_iterations,
+                               const std::string& out);
 
 }  // namespace sges

@@ -76,8 +76,8 @@ class RunSession {
   void FinalCheckpoint(const std::function<nlohmann::json()>& state);
   /// Adds to run's observers one that checkpoints as CheckpointDue says and writes the last checkpoint when
   /// the run ends (as RunOptions' Checkpointer would: not after an iteration that a rule stopped, which the
-  /// last one covers); state(result, strategy) makes what a checkpoint holds besides format, kind and options.
-  /// The observer lives as long as the session.
+  /// last one covers); state(result, strategy) makes what a checkpoint holds besides format, kind and
+  /// options. The observer lives as long as the session.
   void AttachTo(RunOptions* run, std::function<nlohmann::json(const RunResult&, const Strategy&)> state);
 
   /// Returns the options.
