@@ -12,11 +12,11 @@
 #include "commands.h"
 #include "json_config.h"
 #include "parallel.h"
-#include "sges/session/run_files.h"
 #include "sges/checkpoint.h"
 #include "sges/config.h"
 #include "sges/core/option_error.h"
 #include "sges/driver.h"
+#include "sges/session/run_files.h"
 #include "sges_git_commit.h"
 
 int main(int argc, char** argv) {

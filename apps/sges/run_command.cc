@@ -18,9 +18,9 @@
 #include "sges/core/json_integer.h"
 #include "sges/driver.h"
 #include "sges/history_csv.h"
+#include "sges/problems/functions.h"
 #include "sges/session/resume_budget.h"
 #include "sges/session/run_session.h"
-#include "sges/problems/functions.h"
 #include "sges_git_commit.h"
 #include "signals.h"
 #include "strategy_flags.h"
@@ -185,9 +185,8 @@ int Run(const RunFlags& flags) {
     session.Begin(seed, options, {{"commit", SGES_GIT_COMMIT}});
     // history.csv grows a row per iteration (a killed run keeps every row it completed); the checkpoint holds
     // the state and the counters, whose size does not grow with the run.
-    OnOutputRank([&] {
-      history.emplace(paths.rows, previous ? previous->history : std::vector<IterationRecord>{});
-    });
+    OnOutputRank(
+        [&] { history.emplace(paths.rows, previous ? previous->history : std::vector<IterationRecord>{}); });
     run.on_row = [&](const IterationRecord& row) { OnOutputRank([&] { history->Append(row); }); };
     session.AttachTo(&run, [](const RunResult& so_far, const Strategy& s) {
       nlohmann::json state;

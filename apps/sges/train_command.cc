@@ -308,9 +308,9 @@ int Train(const TrainFlags& f) {
     if (trainer.Done()) {
       // Done under the new budget: a run that had not reached its own (killed or interrupted) is refused, as
       // sges run refuses a budget below what a run has spent; a finished one is left as it is.
-      const ResumeVerdict verdict = ResumeOfTraining(
-          {trainer.timesteps(), trainer.strategy().iteration(), trainer.StopReason()}, checkpoint.at("options"),
-          t.max_timesteps, t.max_iterations, dir.string());
+      const ResumeVerdict verdict =
+          ResumeOfTraining({trainer.timesteps(), trainer.strategy().iteration(), trainer.StopReason()},
+                           checkpoint.at("options"), t.max_timesteps, t.max_iterations, dir.string());
       std::printf("sges train: %s\n", verdict.message.c_str());
       return 0;
     }

@@ -148,16 +148,18 @@ TEST(Resume, RunKilledAtRandomPointsWithACheckpointEveryIterationResumesBitIdent
     // The first kill in the first half, the second after it: each leaves more done.
     const int at = static_cast<int>(resumed_from) + 50 + static_cast<int>(random() % 2000);
     SCOPED_TRACE("killed after the report of iteration " + std::to_string(at));
-    const ReportingRun run =
-        SpawnReporting(kill == 0 ? With(every, {"--out", killed.string()})
-                                 : std::vector<std::string>{"run", "--resume", killed.string(), "--progress", "1"});
+    const ReportingRun run = SpawnReporting(
+        kill == 0 ? With(every, {"--out", killed.string()})
+                  : std::vector<std::string>{"run", "--resume", killed.string(), "--progress", "1"});
     ASSERT_TRUE(ReadReportsUntil(run.reports, at)) << "the run ended before iteration " << at;
     // A checkpoint past the start lands in the background while the run goes on (until the pipe is full).
     const fs::path file = killed / "checkpoint.ckpt";
     const auto checkpointed = [&] {
-      return fs::exists(file) && sges::ReadCheckpoint(file.string()).at("result").at("iterations") > resumed_from;
+      return fs::exists(file) &&
+             sges::ReadCheckpoint(file.string()).at("result").at("iterations") > resumed_from;
     };
-    for (int i = 0; i < 3000 && !checkpointed(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    for (int i = 0; i < 3000 && !checkpointed(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     const int capacity = fcntl(run.reports, F_GETPIPE_SZ);
     ASSERT_EQ(::kill(run.pid, SIGKILL), 0);
     close(run.reports);
