@@ -15,6 +15,7 @@
 
 #include "cmaes_test_util.h"
 #include "edited_state.h"
+#include "refusal.h"
 #include "sges/core/format.h"
 #include "sges/problems/functions.h"
 
@@ -403,10 +404,8 @@ TEST(Cmaes, InvalidOptionsThrowNamingTheField) {
   o.max_condition = -1.0;
   Refusal why;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.field, "max_condition");
-  EXPECT_EQ(why.key, "cmaes-max-cond");
-  EXPECT_EQ(why.value, "-1");
-  EXPECT_EQ(why.reason, "must be a finite number >= 1 (or 0 for no stop)");
+  EXPECT_TRUE(sges_test::IsRefusal(why, "max_condition", "-1",
+                                   "must be a finite number >= 1 (or 0 for no stop)", "cmaes-max-cond"));
   EXPECT_EQ(CmaesOptions{}.max_condition, 1e14);  // pycma's tolconditioncov
   for (const double fine : {0.0, 1.0, 1e14, 1e300}) {
     o.max_condition = fine;

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "refusal.h"
+
 namespace sges {
 namespace {
 
@@ -82,10 +84,8 @@ TEST(AlphaRule, EmptyGroupNamesRoundTripAndOthersAreRefused) {
   o.empty_group = static_cast<EmptyGroup>(5);
   Refusal why;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.field, "empty_group");
-  EXPECT_EQ(why.value, "5");
-  EXPECT_EQ(why.reason, "is not an EmptyGroup (favour or skip)");
-  EXPECT_EQ(why.key, "empty-group");
+  EXPECT_TRUE(
+      sges_test::IsRefusal(why, "empty_group", "5", "is not an EmptyGroup (favour or skip)", "empty-group"));
 }
 
 TEST(AlphaRule, OnProgressRisesOnImprovementAndFallsOtherwise) {
@@ -106,38 +106,23 @@ TEST(AlphaRule, InvalidOptionsNameTheFieldAndValue) {
   AlphaRuleOptions o;
   o.alpha_min = 0.8;  // above alpha_max = 0.7
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.field, "alpha_min");
-  EXPECT_EQ(why.value, "0.8");
-  EXPECT_EQ(why.reason, "must be <= alpha_max = 0.7");
-  EXPECT_EQ(why.key, "alpha-min");
+  EXPECT_TRUE(sges_test::IsRefusal(why, "alpha_min", "0.8", "must be <= alpha_max = 0.7", "alpha-min"));
   o = {};
   o.delta = 1.0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.field, "delta");
-  EXPECT_EQ(why.value, "1");
-  EXPECT_EQ(why.reason, "must be a finite number > 1");
-  EXPECT_EQ(why.key, "delta");
+  EXPECT_TRUE(sges_test::IsRefusal(why, "delta", "1", "must be a finite number > 1", "delta"));
   o = {};
   o.alpha_max = 1.0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.field, "alpha_max");
-  EXPECT_EQ(why.value, "1");
-  EXPECT_EQ(why.reason, "must be in (0, 1)");
-  EXPECT_EQ(why.key, "alpha-max");
+  EXPECT_TRUE(sges_test::IsRefusal(why, "alpha_max", "1", "must be in (0, 1)", "alpha-max"));
   o = {};
   o.alpha_min = 0.0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.field, "alpha_min");
-  EXPECT_EQ(why.value, "0");
-  EXPECT_EQ(why.reason, "must be in (0, 1)");
-  EXPECT_EQ(why.key, "alpha-min");
+  EXPECT_TRUE(sges_test::IsRefusal(why, "alpha_min", "0", "must be in (0, 1)", "alpha-min"));
   o = {};
   o.alpha0 = 1.5;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.field, "alpha0");
-  EXPECT_EQ(why.value, "1.5");
-  EXPECT_EQ(why.reason, "must be in (0, 1)");
-  EXPECT_EQ(why.key, "alpha0");
+  EXPECT_TRUE(sges_test::IsRefusal(why, "alpha0", "1.5", "must be in (0, 1)", "alpha0"));
 }
 
 }  // namespace

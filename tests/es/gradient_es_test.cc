@@ -13,6 +13,7 @@
 
 #include "edited_state.h"
 #include "es/es_test_util.h"
+#include "refusal.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 #include "sges/es/direction_sampler.h"
@@ -425,10 +426,8 @@ TEST(GradientEs, NormalizationOutsideTheEnumIsRefusedNamingTheValue) {
   o.normalization = static_cast<Normalization>(9);
   Refusal why;
   EXPECT_FALSE(o.IsValid(kN, &why));
-  EXPECT_EQ(why.field, "normalization");
-  EXPECT_EQ(why.value, "9");
-  EXPECT_EQ(why.reason, "is not a Normalization (gaussian or exact-norm)");
-  EXPECT_EQ(why.key, "normalization");
+  EXPECT_TRUE(sges_test::IsRefusal(why, "normalization", "9",
+                                   "is not a Normalization (gaussian or exact-norm)", "normalization"));
   try {
     MakeVanillaEs(Eigen::VectorXd::Zero(kN), VanillaEsOptions{o, {}}, Table());
     FAIL() << "no exception";

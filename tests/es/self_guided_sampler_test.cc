@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "es/es_test_util.h"
+#include "refusal.h"
 #include "sges/problems/functions.h"
 
 namespace sges {
@@ -183,10 +184,8 @@ TEST(SelfGuidedSampler, ExplorationOutsideTheEnumIsRefusedNamingTheValue) {
   o.exploration = static_cast<Exploration>(2);
   Refusal why;
   EXPECT_FALSE(o.IsValid(100, &why));
-  EXPECT_EQ(why.field, "exploration");
-  EXPECT_EQ(why.value, "2");
-  EXPECT_EQ(why.reason, "is not an Exploration (full or complement)");
-  EXPECT_EQ(why.key, "exploration");
+  EXPECT_TRUE(sges_test::IsRefusal(why, "exploration", "2", "is not an Exploration (full or complement)",
+                                   "exploration"));
   try {
     SelfGuidedSampler s(100, o);
     FAIL() << "no exception";
@@ -377,15 +376,13 @@ TEST(SelfGuidedSampler, BlendNeedsFullSpaceExplorationAndNamesParse) {
   o.exploration = Exploration::kComplement;
   Refusal why;
   EXPECT_FALSE(o.IsValid(kN, &why));
-  EXPECT_EQ(why.field, "exploration");
-  EXPECT_EQ(why.value, "complement");
-  EXPECT_EQ(why.reason, "must be full with mixing = blend (it takes its other part from the full space)");
+  EXPECT_TRUE(
+      sges_test::IsRefusal(why, "exploration", "complement",
+                           "must be full with mixing = blend (it takes its other part from the full space)"));
   o = BlendOptions(0.5, 0.1);
   o.mixing = static_cast<Mixing>(4);
   EXPECT_FALSE(o.IsValid(kN, &why));
-  EXPECT_EQ(why.field, "mixing");
-  EXPECT_EQ(why.value, "4");
-  EXPECT_EQ(why.reason, "is not a Mixing (choose or blend)");
+  EXPECT_TRUE(sges_test::IsRefusal(why, "mixing", "4", "is not a Mixing (choose or blend)"));
   for (Mixing m : {Mixing::kChoose, Mixing::kBlend}) EXPECT_EQ(MixingFromString(ToString(m)), m);
   EXPECT_THROW(MixingFromString("mix"), std::invalid_argument);
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "edited_state.h"
+#include "refusal.h"
 
 namespace sges {
 namespace {
@@ -141,24 +142,15 @@ TEST(StepRule, InvalidOptionsNameTheField) {
   StepOptions o;
   o.learning_rate = 0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.field, "learning_rate");
-  EXPECT_EQ(why.value, "0");
-  EXPECT_EQ(why.reason, "must be a finite number > 0");
-  EXPECT_EQ(why.key, "lr");
+  EXPECT_TRUE(sges_test::IsRefusal(why, "learning_rate", "0", "must be a finite number > 0", "lr"));
   o = {};
   o.momentum = 1.0;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.field, "momentum");
-  EXPECT_EQ(why.value, "1");
-  EXPECT_EQ(why.reason, "must be in [0, 1)");
-  EXPECT_EQ(why.key, "momentum");
+  EXPECT_TRUE(sges_test::IsRefusal(why, "momentum", "1", "must be in [0, 1)", "momentum"));
   o = {};
   o.beta2 = -0.5;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.field, "beta2");
-  EXPECT_EQ(why.value, "-0.5");
-  EXPECT_EQ(why.reason, "must be in [0, 1)");
-  EXPECT_EQ(why.key, "adam-beta2");
+  EXPECT_TRUE(sges_test::IsRefusal(why, "beta2", "-0.5", "must be in [0, 1)", "adam-beta2"));
   try {
     StepKindFromString("rmsprop");
     ADD_FAILURE() << "no exception";
@@ -249,10 +241,7 @@ TEST(StepRule, KindOutsideTheEnumIsRefusedNamingTheValue) {
   o.kind = static_cast<StepKind>(7);
   Refusal why;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.field, "kind");
-  EXPECT_EQ(why.value, "7");
-  EXPECT_EQ(why.reason, "is not a StepKind (sgd, momentum or adam)");
-  EXPECT_EQ(why.key, "step");
+  EXPECT_TRUE(sges_test::IsRefusal(why, "kind", "7", "is not a StepKind (sgd, momentum or adam)", "step"));
   try {
     StepRule rule(3, o);
     FAIL() << "no exception";
@@ -262,9 +251,7 @@ TEST(StepRule, KindOutsideTheEnumIsRefusedNamingTheValue) {
   }
   o.kind = static_cast<StepKind>(-1);
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.field, "kind");
-  EXPECT_EQ(why.value, "-1");
-  EXPECT_EQ(why.reason, "is not a StepKind (sgd, momentum or adam)");
+  EXPECT_TRUE(sges_test::IsRefusal(why, "kind", "-1", "is not a StepKind (sgd, momentum or adam)"));
   for (StepKind kind : {StepKind::kSgd, StepKind::kMomentum, StepKind::kAdam}) {
     o.kind = kind;
     EXPECT_TRUE(o.IsValid(&why)) << ToString(kind);

@@ -49,7 +49,9 @@ TEST(CheckpointWriter, OfferingWhileBusyIsRefused) {
   CheckpointWriter writer(Path("busy.ckpt"));
   writer.Offer({{"payload", std::vector<double>(2'000'000, 0.5)}});
   // The write of 18 MB with its fsync takes milliseconds; if it has already ended, there is nothing to check.
-  if (writer.Busy()) EXPECT_THROW(writer.Offer({{"iteration", 2}}), std::logic_error);
+  if (writer.Busy()) {
+    EXPECT_THROW(writer.Offer({{"iteration", 2}}), std::logic_error);
+  }
   writer.Wait();
   EXPECT_NO_THROW(writer.Offer({{"iteration", 3}}));
 }
