@@ -1,0 +1,329 @@
+#include "common.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "sges/cmaes/cmaes.h"
+#include "sges/cmaes/cmaes_options.h"
+#include "sges/cmaes/sep_cmaes.h"
+#include "sges/es/factories.h"
+
+namespace sges::python {
+
+std::string Keyword(const std::string& key) {
+  std::string k = key;
+  std::replace(k.begin(), k.end(), '-', '_');
+  return k;
+}
+
+std::string KeyOf(const std::string& keyword) {
+  std::string k = keyword;
+  std::replace(k.begin(), k.end(), '_', '-');
+  return k;
+}
+
+OptionValue ToOptionValue(py::handle value, const std::string& keyword) {
+  PyObject* p = value.ptr();
+  if (PyBool_Check(p)) return p == Py_True;
+  if (py::hasattr(value, "dtype")) {  // a numpy scalar or a 0-d array
+    const char kind = value.attr("dtype").attr("kind").cast<std::string>()[0];
+    if (kind == 'b') return value.attr("item")().cast<bool>();
+    if (kind == 'i' || kind == 'u') return ToOptionValue(value.attr("item")(), keyword);
+    if (kind == 'f') return value.attr("item")().cast<double>();
+  }
+  if (PyLong_Check(p)) {
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(p, &overflow);
+    if (overflow == 0) return static_cast<std::int64_t>(v);
+    if (overflow > 0) {
+      const unsigned long long u = PyLong_AsUnsignedLongLong(p);
+      if (!PyErr_Occurred()) return static_cast<std::uint64_t>(u);
+      PyErr_Clear();
+    }
+    throw py::value_error("keyword " + keyword + "=" + py::repr(value).cast<std::string>() +
+                          " is refused: out of the range of a 64-bit integer");
+  }
+  if (PyFloat_Check(p)) return PyFloat_AsDouble(p);
+  if (PyUnicode_Check(p)) return value.cast<std::string>();
+  throw py::type_error("keyword " + keyword + " takes a bool, a number or a string, not " +
+                       py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+}
+
+py::object FromOptionValue(const OptionValue& value) {
+  return std::visit([](const auto& v) -> py::object { return py::cast(v); }, value);
+}
+
+const std::vector<Algorithm>& Algorithms() {
+  static const std::vector<Algorithm> algorithms = {
+      {"es", "VanillaES", "Vanilla ES: antithetic directions from N(0, I_n)",
+       VanillaEsOptions::Description().fields(), false},
+      {"sges", "SGES", "Self-Guided ES: hybrid subspace/full-space sampling with adaptive alpha",
+       SgesOptions::Description().fields(), false},
+      {"ges", "GuidedES", "Guided ES: Gaussian directions around the span of the last k estimates",
+       GuidedEsOptions::Description().fields(), false},
+      {"asebo", "ASEBO", "ASEBO: directions around the principal subspace of a decayed gradient covariance",
+       AseboOptions::Description().fields(), false},
+      {"cmaes", "CMAES", "CMA-ES: full covariance, lambda = 2 pop, sigma0 = sigma",
+       CmaesOptions::Description().fields(), true},
+      {"sep-cmaes", "SepCMAES", "sep-CMA-ES: diagonal covariance, O(n lambda) per iteration",
+       CmaesOptions::Description().fields(), true},
+  };
+  return algorithms;
+}
+
+const Algorithm& AlgorithmNamed(const std::string& name) {
+  std::string lower = name;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::string names;
+  for (const Algorithm& a : Algorithms()) {
+    std::string cls = a.class_name;
+    for (char& c : cls) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (a.name == lower || cls == lower || Keyword(a.name) == lower) return a;
+    names += (names.empty() ? "" : ", ") + a.name;
+  }
+  throw py::value_error("algo='" + name + "' is not one of " + names);
+}
+
+std::map<std::string, OptionValue> ValuesFromKwargs(const Algorithm& algo, const py::dict& kwargs,
+                                                    const std::string& who) {
+  std::map<std::string, OptionValue> values;
+  for (const auto& [k, v] : kwargs) {
+    const std::string keyword = py::str(k).cast<std::string>();
+    const std::string key = KeyOf(keyword);
+    const bool known = std::any_of(algo.fields.begin(), algo.fields.end(),
+                                   [&](const OptionField& f) { return f.key == key; }) ||
+                       (algo.cma && key == "pop");
+    if (!known || keyword != Keyword(key)) {
+      throw py::type_error(who + "() got an unexpected keyword argument '" + keyword + "'");
+    }
+    if (v.is_none()) continue;  // None: the default
+    values[key] = ToOptionValue(v, keyword);
+  }
+  return values;
+}
+
+std::uint64_t DrawSeed() {
+  std::random_device rd;
+  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+}
+
+std::uint64_t TakeSeed(std::map<std::string, OptionValue>* values, const std::string& who) {
+  const auto it = values->find("seed");
+  if (it == values->end()) return DrawSeed();
+  static const OptionField field = *GradientEsOptions::Description().Find("seed");
+  std::uint64_t seed = 0;
+  try {
+    seed = std::get<std::uint64_t>(field.Checked(it->second));
+  } catch (const OptionError& e) {
+    RaiseRefusal(e, who);
+  }
+  values->erase(it);
+  return seed;
+}
+
+void RaiseRefusal(const OptionError& e, const std::string& who) {
+  const std::string keyword = e.key().empty() ? e.field() : Keyword(e.key());
+  throw py::value_error(who + ": " + keyword + "=" + e.value() + " is refused: " + e.reason() + " (" +
+                        e.type() + "." + e.field() + ")");
+}
+
+namespace {
+
+template <class O>
+void Apply(const OptionsDescription<O>& d, const Settings& s, O* o) {
+  for (const auto& [key, value] : s.values) {
+    if (d.Find(key) != nullptr) d.Set(o, key, value);
+  }
+}
+
+// The ES family: `sges run`'s sigma and eta for n, then the values given; Tw is k unless given.
+template <class O>
+O EsOptions(const Settings& s) {
+  O o;
+  o.es.seed = s.seed;
+  o.es.sigma = 0.01 / std::sqrt(static_cast<double>(s.n));
+  o.step.learning_rate = 0.5 / s.n;
+  Apply(O::Description(), s, &o);
+  o.es.seed = s.seed;
+  if constexpr (requires { o.sampler.warmup; }) {
+    if (s.values.count("warmup") == 0) o.sampler.warmup = o.sampler.subspace_dim;
+  }
+  return o;
+}
+
+// CMA-ES: lambda = 2 pop unless cmaes-pop gives it (0 also means 2 pop), sigma0 = the ES family's sigma.
+CmaesOptions CmaOptions(const Settings& s) {
+  CmaesOptions o;
+  o.sigma0 = 0.01 / std::sqrt(static_cast<double>(s.n));
+  const OptionField& pop_field = *GradientEsOptions::Description().Find("pop");
+  const auto pop = s.values.find("pop");
+  const std::int64_t p =
+      std::get<std::int64_t>(pop_field.Checked(pop == s.values.end() ? pop_field.default_value : pop->second));
+  if (p > std::numeric_limits<int>::max() / 2) {
+    throw OptionError("CmaesOptions", Refusal{"population", "pop", std::to_string(p),
+                                              "must be <= " + std::to_string(std::numeric_limits<int>::max() / 2) +
+                                                  " (lambda is 2 * pop)"});
+  }
+  Apply(CmaesOptions::Description(), s, &o);
+  if (o.population == 0) o.population = static_cast<int>(2 * p);
+  o.seed = s.seed;
+  return o;
+}
+
+template <class O>
+BuiltStrategy BuildEs(const Settings& s, Eigen::VectorXd x0,
+                      std::unique_ptr<GradientEs> (*make)(Eigen::VectorXd, const O&,
+                                                          std::shared_ptr<const NoiseTable>)) {
+  const O o = EsOptions<O>(s);
+  BuiltStrategy b;
+  b.options = O::Description().ToJson(o);
+  b.table = NoiseTable::Shared(s.seed, o.es.noise_table_size);
+  b.strategy = make(std::move(x0), o, b.table);
+  return b;
+}
+
+template <class Cma>
+BuiltStrategy BuildCma(const Settings& s, Eigen::VectorXd x0) {
+  const CmaesOptions o = CmaOptions(s);
+  BuiltStrategy b;
+  b.options = CmaesOptions::Description().ToJson(o);
+  b.strategy = std::make_unique<Cma>(std::move(x0), o);
+  return b;
+}
+
+}  // namespace
+
+BuiltStrategy Build(const Settings& settings, Eigen::VectorXd x0, const std::string& who) {
+  return Refusing(who, [&] {
+    BuiltStrategy b;
+    const std::string& a = settings.algo;
+    if (a == "es") {
+      b = BuildEs<VanillaEsOptions>(settings, std::move(x0), MakeVanillaEs);
+    } else if (a == "sges") {
+      b = BuildEs<SgesOptions>(settings, std::move(x0), MakeSges);
+    } else if (a == "ges") {
+      b = BuildEs<GuidedEsOptions>(settings, std::move(x0), MakeGuidedEs);
+    } else if (a == "asebo") {
+      b = BuildEs<AseboOptions>(settings, std::move(x0), MakeAsebo);
+    } else if (a == "cmaes") {
+      b = BuildCma<Cmaes>(settings, std::move(x0));
+    } else if (a == "sep-cmaes") {
+      b = BuildCma<SepCmaes>(settings, std::move(x0));
+    } else {
+      throw py::value_error("algo='" + a + "' is not an algorithm");
+    }
+    nlohmann::json recorded = {{"algo", a}};
+    recorded.update(b.options);
+    b.options = std::move(recorded);
+    return b;
+  });
+}
+
+py::array_t<double> ToArray(const Eigen::VectorXd& v) {
+  py::array_t<double> a(v.size());
+  std::copy(v.data(), v.data() + v.size(), a.mutable_data());
+  return a;
+}
+
+Eigen::VectorXd ToVector(py::handle array, const std::string& what, int n) {
+  DoubleArray a;
+  try {
+    a = DoubleArray::ensure(array);
+  } catch (const py::error_already_set&) {
+    throw;
+  }
+  if (!a) {
+    PyErr_Clear();
+    throw py::type_error(what + " must be an array of numbers, not " +
+                         py::str(py::type::of(array).attr("__name__")).cast<std::string>());
+  }
+  if (a.ndim() != 1) {
+    throw py::value_error(what + " must be 1-D, not of shape " + py::str(py::tuple(a.attr("shape"))).cast<std::string>());
+  }
+  if (n >= 0 && a.shape(0) != n) {
+    throw py::value_error(what + " has " + std::to_string(a.shape(0)) + " entries, expected " + std::to_string(n));
+  }
+  Eigen::VectorXd v(a.shape(0));
+  std::copy(a.data(), a.data() + a.shape(0), v.data());
+  return v;
+}
+
+py::dict HistoryDict(const std::vector<IterationRecord>& history) {
+  const py::ssize_t rows = static_cast<py::ssize_t>(history.size());
+  py::array_t<std::int64_t> iteration(rows), evaluations(rows);
+  py::array_t<double> loss(rows), alpha(rows), fraction(rows), cosine(rows), variance(rows), seconds(rows);
+  for (py::ssize_t i = 0; i < rows; ++i) {
+    const IterationRecord& r = history[static_cast<size_t>(i)];
+    iteration.mutable_at(i) = r.iteration;
+    evaluations.mutable_at(i) = r.evaluations;
+    loss.mutable_at(i) = r.loss;
+    alpha.mutable_at(i) = r.alpha;
+    fraction.mutable_at(i) = r.subspace_fraction;
+    cosine.mutable_at(i) = r.cosine;
+    variance.mutable_at(i) = r.variance;
+    seconds.mutable_at(i) = r.seconds;
+  }
+  py::dict d;
+  d["iteration"] = iteration;
+  d["evaluations"] = evaluations;
+  d["loss"] = loss;
+  d["alpha"] = alpha;
+  d["subspace_fraction"] = fraction;
+  d["cosine"] = cosine;
+  d["variance"] = variance;
+  d["seconds"] = seconds;
+  return d;
+}
+
+std::vector<IterationRecord> HistoryFromDict(const py::dict& history) {
+  auto ints = [&](const char* k) { return py::array_t<std::int64_t, py::array::forcecast>::ensure(history[k]); };
+  auto reals = [&](const char* k) { return DoubleArray::ensure(history[k]); };
+  const auto iteration = ints("iteration"), evaluations = ints("evaluations");
+  const auto loss = reals("loss"), alpha = reals("alpha"), fraction = reals("subspace_fraction"),
+             cosine = reals("cosine"), variance = reals("variance"), seconds = reals("seconds");
+  std::vector<IterationRecord> rows(static_cast<size_t>(iteration.size()));
+  for (py::ssize_t i = 0; i < iteration.size(); ++i) {
+    IterationRecord& r = rows[static_cast<size_t>(i)];
+    r.iteration = iteration.at(i);
+    r.evaluations = evaluations.at(i);
+    r.loss = loss.at(i);
+    r.alpha = alpha.at(i);
+    r.subspace_fraction = fraction.at(i);
+    r.cosine = cosine.at(i);
+    r.variance = variance.at(i);
+    r.seconds = seconds.at(i);
+  }
+  return rows;
+}
+
+PyResult ToPyResult(const RunResult& r, std::uint64_t seed) {
+  PyResult p;
+  p.xbest = r.best_x.size() > 0 ? py::object(ToArray(r.best_x)) : py::none();
+  p.fbest = r.best_value;
+  p.evaluations = r.evaluations;
+  p.iterations = r.iterations;
+  p.mean = ToArray(r.final_x);
+  p.termination = ToString(r.termination);
+  p.message = r.message;
+  if (r.termination != Termination::kNotRun) {
+    p.stop.append(r.message.empty() ? p.termination : p.termination + ": " + r.message);
+  }
+  p.final_loss = r.final_loss;
+  p.seconds = r.seconds;
+  p.seed = seed;
+  p.history = HistoryDict(r.history);
+  return p;
+}
+
+nlohmann::json ParseJson(const std::string& text, const std::string& what) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw py::value_error(what + ": not JSON (" + e.what() + ")");
+  }
+}
+
+}  // namespace sges::python
