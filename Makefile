@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DSGES_NATIVE=ON
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build python demo test bench clean
 
 all: build
 
@@ -15,6 +15,10 @@ configure: deps
 
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# The Python module, in place: PYTHONPATH=$(BUILD_DIR)/python /usr/bin/python3 -c 'import sges'
+python: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target sges_python sges_cli
 
 demo: build
 	bash scripts/demo.sh $(BUILD_DIR)

@@ -11,6 +11,8 @@ packages=(
   libopenmpi-dev openmpi-bin
   gnuplot-nox
   clang libclang-rt-14-dev
+  python3-dev python3-venv python3-setuptools python3-pip pybind11-dev python3-pybind11
+  python3-numpy python3-pytest python3-matplotlib python3-cmaes
 )
 
 if [[ "${1:-}" == "--print" ]]; then

@@ -44,3 +44,36 @@ if(SGES_ENABLE_INSTALL)
                    ${PROJECT_BINARY_DIR}/install_check "${_sges_components}" ${SGES_MPI_RUN})
   set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600)
 endif()
+
+# The Python package's tests (pytest, one ctest test per file, label python) and its examples (labels python
+# and example), run with the interpreter the module was built for and the module in place.
+if(TARGET sges_python)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE _sges_no_pytest
+                  OUTPUT_QUIET ERROR_QUIET)
+  set(_sges_python_env "PYTHONPATH=${SGES_PYTHON_DIR}" "SGES_MODEL_DIR=${PROJECT_SOURCE_DIR}/models"
+                       "MPLBACKEND=Agg")
+  if(TARGET sges_cli)
+    list(APPEND _sges_python_env "SGES_CLI=$<TARGET_FILE:sges_cli>")
+  endif()
+  if(_sges_no_pytest)
+    message(STATUS "sges: ${Python3_EXECUTABLE} has no pytest (apt-get install python3-pytest): the Python "
+                   "tests are not registered")
+  else()
+    file(GLOB _sges_pytests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/tests/test_*.py)
+    foreach(_file ${_sges_pytests})
+      get_filename_component(_name ${_file} NAME_WE)
+      add_test(NAME python_${_name}
+               COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${_file}
+               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/python/tests)
+      set_tests_properties(python_${_name} PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT "${_sges_python_env}")
+    endforeach()
+  endif()
+  file(GLOB _sges_pyexamples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/python/*.py)
+  foreach(_file ${_sges_pyexamples})
+    get_filename_component(_name ${_file} NAME_WE)
+    add_test(NAME python_example_${_name} COMMAND ${Python3_EXECUTABLE} ${_file}
+             WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+    set_tests_properties(python_example_${_name} PROPERTIES LABELS "python;example" TIMEOUT 300
+                                                           ENVIRONMENT "${_sges_python_env}")
+  endforeach()
+endif()

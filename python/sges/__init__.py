@@ -12,8 +12,16 @@ The keyword arguments of every strategy come from the C++ options descriptions (
 with ``_`` for ``-``): see :func:`options` and docs/python.md.
 """
 
-from . import _sges
-from ._sges import Result, initial_point, functions
+import os as _os
+
+# An installed package carries the MuJoCo models (setup.py copies them): the library finds them through
+# SGES_MODEL_DIR, which is left alone when it is set.
+_models = _os.path.join(_os.path.dirname(__file__), "models")
+if not _os.environ.get("SGES_MODEL_DIR") and _os.path.isdir(_models):
+    _os.environ["SGES_MODEL_DIR"] = _models
+
+from . import _sges  # noqa: E402
+from ._sges import Result, initial_point, functions  # noqa: E402
 
 __all__ = [
     "SGES", "VanillaES", "GuidedES", "ASEBO", "CMAES", "SepCMAES", "Strategy", "Result",
@@ -56,8 +64,15 @@ class Strategy(_sges.Strategy):
         if self._algo is None:
             raise TypeError("sges.Strategy is abstract: use SGES, VanillaES, GuidedES, ASEBO, CMAES or SepCMAES")
         super().__init__(self._algo, x0, options)
+        self._built = True
+
+    def __setstate__(self, state):
+        super().__setstate__(state)
+        self._built = True
 
     def __repr__(self):
+        if not self.__dict__.get("_built"):
+            return "<sges.%s, not built>" % type(self).__name__
         return "sges.%s(n=%d, seed=%d, iteration=%d)" % (
             type(self).__name__, self.n, self.seed, self.iteration)
 

@@ -238,12 +238,13 @@ PyResult Minimize(py::object f, py::handle x0, const std::string& algo_name, dou
     }
   } catch (const RunError& e) {
     if (pending.interrupted) return Interrupted(e.result(), run_seed);
-    Raise(pending, e.what(), e.iteration(), ToPyResult(e.result(), run_seed));
+    // RunError counts the iterations completed before; the history's row of the failed one would be +1.
+    Raise(pending, e.what(), e.iteration() + 1, ToPyResult(e.result(), run_seed));
   } catch (const NonFiniteUpdate& e) {
     throw py::value_error(who + ": " + e.what());
   }
   if (pending.interrupted) return Interrupted(result, run_seed);
-  if (pending.error) Raise(pending, "", result.iterations, ToPyResult(result, run_seed));
+  if (pending.error) Raise(pending, "", result.iterations, ToPyResult(result, run_seed));  // the callback's
   return ToPyResult(result, run_seed);
 }
 

@@ -28,7 +28,7 @@ int SizeOf(const py::object& env, const char* space) {
   const py::tuple shape = py::tuple(env.attr(space).attr("shape"));
   if (shape.size() != 1) {
     throw py::value_error(std::string("sges.rl: the task's ") + space + ".shape must be 1-D, not " +
-                          py::str(shape).cast<std::string>());
+                          py::repr(shape).cast<std::string>());
   }
   return shape[0].cast<int>();
 }

@@ -192,7 +192,7 @@ class PyStrategy {
   /// Returns the last ask's batch size, or the next one's (asking for it).
   py::object Sigma() const {
     const double s = built_.strategy->info().sigma;
-    return std::isnan(s) ? py::none() : py::float_(s);
+    return std::isnan(s) ? py::object(py::none()) : py::object(py::float_(s));
   }
 
  private:
@@ -203,7 +203,11 @@ class PyStrategy {
   }
 
   void Row0() {
-    history_.assign(1, IterationRecord{});
+    IterationRecord r;
+    const StrategyInfo info = built_.strategy->info();
+    r.alpha = info.alpha;
+    r.subspace_fraction = info.subspace_fraction;
+    history_.assign(1, r);
     fmin_.assign(1, std::numeric_limits<double>::quiet_NaN());
   }
 

@@ -1,0 +1,97 @@
+"""Policy training: a custom Python task with the Gymnasium interface, and a short Swimmer run."""
+
+import os
+import pathlib
+
+import numpy as np
+import pytest
+
+import sges
+import sges.rl
+from conftest import ROOT
+
+
+class Box:
+    """The part of gymnasium.spaces.Box that sges reads: shape."""
+
+    def __init__(self, n):
+        self.shape = (n,)
+
+
+class Target:
+    """Steer a point to the origin: obs is the position, the action the velocity, reward -|x|^2."""
+
+    max_episode_steps = 30
+
+    def __init__(self):
+        self.observation_space = Box(3)
+        self.action_space = Box(3)
+        self.rng = np.random.default_rng(0)
+        self.x = np.zeros(3)
+        self.t = 0
+
+    def reset(self, seed=None):
+        self.rng = np.random.default_rng(seed)
+        self.x = self.rng.uniform(-1, 1, 3)
+        self.t = 0
+        return self.x.copy(), {}
+
+    def step(self, action):
+        self.x = self.x + 0.1 * np.clip(action, -1, 1)
+        self.t += 1
+        reward = -float(self.x @ self.x)
+        return self.x.copy(), reward, False, self.t >= 30, {}
+
+
+def test_custom_python_task_trains():
+    out = sges.rl.train(Target(), algo="sges", seed=3, iterations=30, pop=8, k=3, lr=0.05, sigma=0.1,
+                        eval_every=10, eval_episodes=5)
+    h = out.history
+    assert list(h) == list(sges.rl.PROGRESS_COLUMNS)
+    assert h["iteration"].tolist() == list(range(1, 31))
+    evals = h["eval_return_mean"][~np.isnan(h["eval_return_mean"])]
+    assert len(evals) == 3
+    assert out.policy.weights.shape == (3, 3)
+    before = sges.rl.evaluate({**out.policy.doc, "weights": [0.0] * 9}, Target(), episodes=10, seed=1)
+    after = sges.rl.evaluate(out.policy, Target(), episodes=10, seed=1)
+    assert after["mean"] > before["mean"] + 1.0, (before, after)
+    assert after["episodes"] == 10 and after["mean_steps"] == 30
+
+
+def test_task_exception_keeps_its_type():
+    class Broken(Target):
+        def step(self, action):
+            raise RuntimeWarning("the task broke")
+
+    with pytest.raises(RuntimeWarning, match="the task broke"):
+        sges.rl.train(Broken(), iterations=2, pop=2, k=1)
+
+
+def test_unknown_keyword_and_refused_value():
+    with pytest.raises(TypeError, match="unexpected keyword argument 'popp'"):
+        sges.rl.train(Target(), popp=3)
+    with pytest.raises(ValueError, match="eval_every=0"):
+        sges.rl.train(Target(), iterations=1, eval_every=0)
+
+
+@pytest.fixture
+def models(monkeypatch):
+    if not sges.rl.HAS_MUJOCO:
+        pytest.skip("sges was built without MuJoCo")
+    if not os.environ.get("SGES_MODEL_DIR"):
+        monkeypatch.setenv("SGES_MODEL_DIR", str(ROOT / "models"))
+
+
+def test_short_swimmer_training_improves(models, tmp_path):
+    rows = []
+    out = sges.rl.train("Swimmer-v2", algo="sges", preset="paper", seed=2016, iterations=12, threads=2,
+                        eval_every=12, eval_episodes=3, callback=rows.append)
+    h = out.history
+    assert len(rows) == 12 and rows[-1]["iteration"] == 12
+    assert h["timesteps"][-1] == 12 * 2 * 1000
+    start = sges.rl.evaluate({**out.policy.doc, "weights": [0.0] * out.policy.weights.size}, episodes=3, seed=0)
+    end = sges.rl.evaluate(out.policy, episodes=3, seed=0)
+    assert end["mean"] > start["mean"] + 5.0, (start, end)
+    path = tmp_path / "policy.json"
+    out.policy.save(path)
+    assert sges.rl.evaluate(str(path), episodes=3, seed=0) == end
