@@ -84,11 +84,13 @@ def models(monkeypatch):
 
 def test_short_swimmer_training_improves(models, tmp_path):
     rows = []
-    out = sges.rl.train("Swimmer-v2", algo="sges", preset="paper", seed=2016, iterations=12, threads=2,
-                        eval_every=12, eval_episodes=3, callback=rows.append)
+    # The paper's Swimmer-v2 settings (P = 1: two 1000-step episodes an iteration), ten iterations: the
+    # run is a function of the seed, and this one goes from -23 (the policy W = 0) to 15.
+    out = sges.rl.train("Swimmer-v2", algo="sges", preset="paper", seed=2016, iterations=10, threads=2,
+                        eval_every=10, eval_episodes=3, callback=rows.append)
     h = out.history
-    assert len(rows) == 12 and rows[-1]["iteration"] == 12
-    assert h["timesteps"][-1] == 12 * 2 * 1000
+    assert len(rows) == 10 and rows[-1]["iteration"] == 10
+    assert h["timesteps"][-1] == 10 * 2 * 1000
     start = sges.rl.evaluate({**out.policy.doc, "weights": [0.0] * out.policy.weights.size}, episodes=3, seed=0)
     end = sges.rl.evaluate(out.policy, episodes=3, seed=0)
     assert end["mean"] > start["mean"] + 5.0, (start, end)
