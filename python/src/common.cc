@@ -160,12 +160,13 @@ CmaesOptions CmaOptions(const Settings& s) {
   o.sigma0 = 0.01 / std::sqrt(static_cast<double>(s.n));
   const OptionField& pop_field = *GradientEsOptions::Description().Find("pop");
   const auto pop = s.values.find("pop");
-  const std::int64_t p =
-      std::get<std::int64_t>(pop_field.Checked(pop == s.values.end() ? pop_field.default_value : pop->second));
+  const std::int64_t p = std::get<std::int64_t>(
+      pop_field.Checked(pop == s.values.end() ? pop_field.default_value : pop->second));
   if (p > std::numeric_limits<int>::max() / 2) {
-    throw OptionError("CmaesOptions", Refusal{"population", "pop", std::to_string(p),
-                                              "must be <= " + std::to_string(std::numeric_limits<int>::max() / 2) +
-                                                  " (lambda is 2 * pop)"});
+    throw OptionError("CmaesOptions",
+                      Refusal{"population", "pop", std::to_string(p),
+                              "must be <= " + std::to_string(std::numeric_limits<int>::max() / 2) +
+                                  " (lambda is 2 * pop)"});
   }
   Apply(CmaesOptions::Description(), s, &o);
   if (o.population == 0) o.population = static_cast<int>(2 * p);
@@ -241,10 +242,12 @@ Eigen::VectorXd ToVector(py::handle array, const std::string& what, int n) {
                          py::str(py::type::of(array).attr("__name__")).cast<std::string>());
   }
   if (a.ndim() != 1) {
-    throw py::value_error(what + " must be 1-D, not of shape " + py::str(py::tuple(a.attr("shape"))).cast<std::string>());
+    throw py::value_error(what + " must be 1-D, not of shape " +
+                          py::str(py::tuple(a.attr("shape"))).cast<std::string>());
   }
   if (n >= 0 && a.shape(0) != n) {
-    throw py::value_error(what + " has " + std::to_string(a.shape(0)) + " entries, expected " + std::to_string(n));
+    throw py::value_error(what + " has " + std::to_string(a.shape(0)) + " entries, expected " +
+                          std::to_string(n));
   }
   Eigen::VectorXd v(a.shape(0));
   std::copy(a.data(), a.data() + a.shape(0), v.data());
@@ -279,7 +282,9 @@ py::dict HistoryDict(const std::vector<IterationRecord>& history) {
 }
 
 std::vector<IterationRecord> HistoryFromDict(const py::dict& history) {
-  auto ints = [&](const char* k) { return py::array_t<std::int64_t, py::array::forcecast>::ensure(history[k]); };
+  auto ints = [&](const char* k) {
+    return py::array_t<std::int64_t, py::array::forcecast>::ensure(history[k]);
+  };
   auto reals = [&](const char* k) { return DoubleArray::ensure(history[k]); };
   const auto iteration = ints("iteration"), evaluations = ints("evaluations");
   const auto loss = reals("loss"), alpha = reals("alpha"), fraction = reals("subspace_fraction"),

@@ -40,9 +40,9 @@ py::object FromOptionValue(const OptionValue& value);
 
 /// One algorithm as Python names it.
 struct Algorithm {
-  std::string name;                 ///< The registry name ("sges", "es", "ges", "asebo", "cmaes", "sep-cmaes").
-  std::string class_name;           ///< The Python class ("SGES").
-  std::string description;          ///< One line for docstrings.
+  std::string name;         ///< The registry name ("sges", "es", "ges", "asebo", "cmaes", "sep-cmaes").
+  std::string class_name;   ///< The Python class ("SGES").
+  std::string description;  ///< One line for docstrings.
   std::vector<OptionField> fields;  ///< Its options' fields, from their description.
   bool cma = false;                 ///< CMA-ES or sep-CMA-ES (also takes pop, for lambda = 2 pop).
 };
@@ -72,9 +72,9 @@ std::uint64_t TakeSeed(std::map<std::string, OptionValue>* values, const std::st
 
 /// A strategy with the options it was built with.
 struct BuiltStrategy {
-  std::unique_ptr<Strategy> strategy;         ///< The strategy.
-  nlohmann::json options;                     ///< Every option by key, as `sges run` records them.
-  std::shared_ptr<const NoiseTable> table;    ///< Its noise table (ES family), kept alive with it.
+  std::unique_ptr<Strategy> strategy;       ///< The strategy.
+  nlohmann::json options;                   ///< Every option by key, as `sges run` records them.
+  std::shared_ptr<const NoiseTable> table;  ///< Its noise table (ES family), kept alive with it.
 };
 
 /// Builds the strategy settings describe at x0, with `sges run`'s defaults for n (sigma = 0.01 / sqrt(n),
@@ -117,18 +117,18 @@ std::vector<IterationRecord> HistoryFromDict(const py::dict& history);
 
 /// The result of a run or of an ask/tell loop so far, as Python sees it (sges.Result).
 struct PyResult {
-  py::object xbest;                        ///< The best point evaluated (None before any).
-  double fbest = 0.0;                      ///< Its value (inf before any).
-  std::int64_t evaluations = 0;            ///< Evaluations spent.
-  std::int64_t iterations = 0;             ///< Iterations completed.
-  py::object mean;                         ///< The iterate (the mean of the search distribution).
-  py::list stop;                           ///< Why it stopped ("termination: message"); empty if it did not.
-  std::string termination = "not_run";     ///< The Termination's name.
-  std::string message;                     ///< A sentence about the end.
-  double final_loss = 0.0;                 ///< f at the final iterate (NaN if not recorded).
-  double seconds = 0.0;                    ///< Wall-clock seconds.
-  std::uint64_t seed = 0;                  ///< The run's seed.
-  py::dict history;                        ///< The history, as HistoryDict gives it.
+  py::object xbest;                     ///< The best point evaluated (None before any).
+  double fbest = 0.0;                   ///< Its value (inf before any).
+  std::int64_t evaluations = 0;         ///< Evaluations spent.
+  std::int64_t iterations = 0;          ///< Iterations completed.
+  py::object mean;                      ///< The iterate (the mean of the search distribution).
+  py::list stop;                        ///< Why it stopped ("termination: message"); empty if it did not.
+  std::string termination = "not_run";  ///< The Termination's name.
+  std::string message;                  ///< A sentence about the end.
+  double final_loss = 0.0;              ///< f at the final iterate (NaN if not recorded).
+  double seconds = 0.0;                 ///< Wall-clock seconds.
+  std::uint64_t seed = 0;               ///< The run's seed.
+  py::dict history;                     ///< The history, as HistoryDict gives it.
 };
 
 /// Returns a run's result as a PyResult.

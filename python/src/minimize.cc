@@ -56,7 +56,8 @@ class PyObjective final : public Objective {
         DoubleArray v = DoubleArray::ensure(f_(batch));
         if (!v || v.size() != 1) {
           PyErr_Clear();
-          PyErr_SetString(PyExc_ValueError, "sges.minimize: a vectorized f must return one value per row of X");
+          PyErr_SetString(PyExc_ValueError,
+                          "sges.minimize: a vectorized f must return one value per row of X");
           throw py::error_already_set();
         }
         return v.data()[0];
@@ -92,7 +93,8 @@ class BatchEvaluator final : public Evaluator {
     try {
       py::array_t<double> x({static_cast<py::ssize_t>(m), static_cast<py::ssize_t>(n)});
       double* data = x.mutable_data();
-      for (int j = 0; j < m; ++j) batch.Point(j, Eigen::Map<Eigen::VectorXd>(data + std::ptrdiff_t{j} * n, n));
+      for (int j = 0; j < m; ++j)
+        batch.Point(j, Eigen::Map<Eigen::VectorXd>(data + std::ptrdiff_t{j} * n, n));
       py::object out = f_(x);
       DoubleArray v = DoubleArray::ensure(out);
       if (!v || v.size() != m || v.ndim() > 2) {
@@ -157,8 +159,8 @@ PyResult Interrupted(const RunResult& r, std::uint64_t seed) {
 }
 
 PyResult Minimize(py::object f, py::handle x0, const std::string& algo_name, double budget, py::object seed,
-                  bool vectorized, py::object target, py::object max_seconds, py::object callback, int threads,
-                  py::object max_iterations, const py::dict& options) {
+                  bool vectorized, py::object target, py::object max_seconds, py::object callback,
+                  int threads, py::object max_iterations, const py::dict& options) {
   const std::string who = "sges.minimize";
   const Algorithm& algo = AlgorithmNamed(algo_name);
   Eigen::VectorXd x = ToVector(x0, who + ": x0");
@@ -167,8 +169,11 @@ PyResult Minimize(py::object f, py::handle x0, const std::string& algo_name, dou
   std::map<std::string, OptionValue> values = ValuesFromKwargs(algo, options, who);
   if (!seed.is_none()) values["seed"] = ToOptionValue(seed, "seed");
   const std::uint64_t run_seed = TakeSeed(&values, who);
-  if (threads < 1) throw py::value_error(who + ": threads=" + std::to_string(threads) + " is refused: must be >= 1");
-  if (!(budget >= 0) || budget > 9.2e18) throw py::value_error(who + ": budget=" + py::repr(py::float_(budget)).cast<std::string>() + " is refused: must be >= 0");
+  if (threads < 1)
+    throw py::value_error(who + ": threads=" + std::to_string(threads) + " is refused: must be >= 1");
+  if (!(budget >= 0) || budget > 9.2e18)
+    throw py::value_error(who + ": budget=" + py::repr(py::float_(budget)).cast<std::string>() +
+                          " is refused: must be >= 0");
 
   RunOptions run;
   run.max_evaluations = static_cast<std::int64_t>(budget);
@@ -266,19 +271,23 @@ py::object Call(const BenchmarkFunction& f, py::handle xs) {
     const double* data = x.data();
     {
       py::gil_scoped_release release;
-      for (py::ssize_t j = 0; j < m; ++j) v[j] = f.Evaluate(Eigen::Map<const Eigen::VectorXd>(data + j * n, n), EvalKey{});
+      for (py::ssize_t j = 0; j < m; ++j)
+        v[j] = f.Evaluate(Eigen::Map<const Eigen::VectorXd>(data + j * n, n), EvalKey{});
     }
     return out;
   }
-  throw py::value_error("sges.functions." + f.name() + ": x must have shape (" + std::to_string(n) + ",) or (m, " +
-                        std::to_string(n) + "), not " + py::str(py::tuple(x.attr("shape"))).cast<std::string>());
+  throw py::value_error("sges.functions." + f.name() + ": x must have shape (" + std::to_string(n) +
+                        ",) or (m, " + std::to_string(n) + "), not " +
+                        py::str(py::tuple(x.attr("shape"))).cast<std::string>());
 }
 
 template <class F>
 void BindFunction(py::module_& fm, const char* name, const char* doc) {
   py::class_<F, BenchmarkFunction, std::shared_ptr<F>>(fm, name, doc)
       .def(py::init([name](int n) {
-             if (n < 1) throw py::value_error(std::string("sges.functions.") + name + ": n=" + std::to_string(n) + " must be >= 1");
+             if (n < 1)
+               throw py::value_error(std::string("sges.functions.") + name + ": n=" + std::to_string(n) +
+                                     " must be >= 1");
              return std::make_shared<F>(n);
            }),
            py::arg("n"));
@@ -291,24 +300,28 @@ void BindMinimize(py::module_& m) {
   py::class_<BenchmarkFunction, std::shared_ptr<BenchmarkFunction>>(
       fm, "Function", "A benchmark function: f(x) for one point, f(X) for a (m, n) batch (m values).")
       .def("__call__", &Call, py::arg("x"), "Returns f(x) (a float), or the m values of a (m, n) batch.")
-      .def("gradient",
-           [](const BenchmarkFunction& f, py::handle x) {
-             const Eigen::VectorXd v = ToVector(x, "sges.functions." + f.name() + ".gradient: x", f.dimension());
-             Eigen::VectorXd g(v.size());
-             f.Gradient(v, g);
-             return ToArray(g);
-           },
-           py::arg("x"), "Returns the analytic gradient at x.")
+      .def(
+          "gradient",
+          [](const BenchmarkFunction& f, py::handle x) {
+            const Eigen::VectorXd v =
+                ToVector(x, "sges.functions." + f.name() + ".gradient: x", f.dimension());
+            Eigen::VectorXd g(v.size());
+            f.Gradient(v, g);
+            return ToArray(g);
+          },
+          py::arg("x"), "Returns the analytic gradient at x.")
       .def_property_readonly("n", &BenchmarkFunction::dimension, "The dimension.")
       .def_property_readonly("name", &BenchmarkFunction::name, "The function's name.")
       .def_property_readonly("optimum_value", &BenchmarkFunction::optimum_value, "The minimum value.")
-      .def_property_readonly("optimum_point", [](const BenchmarkFunction& f) { return ToArray(f.optimum_point()); },
-                             "A minimiser.")
-      .def("__repr__", [](const BenchmarkFunction& f) {
-        std::string cls = f.name();
-        cls[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(cls[0])));
-        return "sges.functions." + cls + "(" + std::to_string(f.dimension()) + ")";
-      })
+      .def_property_readonly(
+          "optimum_point", [](const BenchmarkFunction& f) { return ToArray(f.optimum_point()); },
+          "A minimiser.")
+      .def("__repr__",
+           [](const BenchmarkFunction& f) {
+             std::string cls = f.name();
+             cls[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(cls[0])));
+             return "sges.functions." + cls + "(" + std::to_string(f.dimension()) + ")";
+           })
       .def(py::pickle([](const BenchmarkFunction& f) { return py::make_tuple(f.name(), f.dimension()); },
                       [](const py::tuple& t) {
                         return std::shared_ptr<BenchmarkFunction>(
@@ -318,21 +331,26 @@ void BindMinimize(py::module_& m) {
   BindFunction<Rosenbrock>(fm, "Rosenbrock", "Rosenbrock: sum 100 (x_i^2 - x_{i+1})^2 + (x_i - 1)^2.");
   BindFunction<Rastrigin>(fm, "Rastrigin", "Rastrigin: 10 (n - sum cos(2 pi x_i)) + sum x_i^2.");
   BindFunction<Lunacek>(fm, "Lunacek", "Lunacek bi-Rastrigin as Nevergrad writes it.");
-  fm.def("make",
-         [](const std::string& name, int n) {
-           return Refusing("sges.functions.make", [&] { return std::shared_ptr<BenchmarkFunction>(MakeBenchmarkFunction(name, n)); });
-         },
-         py::arg("name"), py::arg("n"), "Returns the benchmark function named name (sphere, rosenbrock, ...) on R^n.");
+  fm.def(
+      "make",
+      [](const std::string& name, int n) {
+        return Refusing("sges.functions.make",
+                        [&] { return std::shared_ptr<BenchmarkFunction>(MakeBenchmarkFunction(name, n)); });
+      },
+      py::arg("name"), py::arg("n"),
+      "Returns the benchmark function named name (sphere, rosenbrock, ...) on R^n.");
 
-  m.def("initial_point",
-        [](std::uint64_t seed, int n) {
-          if (n < 1) throw py::value_error("sges.initial_point: n=" + std::to_string(n) + " must be >= 1");
-          return ToArray(InitialPoint(seed, n));
-        },
-        py::arg("seed"), py::arg("n"), "Returns theta0 ~ N(0, I_n) drawn from the seed: sges run's start.");
-  m.def("_minimize", &Minimize, py::arg("f"), py::arg("x0"), py::arg("algo"), py::arg("budget"), py::arg("seed"),
-        py::arg("vectorized"), py::arg("target"), py::arg("max_seconds"), py::arg("callback"), py::arg("threads"),
-        py::arg("max_iterations"), py::arg("options"), "The loop behind sges.minimize.");
+  m.def(
+      "initial_point",
+      [](std::uint64_t seed, int n) {
+        if (n < 1) throw py::value_error("sges.initial_point: n=" + std::to_string(n) + " must be >= 1");
+        return ToArray(InitialPoint(seed, n));
+      },
+      py::arg("seed"), py::arg("n"), "Returns theta0 ~ N(0, I_n) drawn from the seed: sges run's start.");
+  m.def("_minimize", &Minimize, py::arg("f"), py::arg("x0"), py::arg("algo"), py::arg("budget"),
+        py::arg("seed"), py::arg("vectorized"), py::arg("target"), py::arg("max_seconds"),
+        py::arg("callback"), py::arg("threads"), py::arg("max_iterations"), py::arg("options"),
+        "The loop behind sges.minimize.");
 }
 
 }  // namespace sges::python

@@ -44,7 +44,8 @@ class PyEnvironment final : public rl::Environment {
     action_size_ = SizeOf(env_, "action_space");
     max_steps_ = 1000;
     if (py::hasattr(env_, "spec") && !env_.attr("spec").is_none() &&
-        py::hasattr(env_.attr("spec"), "max_episode_steps") && !env_.attr("spec").attr("max_episode_steps").is_none()) {
+        py::hasattr(env_.attr("spec"), "max_episode_steps") &&
+        !env_.attr("spec").attr("max_episode_steps").is_none()) {
       max_steps_ = env_.attr("spec").attr("max_episode_steps").cast<int>();
     } else if (py::hasattr(env_, "max_episode_steps")) {
       max_steps_ = env_.attr("max_episode_steps").cast<int>();
@@ -157,7 +158,8 @@ std::unique_ptr<rl::Environment> BuiltinEnvironment(const std::string& name) {
 struct Task {
   std::unique_ptr<rl::Environment> env;
   bool python = false;
-  std::shared_ptr<std::optional<py::error_already_set>> error = std::make_shared<std::optional<py::error_already_set>>();
+  std::shared_ptr<std::optional<py::error_already_set>> error =
+      std::make_shared<std::optional<py::error_already_set>>();
 };
 
 Task MakeTask(py::handle env) {
@@ -185,9 +187,10 @@ Task MakeTask(py::handle env) {
   throw std::runtime_error(what);
 }
 
-constexpr const char* kColumns[] = {"iteration",       "timesteps",       "episodes",        "train_return_mean",
-                                    "eval_return_mean", "eval_return_std", "eval_return_min", "eval_return_max",
-                                    "alpha",           "unstable_episodes", "steps_per_second", "seconds"};
+constexpr const char* kColumns[] = {"iteration",         "timesteps",        "episodes",
+                                    "train_return_mean", "eval_return_mean", "eval_return_std",
+                                    "eval_return_min",   "eval_return_max",  "alpha",
+                                    "unstable_episodes", "steps_per_second", "seconds"};
 
 // Returns progress.csv's columns as a dict of arrays.
 py::dict Progress(const std::vector<rl::TrainRecord>& rows) {
@@ -229,16 +232,19 @@ py::dict Summary(const rl::ReturnSummary& s) {
   return d;
 }
 
-py::object JsonToPython(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+py::object JsonToPython(const nlohmann::json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
 
 // Trains as `sges train` does: the preset's options (or small ones with preset "none"), then those given.
-py::dict Train(py::handle env, const std::string& algo_name, const std::string& preset_name, py::object seed_arg,
-               int threads, py::object callback, const py::dict& kwargs) {
+py::dict Train(py::handle env, const std::string& algo_name, const std::string& preset_name,
+               py::object seed_arg, int threads, py::object callback, const py::dict& kwargs) {
   const std::string who = "sges.rl.train";
   if (preset_name != "paper" && preset_name != "authors-code" && preset_name != "none") {
     throw py::value_error(who + ": preset='" + preset_name + "' is not one of paper, authors-code, none");
   }
-  if (threads < 1) throw py::value_error(who + ": threads=" + std::to_string(threads) + " is refused: must be >= 1");
+  if (threads < 1)
+    throw py::value_error(who + ": threads=" + std::to_string(threads) + " is refused: must be >= 1");
   const bool ars = algo_name == "ars";
   const Algorithm& algo = AlgorithmNamed(ars ? "es" : algo_name);
   // The keywords: the algorithm's options (SGES's too, which the presets set) and the trainer's.
@@ -310,7 +316,8 @@ py::dict Train(py::handle env, const std::string& algo_name, const std::string& 
   bool interrupted = false;
   std::unique_ptr<rl::Trainer> trainer_owner;
   Refusing(who, [&] {
-    trainer_owner = std::make_unique<rl::Trainer>(std::move(task.env), std::move(built.strategy), t, evaluator.get());
+    trainer_owner =
+        std::make_unique<rl::Trainer>(std::move(task.env), std::move(built.strategy), t, evaluator.get());
   });
   rl::Trainer& trainer = *trainer_owner;
   try {
@@ -367,11 +374,13 @@ py::dict Train(py::handle env, const std::string& algo_name, const std::string& 
   return out;
 }
 
-py::dict Evaluate(const std::string& policy_json, py::handle env, int episodes, std::uint64_t seed, int threads) {
+py::dict Evaluate(const std::string& policy_json, py::handle env, int episodes, std::uint64_t seed,
+                  int threads) {
   const std::string who = "sges.rl.evaluate";
   if (episodes < 1) throw py::value_error(who + ": episodes=" + std::to_string(episodes) + " must be >= 1");
   if (threads < 1) throw py::value_error(who + ": threads=" + std::to_string(threads) + " must be >= 1");
-  const rl::Policy policy = Refusing(who, [&] { return rl::Policy::FromJson(ParseJson(policy_json, who + ": policy")); });
+  const rl::Policy policy =
+      Refusing(who, [&] { return rl::Policy::FromJson(ParseJson(policy_json, who + ": policy")); });
   Task task = py::isinstance<py::none>(env) ? MakeTask(py::str(policy.env)) : MakeTask(env);
   if (task.python) threads = 1;
   std::unique_ptr<Evaluator> evaluator = MakeEvaluator(threads);
@@ -397,14 +406,14 @@ py::dict Evaluate(const std::string& policy_json, py::handle env, int episodes, 
 void BindRl(py::module_& m) {
   py::module_ rm = m.def_submodule("rl", "Linear policies trained by the RL trainer.");
   rm.attr("HAS_MUJOCO") = py::bool_(SGES_HAS_MUJOCO != 0);
-  rm.attr("PROGRESS_COLUMNS") = py::make_tuple(kColumns[0], kColumns[1], kColumns[2], kColumns[3], kColumns[4],
-                                               kColumns[5], kColumns[6], kColumns[7], kColumns[8], kColumns[9],
-                                               kColumns[10], kColumns[11]);
+  rm.attr("PROGRESS_COLUMNS") =
+      py::make_tuple(kColumns[0], kColumns[1], kColumns[2], kColumns[3], kColumns[4], kColumns[5],
+                     kColumns[6], kColumns[7], kColumns[8], kColumns[9], kColumns[10], kColumns[11]);
   py::list tasks;
   for (const rl::RlPreset& p : rl::Presets()) tasks.append(p.env);
   rm.attr("TASKS") = tasks;
-  rm.def("_train", &Train, py::arg("env"), py::arg("algo"), py::arg("preset"), py::arg("seed"), py::arg("threads"),
-         py::arg("callback"), py::arg("options"), "The trainer behind sges.rl.train.");
+  rm.def("_train", &Train, py::arg("env"), py::arg("algo"), py::arg("preset"), py::arg("seed"),
+         py::arg("threads"), py::arg("callback"), py::arg("options"), "The trainer behind sges.rl.train.");
   rm.def("_evaluate", &Evaluate, py::arg("policy_json"), py::arg("env"), py::arg("episodes"), py::arg("seed"),
          py::arg("threads"), "The evaluation behind sges.rl.evaluate.");
 }

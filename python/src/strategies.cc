@@ -8,9 +8,7 @@
 #include "sges/es/factories.h"
 
 namespace sges::python {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 /// A strategy driven by ask/tell from Python, with the history and the best point of what it was told.
 class PyStrategy {
@@ -39,7 +37,8 @@ class PyStrategy {
       for (const OptionField& f : algo_.fields) {
         if (f.key == it.key()) field = &f;
       }
-      if (field == nullptr) throw py::value_error(who_ + ": the state has an unknown option '" + it.key() + "'");
+      if (field == nullptr)
+        throw py::value_error(who_ + ": the state has an unknown option '" + it.key() + "'");
       values_[it.key()] = Refusing(who_, [&] { return FromJsonValue(it.value(), *field); });
     }
     Create(Eigen::VectorXd::Zero(n_));
@@ -76,7 +75,8 @@ class PyStrategy {
   /// Returns the candidates of this iteration as a new (m, n) array; asking again before tell returns the
   /// same candidates.
   py::array_t<double> Ask() {
-    if (batch_ == nullptr) batch_ = &Refusing(who_, [&]() -> const CandidateBatch& { return built_.strategy->Ask(); });
+    if (batch_ == nullptr)
+      batch_ = &Refusing(who_, [&]() -> const CandidateBatch& { return built_.strategy->Ask(); });
     const int m = batch_->size();
     py::array_t<double> x({static_cast<py::ssize_t>(m), static_cast<py::ssize_t>(n_)});
     double* data = x.mutable_data();
@@ -100,7 +100,8 @@ class PyStrategy {
                            py::str(py::type::of(values).attr("__name__")).cast<std::string>());
     }
     if (f.ndim() != 1 || f.shape(0) != m) {
-      throw py::value_error(who_ + ".tell: the values must have shape (" + std::to_string(m) + ",), one per candidate, not " +
+      throw py::value_error(who_ + ".tell: the values must have shape (" + std::to_string(m) +
+                            ",), one per candidate, not " +
                             py::str(py::tuple(f.attr("shape"))).cast<std::string>());
     }
     const std::span<const double> v(f.data(), static_cast<size_t>(m));
@@ -145,7 +146,8 @@ class PyStrategy {
   /// Returns the mean as a read-only view into the strategy (valid until the next tell).
   py::array Mean(py::object self) const {
     const Eigen::VectorXd& x = built_.strategy->current();
-    py::array a(py::dtype::of<double>(), {static_cast<py::ssize_t>(x.size())}, {sizeof(double)}, x.data(), self);
+    py::array a(py::dtype::of<double>(), {static_cast<py::ssize_t>(x.size())}, {sizeof(double)}, x.data(),
+                self);
     a.attr("setflags")(py::arg("write") = false);
     return a;
   }
@@ -224,8 +226,9 @@ class PyStrategy {
       throw py::type_error(who_ + ".tell: X must be an array of numbers");
     }
     if (x.ndim() != 2 || x.shape(0) != m || x.shape(1) != n_) {
-      throw py::value_error(who_ + ".tell: X must have shape (" + std::to_string(m) + ", " + std::to_string(n_) +
-                            "), the candidates asked, not " + py::str(py::tuple(x.attr("shape"))).cast<std::string>());
+      throw py::value_error(who_ + ".tell: X must have shape (" + std::to_string(m) + ", " +
+                            std::to_string(n_) + "), the candidates asked, not " +
+                            py::str(py::tuple(x.attr("shape"))).cast<std::string>());
     }
     Eigen::VectorXd point(n_);
     for (int j = 0; j < m; ++j) {
@@ -233,7 +236,8 @@ class PyStrategy {
       for (int i = 0; i < n_; ++i) {
         if (x.at(j, i) != point[i]) {
           throw py::value_error(who_ + ".tell: X is not what ask() returned (row " + std::to_string(j) +
-                                ", column " + std::to_string(i) + " differs): tell the values of the candidates asked");
+                                ", column " + std::to_string(i) +
+                                " differs): tell the values of the candidates asked");
         }
       }
     }
@@ -292,18 +296,20 @@ void BindStrategies(py::module_& m) {
       .def_readonly("evaluations", &PyResult::evaluations, "Evaluations spent.")
       .def_readonly("iterations", &PyResult::iterations, "Iterations completed.")
       .def_readonly("mean", &PyResult::mean, "The final iterate (the mean of the search distribution).")
-      .def_readonly("stop", &PyResult::stop, "Why it stopped: a list of 'termination: message' (empty if not).")
+      .def_readonly("stop", &PyResult::stop,
+                    "Why it stopped: a list of 'termination: message' (empty if not).")
       .def_readonly("termination", &PyResult::termination, "The termination's name (budget_exhausted, ...).")
       .def_readonly("message", &PyResult::message, "A sentence about the end.")
       .def_readonly("final_loss", &PyResult::final_loss, "f at the final iterate (NaN if not recorded).")
       .def_readonly("seconds", &PyResult::seconds, "Wall-clock seconds.")
       .def_readonly("seed", &PyResult::seed, "The run's seed.")
-      .def_readonly("history", &PyResult::history, "The history: a dict of arrays, the columns of history.csv.")
+      .def_readonly("history", &PyResult::history,
+                    "The history: a dict of arrays, the columns of history.csv.")
       .def("__repr__", [](const PyResult& r) {
         return "sges.Result(fbest=" + py::repr(py::float_(r.fbest)).cast<std::string>() +
                ", final_loss=" + py::repr(py::float_(r.final_loss)).cast<std::string>() +
-               ", evaluations=" + std::to_string(r.evaluations) + ", iterations=" + std::to_string(r.iterations) +
-               ", termination='" + r.termination + "')";
+               ", evaluations=" + std::to_string(r.evaluations) +
+               ", iterations=" + std::to_string(r.iterations) + ", termination='" + r.termination + "')";
       });
 
   py::class_<PyStrategy>(m, "Strategy", "An ask/tell strategy; use the classes SGES, VanillaES, ... of sges.")
@@ -313,17 +319,21 @@ void BindStrategies(py::module_& m) {
       .def("tell", &PyStrategy::Tell, py::arg("X"), py::arg("F") = py::none(),
            "Tells the values of the last ask: tell(F) or tell(X, F) (X checked against what was asked).")
       .def("stop", &PyStrategy::Stop, "Returns why the strategy cannot usefully go on (empty while it can).")
-      .def_property_readonly("mean", [](py::object self) { return self.cast<PyStrategy&>().Mean(self); },
-                             "The current iterate, a read-only view (valid until the next tell).")
+      .def_property_readonly(
+          "mean", [](py::object self) { return self.cast<PyStrategy&>().Mean(self); },
+          "The current iterate, a read-only view (valid until the next tell).")
       .def_property_readonly("result", &PyStrategy::Result, "The result so far (xbest, fbest, ...).")
-      .def_property_readonly("history", &PyStrategy::History,
-                             "The history: history.csv's columns (loss, cosine, variance unknown: NaN) and fmin.")
-      .def_property_readonly("options", &PyStrategy::Options, "Every option, by keyword, as sges run records it.")
-      .def_property_readonly("algo", [](const PyStrategy& s) { return s.algo().name; }, "The algorithm's name.")
+      .def_property_readonly(
+          "history", &PyStrategy::History,
+          "The history: history.csv's columns (loss, cosine, variance unknown: NaN) and fmin.")
+      .def_property_readonly("options", &PyStrategy::Options,
+                             "Every option, by keyword, as sges run records it.")
+      .def_property_readonly(
+          "algo", [](const PyStrategy& s) { return s.algo().name; }, "The algorithm's name.")
       .def_property_readonly("seed", &PyStrategy::seed, "The run seed.")
       .def_property_readonly("n", &PyStrategy::n, "The dimension.")
-      .def_property_readonly("iteration", [](const PyStrategy& s) { return s.strategy().iteration(); },
-                             "Completed iterations.")
+      .def_property_readonly(
+          "iteration", [](const PyStrategy& s) { return s.strategy().iteration(); }, "Completed iterations.")
       .def_property_readonly("sigma", &PyStrategy::Sigma, "The perturbation or step size (None if unknown).")
       .def("_state", &PyStrategy::State, "Returns the state that pickling saves.")
       .def(py::pickle([](const PyStrategy& s) { return s.State(); },
