@@ -121,7 +121,7 @@ def blas():
 
 def child(args):
     """Runs only the python3-cmaes part (in a process whose environment the parent chose); prints JSON."""
-    import cmaes  # noqa: F401  (load numpy's BLAS before asking threadpoolctl)
+    import cmaes  # noqa: F401  (loads numpy and its BLAS before threadpoolctl looks)
     np.linalg.eigh(np.eye(4))
     out = {"blas": blas(), "n100": [], "n1000": []}
     for _ in range(args.cmaes_repeats):
@@ -189,7 +189,8 @@ def main():
     lines.append("| `sges.minimize(sges.functions.Sphere(1000), ...)` | %.4f | %.4f | %.2fx | %.6g |" % (
         mn_run, mn_total, mn_run / cli_run_s, rows["minimize"][0][2]))
     lines.append("")
-    lines.append("Loop seconds: `sges run`'s own `seconds=` and the result's `seconds` (the loop from row 0 to "
+    lines.append("Loop seconds: `sges run`'s own `seconds=` and the result's `seconds` (the loop from row 0 "
+                 "to "
                  "the end), and for ask/tell the loop after the constructor; with set-up adds the "
                  "strategy's construction (the 128 MiB noise table) and, for `sges run`, the process.")
     lines.append("")

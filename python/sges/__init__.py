@@ -62,7 +62,8 @@ class Strategy(_sges.Strategy):
 
     def __init__(self, x0, **options):
         if self._algo is None:
-            raise TypeError("sges.Strategy is abstract: use SGES, VanillaES, GuidedES, ASEBO, CMAES or SepCMAES")
+            raise TypeError("sges.Strategy is abstract: use SGES, VanillaES, GuidedES, ASEBO, CMAES "
+                            "or SepCMAES")
         super().__init__(self._algo, x0, options)
         self._built = True
 

@@ -1,6 +1,5 @@
 """A Python ask/tell loop equals the C++ Minimize; the thread count does not change results."""
 
-import numpy as np
 import pytest
 
 import sges

@@ -1,7 +1,6 @@
 """Exceptions raised by f keep their type and the history so far; Ctrl-C returns the partial result."""
 
 import os
-import pathlib
 import signal
 import subprocess
 import sys

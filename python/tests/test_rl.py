@@ -1,7 +1,6 @@
 """Policy training: a custom Python task with the Gymnasium interface, and a short Swimmer run."""
 
 import os
-import pathlib
 
 import numpy as np
 import pytest
@@ -91,7 +90,8 @@ def test_short_swimmer_training_improves(models, tmp_path):
     h = out.history
     assert len(rows) == 10 and rows[-1]["iteration"] == 10
     assert h["timesteps"][-1] == 10 * 2 * 1000
-    start = sges.rl.evaluate({**out.policy.doc, "weights": [0.0] * out.policy.weights.size}, episodes=3, seed=0)
+    zero = {**out.policy.doc, "weights": [0.0] * out.policy.weights.size}
+    start = sges.rl.evaluate(zero, episodes=3, seed=0)
     end = sges.rl.evaluate(out.policy, episodes=3, seed=0)
     assert end["mean"] > start["mean"] + 5.0, (start, end)
     path = tmp_path / "policy.json"
