@@ -71,11 +71,6 @@ SCRIPT = textwrap.dedent("""
     import numpy as np
     import sges
     n = 200
-    started = []
-    def callback(row):
-        if not started:
-            started.append(1)
-            print("started", flush=True)
     if sys.argv[1] == "builtin":
         f = sges.functions.Sphere(n)
     else:
@@ -83,8 +78,9 @@ SCRIPT = textwrap.dedent("""
         def f(x):
             time.sleep(1e-4)
             return g(x)
-    r = sges.minimize(f, sges.initial_point(1, n), seed=1, budget=10**12, callback=callback,
-                      noise_table=1 << 20)
+    x0 = sges.initial_point(1, n)
+    print("started", flush=True)  # no callback: the loop itself must notice the signal
+    r = sges.minimize(f, x0, seed=1, budget=10**12, noise_table=1 << 20)
     print("done", r.termination, r.iterations, len(r.history["loss"]), flush=True)
 """)
 
@@ -96,10 +92,13 @@ def test_sigint_returns_the_partial_result(tmp_path, kind):
     env = dict(os.environ)
     proc = subprocess.Popen([sys.executable, str(script), kind], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, env=env)
-    assert proc.stdout.readline().strip() == "started"
-    time.sleep(0.3)
-    proc.send_signal(signal.SIGINT)
-    out, err = proc.communicate(timeout=30)
+    try:
+        assert proc.stdout.readline().strip() == "started"
+        time.sleep(0.5)
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=30)
+    finally:
+        proc.kill()
     assert proc.returncode == 0, err
     words = out.split()
     assert words[0] == "done" and words[1] == "user_stopped", out
