@@ -74,20 +74,25 @@ def minimize_sges(n, budget, seed):
 
 
 def cmaes_package(n, generations, seed, lam):
-    """python3-cmaes on the numpy Sphere from sges's start and sigma0: (seconds, generations run, loss)."""
+    """python3-cmaes on the numpy Sphere from sges's start and sigma0.
+
+    Returns (seconds, generations run, final loss, the seconds of each generation)."""
     import cmaes
     x0 = sges.initial_point(seed, n)
     t = time.perf_counter()
     opt = cmaes.CMA(mean=x0.copy(), sigma=0.01 / np.sqrt(n), population_size=lam, seed=seed)
+    each = []
     for _ in range(generations):
+        g = time.perf_counter()
         solutions = []
         for _ in range(opt.population_size):
             x = opt.ask()
             solutions.append((x, float(x @ x)))
         opt.tell(solutions)
+        each.append(time.perf_counter() - g)
     seconds = time.perf_counter() - t
     m = opt._mean
-    return seconds, generations, float(m @ m)
+    return seconds, generations, float(m @ m), each
 
 
 def cmaes_sges_ask_tell(n, generations, seed, pop):
@@ -126,8 +131,7 @@ def child(args):
     out = {"blas": blas(), "n100": [], "n1000": []}
     for _ in range(args.cmaes_repeats):
         out["n100"].append(cmaes_package(100, 1000, args.seed, 100))
-    for _ in range(args.cmaes_repeats):
-        out["n1000"].append(cmaes_package(1000, args.cmaes_generations, args.seed, 100))
+    out["n1000"].append(cmaes_package(1000, args.cmaes_generations, args.seed, 100))
     print(json.dumps(out))
 
 
@@ -137,6 +141,9 @@ def main():
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--cmaes-repeats", type=int, default=3)
     p.add_argument("--cmaes-generations", type=int, default=3)
+    p.add_argument("--unset-repeats", type=int, default=1,
+                   help="python3-cmaes runs at n = 100 with OPENBLAS_CORETYPE/L2_SIZE unset (0: none)")
+    p.add_argument("--unset-generations", type=int, default=2)
     p.add_argument("--seed", type=int, default=2016)
     p.add_argument("--out", default="")
     p.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
@@ -161,19 +168,25 @@ def main():
     sg100_at = [cmaes_sges_ask_tell(100, 1000, seed, 50) for _ in range(args.cmaes_repeats)]
     sg1000 = [cmaes_sges_minimize(1000, budget, seed, 50) for _ in range(args.cmaes_repeats)]
     children = {}
-    for label, unset in (("as set here", False), ("OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE unset", True)):
+    settings = [("as set here", False, args.cmaes_repeats, args.cmaes_generations)]
+    if args.unset_repeats > 0:
+        settings.append(("OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE unset", True, args.unset_repeats,
+                         args.unset_generations))
+    for label, unset, repeats, generations in settings:
         env = dict(os.environ)
         if unset:
             env.pop("OPENBLAS_CORETYPE", None)
             env.pop("OPENBLAS_L2_SIZE", None)
         out = subprocess.run([sys.executable, os.path.abspath(__file__), "--child", "--seed", str(seed),
-                              "--cmaes-repeats", str(args.cmaes_repeats), "--cmaes-generations",
-                              str(args.cmaes_generations)], env=env, check=True, capture_output=True,
+                              "--cmaes-repeats", str(repeats), "--cmaes-generations",
+                              str(generations)], env=env, check=True, capture_output=True,
                              text=True).stdout
         children[label] = json.loads(out)
 
     load = os.getloadavg()
-    lines = []
+    lines = ["# Python against the command line and python3-cmaes", "",
+             "Measured by `PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py %s` (a Release build "
+             "with `-DSGES_NATIVE=ON`, as `make` builds), all in one run." % " ".join(sys.argv[1:]), ""]
     lines.append("Load average at the end: %.1f %.1f %.1f on %d cores (background jobs at nice 10)." % (
         load[0], load[1], load[2], os.cpu_count()))
     lines.append("")
@@ -204,14 +217,15 @@ def main():
     lines.append("| 100 | `sges.CMAES` ask/tell, numpy objective | %.3f | %.6g |" % (
         median([r[0] for r in sg100_at]), sg100_at[0][1]))
     for label, c in children.items():
-        lines.append("| 100 | python3-cmaes %s (OpenBLAS %s) | %.3f | %.6g |" % (
-            "0.9.1", label, median([r[0] for r in c["n100"]]), c["n100"][0][2]))
+        lines.append("| 100 | python3-cmaes 0.9.1, OpenBLAS %s (median of %d) | %.3f | %.6g |" % (
+            label, len(c["n100"]), median([r[0] for r in c["n100"]]), c["n100"][0][2]))
     lines.append("| 1000 | `sges.minimize(..., algo='cmaes')` | %.3f | %.6g |" % (
         median([r[0] for r in sg1000]), sg1000[0][1]))
     for label, c in children.items():
-        per = median([r[0] / r[1] for r in c["n1000"]])
-        lines.append("| 1000 | python3-cmaes (OpenBLAS %s): %d generations, %.2f s each, x 1000 | %.0f "
-                     "(extrapolated) | not run |" % (label, args.cmaes_generations, per, per * 1000))
+        each = c["n1000"][0][3]
+        per = median(each)
+        lines.append("| 1000 | python3-cmaes, OpenBLAS %s: median of %d generations, %.1f s each, x 1000 | "
+                     "%.0f (extrapolated) | not run |" % (label, len(each), per, per * 1000))
     lines.append("")
     for label, c in children.items():
         lines.append("- python3-cmaes's BLAS with OpenBLAS %s: %s" % (label, c["blas"]))

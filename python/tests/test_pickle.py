@@ -31,3 +31,13 @@ def test_pickle_round_trip_continues_identically(cls, opts):
     assert same_bits(es.mean, copy.mean)
     assert same_bits(es.history["alpha"], copy.history["alpha"])
     assert es.result.fbest == copy.result.fbest
+
+
+def test_pickled_between_ask_and_tell_asks_the_same_candidates():
+    es = sges.SGES(sges.initial_point(5, 10), seed=5, pop=4, k=2, noise_table=SMALL_TABLE)
+    for _ in range(3):
+        X = es.ask()
+        es.tell(X, (X ** 2).sum(axis=1))
+    X = es.ask()
+    copy = pickle.loads(pickle.dumps(es))
+    assert same_bits(copy.ask(), X)
