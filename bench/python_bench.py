@@ -114,14 +114,16 @@ def cmaes_sges_minimize(n, budget, seed, pop):
 
 
 def blas():
-    try:
-        import threadpoolctl
-        info = threadpoolctl.threadpool_info()
-        return ", ".join("%s %s (%s, %s threads)" % (i.get("internal_api"), i.get("version"),
-                                                     i.get("architecture"), i.get("num_threads"))
-                         for i in info) or "none loaded"
-    except ImportError:
-        return "threadpoolctl not installed"
+    """The BLAS and LAPACK libraries this process has loaded (Debian's numpy takes the libblas.so.3 and
+    liblapack.so.3 alternatives: the reference BLAS unless OpenBLAS or another is installed as one)."""
+    found = set()
+    with open("/proc/self/maps") as maps:
+        for line in maps:
+            path = line.split()[-1]
+            name = os.path.basename(path)
+            if path.startswith("/") and name.startswith("lib") and ("blas" in name or "lapack" in name):
+                found.add(os.path.realpath(path))
+    return ", ".join(sorted(found)) or "none found"
 
 
 def child(args):
@@ -141,7 +143,7 @@ def main():
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--cmaes-repeats", type=int, default=3)
     p.add_argument("--cmaes-generations", type=int, default=3)
-    p.add_argument("--unset-repeats", type=int, default=1,
+    p.add_argument("--unset-repeats", type=int, default=0,
                    help="python3-cmaes runs at n = 100 with OPENBLAS_CORETYPE/L2_SIZE unset (0: none)")
     p.add_argument("--unset-generations", type=int, default=2)
     p.add_argument("--seed", type=int, default=2016)
@@ -228,7 +230,7 @@ def main():
                      "%.0f (extrapolated) | not run |" % (label, len(each), per, per * 1000))
     lines.append("")
     for label, c in children.items():
-        lines.append("- python3-cmaes's BLAS with OpenBLAS %s: %s" % (label, c["blas"]))
+        lines.append("- the BLAS of python3-cmaes's numpy (OpenBLAS variables %s): %s" % (label, c["blas"]))
     text = "\n".join(lines) + "\n"
     print(text)
     if args.out:
