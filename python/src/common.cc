@@ -13,14 +13,25 @@
 
 namespace sges::python {
 
+namespace {
+
+// Returns true if word is one of Python's reserved words ("lambda").
+bool Reserved(const std::string& word) {
+  return py::module_::import("keyword").attr("iskeyword")(word).cast<bool>();
+}
+
+}  // namespace
+
 std::string Keyword(const std::string& key) {
   std::string k = key;
   std::replace(k.begin(), k.end(), '-', '_');
+  if (Reserved(k)) k += '_';  // PEP 8's spelling: lambda_
   return k;
 }
 
 std::string KeyOf(const std::string& keyword) {
   std::string k = keyword;
+  if (k.size() > 1 && k.back() == '_' && Reserved(k.substr(0, k.size() - 1))) k.pop_back();
   std::replace(k.begin(), k.end(), '_', '-');
   return k;
 }
@@ -92,11 +103,15 @@ std::map<std::string, OptionValue> ValuesFromKwargs(const Algorithm& algo, const
   std::map<std::string, OptionValue> values;
   for (const auto& [k, v] : kwargs) {
     const std::string keyword = py::str(k).cast<std::string>();
-    const std::string key = KeyOf(keyword);
-    const bool known = std::any_of(algo.fields.begin(), algo.fields.end(),
-                                   [&](const OptionField& f) { return f.key == key; }) ||
-                       (algo.cma && key == "pop");
-    if (!known || keyword != Keyword(key)) {
+    const std::string given = KeyOf(keyword);
+    // The field's key, for its key or an earlier one (an alias: cmaes_pop for lambda_).
+    std::string key;
+    for (const OptionField& f : algo.fields) {
+      if (f.key == given || std::find(f.aliases.begin(), f.aliases.end(), given) != f.aliases.end())
+        key = f.key;
+    }
+    if (algo.cma && given == "pop") key = given;
+    if (key.empty() || keyword != Keyword(given)) {
       throw py::type_error(who + "() got an unexpected keyword argument '" + keyword + "'");
     }
     if (v.is_none()) continue;  // None: the default
@@ -154,7 +169,7 @@ O EsOptions(const Settings& s) {
   return o;
 }
 
-// CMA-ES: lambda = 2 pop unless cmaes-pop gives it (0 also means 2 pop), sigma0 = the ES family's sigma.
+// CMA-ES: lambda = 2 pop unless lambda gives it (0 also means 2 pop), sigma0 = the ES family's sigma.
 CmaesOptions CmaOptions(const Settings& s) {
   CmaesOptions o;
   o.sigma0 = 0.01 / std::sqrt(static_cast<double>(s.n));

@@ -271,6 +271,9 @@ py::list FieldsOf(const Algorithm& a) {
     d["keyword"] = Keyword(f.key);
     d["key"] = f.key;
     d["name"] = f.name;
+    py::list aliases;
+    for (const std::string& a : f.aliases) aliases.append(Keyword(a));
+    d["aliases"] = aliases;
     d["doc"] = f.doc;
     d["kind"] = kinds[static_cast<int>(f.kind)];
     d["default"] = FromOptionValue(f.default_value);
@@ -281,7 +284,7 @@ py::list FieldsOf(const Algorithm& a) {
   for (const OptionField& f : a.fields) add(f);
   if (a.cma) {
     OptionField pop = *GradientEsOptions::Description().Find("pop");
-    pop.doc = "P: lambda = 2 pop candidates per iteration unless cmaes_pop gives lambda";
+    pop.doc = "P: lambda = 2 pop candidates per iteration unless lambda_ gives it";
     add(pop);
   }
   return out;

@@ -59,7 +59,10 @@ def test_keywords_come_from_the_options_description():
     d = sges.SGES(np.zeros(100), seed=5, k=7, noise_table=SMALL_TABLE).options
     assert d["sigma"] == 0.01 / np.sqrt(100) and d["lr"] == 0.5 / 100 and d["warmup"] == 7
     c = sges.CMAES(np.zeros(100), seed=5, pop=8).options
-    assert c["cmaes_pop"] == 16 and c["sigma"] == 0.01 / np.sqrt(100)
+    assert c["lambda_"] == 16 and c["sigma"] == 0.01 / np.sqrt(100)
+    # a reserved word takes PEP 8's trailing underscore; a renamed option's earlier keyword still works
+    assert sges.CMAES(np.zeros(10), seed=5, lambda_=12).options["lambda_"] == 12
+    assert sges.CMAES(np.zeros(10), seed=5, cmaes_pop=14).options["lambda_"] == 14
 
 
 def test_refused_value_raises_value_error_naming_keyword_and_value():
