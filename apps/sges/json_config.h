@@ -39,8 +39,8 @@ class JsonConfig : public CLI::Config {
   /// Returns the file that gave its value to the flag an error message names first ("--dim: -3 must be >= 1",
   /// "Could not convert: --dim = abc"), as given to app's config option; "" if the command line gave it
   /// (it takes precedence over the files). Flags no one gave a value are passed over, then field_flags are
-  /// looked at: the flags that set the library fields the message names (FlagsOfFieldsIn), for a refusal of
-  /// the library's ("GradientEsOptions: sigma = nan ..."). "" if none of them was given a value.
+  /// looked at: the flag of a library refusal's key (OptionError::key, "--sigma" for "GradientEsOptions:
+  /// sigma = nan ..."). "" if none of them was given a value.
   std::string FileOfFlagIn(const std::string& message,
                            const std::vector<std::string>& field_flags = {}) const;
 
