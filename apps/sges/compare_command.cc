@@ -8,7 +8,7 @@
 
 #include "commands.h"
 #include "parallel.h"
-#include "registry.h"
+#include "sges/strategy_registry.h"
 #include "sges/cmaes/cmaes_options.h"
 #include "sges/core/format.h"
 #include "sges/experiments/compare.h"

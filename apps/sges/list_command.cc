@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "commands.h"
-#include "registry.h"
+#include "sges/strategy_registry.h"
 #include "sges/problems/functions.h"
 
 namespace sges::cli {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "registry.h"
+#include "sges/strategy_registry.h"
 #include "sges/core/options_description.h"
 
 namespace sges::cli {

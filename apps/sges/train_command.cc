@@ -13,7 +13,7 @@
 #include "commands.h"
 #include "parallel.h"
 #include "recorded_options.h"
-#include "registry.h"
+#include "sges/strategy_registry.h"
 #include "sges/checkpoint.h"
 #include "sges/config.h"
 #include "sges/core/atomic_file.h"

@@ -6,10 +6,7 @@
 #include <limits>
 #include <random>
 
-#include "sges/cmaes/cmaes.h"
-#include "sges/cmaes/cmaes_options.h"
-#include "sges/cmaes/sep_cmaes.h"
-#include "sges/es/factories.h"
+#include "sges/es/gradient_es.h"
 
 namespace sges::python {
 
@@ -68,20 +65,18 @@ py::object FromOptionValue(const OptionValue& value) {
 }
 
 const std::vector<Algorithm>& Algorithms() {
-  static const std::vector<Algorithm> algorithms = {
-      {"es", "VanillaES", "Vanilla ES: antithetic directions from N(0, I_n)",
-       VanillaEsOptions::Description().fields(), false},
-      {"sges", "SGES", "Self-Guided ES: hybrid subspace/full-space sampling with adaptive alpha",
-       SgesOptions::Description().fields(), false},
-      {"ges", "GuidedES", "Guided ES: Gaussian directions around the span of the last k estimates",
-       GuidedEsOptions::Description().fields(), false},
-      {"asebo", "ASEBO", "ASEBO: directions around the principal subspace of a decayed gradient covariance",
-       AseboOptions::Description().fields(), false},
-      {"cmaes", "CMAES", "CMA-ES: full covariance, lambda = 2 pop, sigma0 = sigma",
-       CmaesOptions::Description().fields(), true},
-      {"sep-cmaes", "SepCMAES", "sep-CMA-ES: diagonal covariance, O(n lambda) per iteration",
-       CmaesOptions::Description().fields(), true},
-  };
+  // The library's registry, with the class each algorithm has in Python.
+  static const std::map<std::string, std::string> kClassNames = {
+      {"es", "VanillaES"}, {"sges", "SGES"},   {"ges", "GuidedES"},
+      {"asebo", "ASEBO"},  {"cmaes", "CMAES"}, {"sep-cmaes", "SepCMAES"}};
+  static const std::vector<Algorithm> algorithms = [] {
+    std::vector<Algorithm> list;
+    for (const AlgorithmEntry& e : sges::Algorithms()) {
+      const bool cma = e.name == "cmaes" || e.name == "sep-cmaes";
+      list.push_back({e.name, kClassNames.at(e.name), e.description, e.fields, cma});
+    }
+    return list;
+  }();
   return algorithms;
 }
 
@@ -145,95 +140,12 @@ void RaiseRefusal(const OptionError& e, const std::string& who) {
                         e.type() + "." + e.field() + ")");
 }
 
-namespace {
-
-template <class O>
-void Apply(const OptionsDescription<O>& d, const Settings& s, O* o) {
-  for (const auto& [key, value] : s.values) {
-    if (d.Find(key) != nullptr) d.Set(o, key, value);
-  }
-}
-
-// The ES family: `sges run`'s sigma and eta for n, then the values given; Tw is k unless given.
-template <class O>
-O EsOptions(const Settings& s) {
-  O o;
-  o.es.seed = s.seed;
-  o.es.sigma = 0.01 / std::sqrt(static_cast<double>(s.n));
-  o.step.learning_rate = 0.5 / s.n;
-  Apply(O::Description(), s, &o);
-  o.es.seed = s.seed;
-  if constexpr (requires { o.sampler.warmup; }) {
-    if (s.values.count("warmup") == 0) o.sampler.warmup = o.sampler.subspace_dim;
-  }
-  return o;
-}
-
-// CMA-ES: lambda = 2 pop unless lambda gives it (0 also means 2 pop), sigma0 = the ES family's sigma.
-CmaesOptions CmaOptions(const Settings& s) {
-  CmaesOptions o;
-  o.sigma0 = 0.01 / std::sqrt(static_cast<double>(s.n));
-  const OptionField& pop_field = *GradientEsOptions::Description().Find("pop");
-  const auto pop = s.values.find("pop");
-  const std::int64_t p = std::get<std::int64_t>(
-      pop_field.Checked(pop == s.values.end() ? pop_field.default_value : pop->second));
-  if (p > std::numeric_limits<int>::max() / 2) {
-    throw OptionError("CmaesOptions",
-                      Refusal{"population", "pop", std::to_string(p),
-                              "must be <= " + std::to_string(std::numeric_limits<int>::max() / 2) +
-                                  " (lambda is 2 * pop)"});
-  }
-  Apply(CmaesOptions::Description(), s, &o);
-  if (o.population == 0) o.population = static_cast<int>(2 * p);
-  o.seed = s.seed;
-  return o;
-}
-
-template <class O>
-BuiltStrategy BuildEs(const Settings& s, Eigen::VectorXd x0,
-                      std::unique_ptr<GradientEs> (*make)(Eigen::VectorXd, const O&,
-                                                          std::shared_ptr<const NoiseTable>)) {
-  const O o = EsOptions<O>(s);
-  BuiltStrategy b;
-  b.options = O::Description().ToJson(o);
-  b.table = NoiseTable::Shared(s.seed, o.es.noise_table_size);
-  b.strategy = make(std::move(x0), o, b.table);
-  return b;
-}
-
-template <class Cma>
-BuiltStrategy BuildCma(const Settings& s, Eigen::VectorXd x0) {
-  const CmaesOptions o = CmaOptions(s);
-  BuiltStrategy b;
-  b.options = CmaesOptions::Description().ToJson(o);
-  b.strategy = std::make_unique<Cma>(std::move(x0), o);
-  return b;
-}
-
-}  // namespace
-
 BuiltStrategy Build(const Settings& settings, Eigen::VectorXd x0, const std::string& who) {
   return Refusing(who, [&] {
     BuiltStrategy b;
-    const std::string& a = settings.algo;
-    if (a == "es") {
-      b = BuildEs<VanillaEsOptions>(settings, std::move(x0), MakeVanillaEs);
-    } else if (a == "sges") {
-      b = BuildEs<SgesOptions>(settings, std::move(x0), MakeSges);
-    } else if (a == "ges") {
-      b = BuildEs<GuidedEsOptions>(settings, std::move(x0), MakeGuidedEs);
-    } else if (a == "asebo") {
-      b = BuildEs<AseboOptions>(settings, std::move(x0), MakeAsebo);
-    } else if (a == "cmaes") {
-      b = BuildCma<Cmaes>(settings, std::move(x0));
-    } else if (a == "sep-cmaes") {
-      b = BuildCma<SepCmaes>(settings, std::move(x0));
-    } else {
-      throw py::value_error("algo='" + a + "' is not an algorithm");
-    }
-    nlohmann::json recorded = {{"algo", a}};
-    recorded.update(b.options);
-    b.options = std::move(recorded);
+    const bool es_family = settings.algo != "cmaes" && settings.algo != "sep-cmaes";
+    if (es_family) b.table = NoiseTable::Shared(settings.seed, NoiseTableSize(settings));
+    b.strategy = MakeStrategy(settings, std::move(x0), b.table, &b.options);
     return b;
   });
 }

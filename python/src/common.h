@@ -19,6 +19,7 @@
 #include "sges/core/options_description.h"
 #include "sges/loop/run_result.h"
 #include "sges/strategy.h"
+#include "sges/strategy_registry.h"
 
 namespace sges::python {
 
@@ -53,12 +54,7 @@ const std::vector<Algorithm>& Algorithms();
 const Algorithm& AlgorithmNamed(const std::string& name);
 
 /// What a strategy is built from: the algorithm, the seed, the dimension and the option values by key.
-struct Settings {
-  std::string algo = "sges";                  ///< Registry name.
-  std::uint64_t seed = 0;                     ///< Run seed.
-  int n = 1;                                  ///< Dimension.
-  std::map<std::string, OptionValue> values;  ///< Option values by key (those the caller gave).
-};
+using Settings = StrategySettings;
 
 /// Returns the option values in kwargs by key; throws py::type_error ("who() got an unexpected keyword
 /// argument 'x'") for a keyword the algorithm has no option for, and for a value of the wrong type.
@@ -77,10 +73,9 @@ struct BuiltStrategy {
   std::shared_ptr<const NoiseTable> table;  ///< Its noise table (ES family), kept alive with it.
 };
 
-/// Builds the strategy settings describe at x0, with `sges run`'s defaults for n (sigma = 0.01 / sqrt(n),
-/// lr = 0.5 / n, warmup = k, CMA-ES's lambda = 2 pop and sigma0 = sigma): the same rules as
-/// apps/sges/registry.cc, which the module does not link. A refused value raises ValueError naming
-/// the keyword and the value (who names the caller).
+/// Builds the strategy settings describe at x0 through the library's registry (sges/strategy_registry.h),
+/// as `sges run` does, with its noise table. A refused value raises ValueError naming the keyword and the
+/// value (who names the caller).
 BuiltStrategy Build(const Settings& settings, Eigen::VectorXd x0, const std::string& who);
 
 /// Runs fn, turning the library's refusals into Python exceptions: OptionError into ValueError naming the

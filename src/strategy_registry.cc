@@ -1,4 +1,4 @@
-#include "registry.h"
+#include "sges/strategy_registry.h"
 
 #include <cmath>
 #include <limits>
@@ -8,7 +8,7 @@
 #include "sges/cmaes/sep_cmaes.h"
 #include "sges/es/factories.h"
 
-namespace sges::cli {
+namespace sges {
 namespace {
 
 // Sets every value of settings whose key the description has.
@@ -136,4 +136,4 @@ std::int64_t NoiseTableSize(const StrategySettings& settings) {
       field.Checked(given == settings.values.end() ? field.default_value : given->second));
 }
 
-}  // namespace sges::cli
+}  // namespace sges

@@ -1,4 +1,5 @@
-// The command line's name -> strategy factories (the only place where names meet constructors).
+// Strategies by name: the algorithms `sges run`, `sges train` and the Python package build, and the defaults
+// they take for the dimension (the only place where names meet constructors).
 #pragma once
 
 #include <Eigen/Core>
@@ -14,13 +15,13 @@
 #include "sges/core/options_description.h"
 #include "sges/strategy.h"
 
-namespace sges::cli {
+namespace sges {
 
 /// What a strategy is built from: the algorithm, the seed, the dimension and option values by key.
 ///
-/// A key the algorithm's options lack is ignored (--ges-alpha with --algo sges). A key not given takes the
-/// command line's default for n: sigma = 0.01 / sqrt(n), lr = 0.5 / n, warmup = k, CMA-ES's lambda = 2 * pop
-/// and sigma0 = sigma; every other one its options struct's default.
+/// A key the algorithm's options lack is ignored (ges-isotropic-weight with algo sges). A key not given takes
+/// the paper's black-box default for n: sigma = 0.01 / sqrt(n), lr = 0.5 / n, warmup = k, CMA-ES's
+/// lambda = 2 * pop and sigma0 = sigma; every other one its options struct's default.
 struct StrategySettings {
   std::string algo = "sges";                  ///< Registry name.
   std::uint64_t seed = 0;                     ///< Run seed.
@@ -52,4 +53,4 @@ std::unique_ptr<Strategy> MakeStrategy(const StrategySettings& settings, Eigen::
 /// Returns the noise table size settings give (--noise-table), checked; the default when none is given.
 std::int64_t NoiseTableSize(const StrategySettings& settings);
 
-}  // namespace sges::cli
+}  // namespace sges
