@@ -97,7 +97,8 @@ def train(env, algo="sges", preset=None, seed=None, timesteps=None, iterations=N
     cmaes, sep-cmaes or ars.  ``timesteps`` and ``iterations`` replace the preset's budget; the other
     keyword arguments are the strategy's and the trainer's options (``eval_every``, ``eval_episodes``,
     ``episode_steps``, ``pair_resets``), as ``sges train`` takes them.  ``callback(row)`` is called after
-    every iteration with the row; returning False stops.  Ctrl-C stops after the current iteration.
+    every iteration with the row; returning False stops.  Ctrl-C stops after the current iteration
+    (with a Python task, whose code the signal interrupts, that unfinished iteration is dropped).
     """
     if preset is None:
         preset = "paper" if isinstance(env, str) else "none"

@@ -355,7 +355,13 @@ py::dict Train(py::handle env, const std::string& algo_name, const std::string& 
   } catch (const NonFiniteUpdate& e) {
     throw py::value_error(who + ": " + e.what());
   } catch (const std::exception& e) {
-    RaiseTaskError(task, e.what(), Progress(rows));
+    // Ctrl-C while the task's Python code ran: the iteration it interrupted is dropped (its Tell never
+    // came, so the policy is the last complete iteration's) and the training so far is returned.
+    if (!*task.error || !(*task.error)->matches(PyExc_KeyboardInterrupt)) {
+      RaiseTaskError(task, e.what(), Progress(rows));
+    }
+    task.error->reset();
+    interrupted = true;
   }
   py::dict out;
   out["history"] = Progress(rows);

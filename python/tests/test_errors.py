@@ -1,17 +1,12 @@
 """Exceptions raised by f keep their type and the history so far; Ctrl-C returns the partial result."""
 
-import os
-import signal
-import subprocess
-import sys
 import textwrap
-import time
 
 import numpy as np
 import pytest
 
 import sges
-from conftest import SMALL_TABLE
+from conftest import SMALL_TABLE, interrupted_output
 
 
 class Boom(Exception):
@@ -89,18 +84,7 @@ SCRIPT = textwrap.dedent("""
 def test_sigint_returns_the_partial_result(tmp_path, kind):
     script = tmp_path / "run.py"
     script.write_text(SCRIPT)
-    env = dict(os.environ)
-    proc = subprocess.Popen([sys.executable, str(script), kind], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, env=env)
-    try:
-        assert proc.stdout.readline().strip() == "started"
-        time.sleep(0.5)
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=30)
-    finally:
-        proc.kill()
-    assert proc.returncode == 0, err
-    words = out.split()
+    words = interrupted_output(script, kind)
     assert words[0] == "done" and words[1] == "user_stopped", out
     iterations, rows = int(words[2]), int(words[3])
     assert iterations >= 1 and rows == iterations + 1

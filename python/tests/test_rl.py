@@ -1,13 +1,15 @@
 """Policy training: a custom Python task with the Gymnasium interface, and a short Swimmer run."""
 
 import os
+import textwrap
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import sges
 import sges.rl
-from conftest import ROOT
+from conftest import ROOT, interrupted_output
 
 
 class Box:
@@ -97,3 +99,28 @@ def test_short_swimmer_training_improves(models, tmp_path):
     path = tmp_path / "policy.json"
     out.policy.save(path)
     assert sges.rl.evaluate(str(path), episodes=3, seed=0) == end
+
+
+TRAIN_SCRIPT = textwrap.dedent("""
+    import sys
+    import sges.rl
+    sys.path.insert(0, sys.argv[2])
+    from test_rl import Target
+    task = "Swimmer-v2" if sys.argv[1] == "mujoco" else Target()
+    print("started", flush=True)  # no callback: the trainer's loop itself must notice the signal
+    out = sges.rl.train(task, algo="es", preset="none", seed=1, iterations=10**6, timesteps=10**12)
+    print("done", out.stop.replace(" ", "_"), out.history["iteration"][-1], len(out.history["iteration"]),
+          flush=True)
+""")
+
+
+@pytest.mark.parametrize("kind", ["python", "mujoco"])
+def test_sigint_returns_the_training_so_far(tmp_path, kind):
+    if kind == "mujoco" and not sges.rl.HAS_MUJOCO:
+        pytest.skip("sges was built without MuJoCo")
+    script = tmp_path / "train.py"
+    script.write_text(TRAIN_SCRIPT)
+    words = interrupted_output(script, kind, Path(__file__).parent, wait=1.0)
+    assert words[0] == "done" and words[1] == "interrupted_(KeyboardInterrupt)", words
+    last, rows = int(words[2]), int(words[3])
+    assert last >= 1 and rows == last, words  # every iteration run is in the history, the last one included
