@@ -11,6 +11,7 @@
 #include "core/enum_names.h"
 #include "core/validation.h"
 #include "es/buffer_directions.h"
+#include "es/subspace_sizes.h"
 #include "sges/core/binary_exponent.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
@@ -37,11 +38,8 @@ AseboComplement AseboComplementFromString(const std::string& text) {
 const OptionsDescription<AseboSamplerOptions>& AseboSamplerOptions::Description() {
   using O = AseboSamplerOptions;
   static const auto d =
-      OptionsDescription<O>("AseboSamplerOptions")
-          .Add(&O::subspace_dim, "subspace_dim", "k", "ASEBO: covariance memory k (decay 1 - 1/k)",
-               NumberRange::AtLeast(1))
-          .Add(&O::warmup, "warmup", "warmup", "Warm-up iterations of plain ES before the PCA is used",
-               NumberRange::AtLeast(1))
+      internal::SubspaceDescription<O>("AseboSamplerOptions", "ASEBO: covariance memory k (decay 1 - 1/k)",
+                                       "Warm-up iterations of plain ES before the PCA is used")
           .Add(&O::threshold, "threshold", "asebo-threshold",
                "ASEBO: share of the variance the kept components explain",
                NumberRange{.min = 0, .max = 1, .min_open = true})

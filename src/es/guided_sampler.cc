@@ -19,11 +19,7 @@ namespace sges {
 const OptionsDescription<GuidedOptions>& GuidedOptions::Description() {
   using O = GuidedOptions;
   static const auto d =
-      OptionsDescription<O>("GuidedOptions")
-          .Add(&O::subspace_dim, "subspace_dim", "k", "Subspace dimension k: the last k estimates span it",
-               NumberRange::AtLeast(1))
-          .Add(&O::warmup, "warmup", "warmup", "Warm-up iterations Tw >= k of plain ES",
-               NumberRange::AtLeast(1))
+      internal::SubspaceDescription<O>("GuidedOptions", internal::kSubspaceDoc, internal::kWarmupDoc)
           .Add(&O::isotropic_weight, "isotropic_weight", "ges-isotropic-weight",
                "Guided ES: weight a of the isotropic part (1 - a goes to the subspace)",
                NumberRange::Closed(0, 1))

@@ -37,11 +37,7 @@ Mixing MixingFromString(const std::string& text) { return kMixings.Parse(text, "
 const OptionsDescription<SelfGuidedOptions>& SelfGuidedOptions::Description() {
   using O = SelfGuidedOptions;
   static const auto d =
-      OptionsDescription<O>("SelfGuidedOptions")
-          .Add(&O::subspace_dim, "subspace_dim", "k", "Subspace dimension k: the last k estimates span it",
-               NumberRange::AtLeast(1))
-          .Add(&O::warmup, "warmup", "warmup", "Warm-up iterations Tw >= k of plain ES",
-               NumberRange::AtLeast(1))
+      internal::SubspaceDescription<O>("SelfGuidedOptions", internal::kSubspaceDoc, internal::kWarmupDoc)
           .AddChoice(&O::exploration, "exploration", "exploration",
                      "Non-subspace draws: full (N(0, I)) or complement (N(0, I - U U^T))", kExplorations.type,
                      kExplorations.values)
