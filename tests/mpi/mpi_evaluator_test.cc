@@ -162,7 +162,8 @@ TEST(MpiEvaluator, TrainerGivesTheSameRowsWeightsAndFilterAsSerial) {
 }
 
 // Sleeps 10 ms for every fourth candidate and 0.2 ms for the others (50x), as uneven episodes do, and
-// adds up how long this process spent in its evaluations.
+// adds up how long this process spent in its evaluations: measured, and as the sleeps asked for (the
+// nominal time, which a loaded machine's late wake-ups do not change).
 class UnevenObjective final : public Objective {
  public:
   int dimension() const override { return 2; }
@@ -172,16 +173,19 @@ class UnevenObjective final : public Objective {
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     busy_ms_ += ms;
+    nominal_ms_ += key.candidate % 4 == 1 ? 10.0 : 0.2;
     longest_ms_ = std::max(longest_ms_, ms);
     long_ += key.candidate % 4 == 1;
     return x.squaredNorm();
   }
   double busy_ms() const { return busy_ms_; }
+  double nominal_ms() const { return nominal_ms_; }
   double longest_ms() const { return longest_ms_; }
   int long_candidates() const { return long_; }
 
  private:
   mutable double busy_ms_ = 0.0;  // one thread per rank in this test
+  mutable double nominal_ms_ = 0.0;
   mutable double longest_ms_ = 0.0;
   mutable int long_ = 0;
 };
@@ -192,8 +196,8 @@ TEST(MpiEvaluator, BalancesCandidatesOfFiftyTimesDifferentCost) {
   // candidate plus the request latencies; a static round-robin split on 2 ranks would give every long
   // candidate to rank 1 (166 ms of work against 6 ms). On a loaded machine the latencies grow (a woken
   // thread may wait milliseconds for a core), so the test requires only that the long candidates are
-  // shared (at least a quarter of the fair share each) and that the imbalance stays under a third of the
-  // work.
+  // shared (at least a quarter of the fair share each) and that the imbalance of the nominal work (what
+  // the candidates ask for, not how late the sleeps wake up) stays under a third of it.
   const Eigen::VectorXd center = Eigen::VectorXd::Zero(2);
   const Eigen::VectorXd dir = Eigen::VectorXd::Ones(2);
   CandidateBatch batch;
@@ -213,16 +217,16 @@ TEST(MpiEvaluator, BalancesCandidatesOfFiftyTimesDifferentCost) {
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   for (int j = 0; j < 64; ++j) EXPECT_EQ(values[j], 2.0 * j * j) << j;
-  double mine[3] = {f.busy_ms(), f.longest_ms(), static_cast<double>(f.long_candidates())}, most[3], least[3],
-         total[3];
-  MPI_Allreduce(mine, most, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Allreduce(mine, least, 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
-  MPI_Allreduce(mine, total, 3, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  double mine[4] = {f.busy_ms(), f.longest_ms(), static_cast<double>(f.long_candidates()), f.nominal_ms()},
+         most[4], least[4], total[4];
+  MPI_Allreduce(mine, most, 4, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Allreduce(mine, least, 4, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Allreduce(mine, total, 4, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
   EXPECT_EQ(total[2], 16.0);
   EXPECT_GE(least[2], 16.0 / WorldSize() / 4)
       << "long candidates per rank from " << least[2] << " to " << most[2];
-  EXPECT_LE(most[0] - least[0], total[0] / 3)
-      << "busy times from " << least[0] << " to " << most[0] << " ms of " << total[0] << " ms";
+  EXPECT_LE(most[3] - least[3], total[3] / 3)
+      << "nominal busy times from " << least[3] << " to " << most[3] << " ms of " << total[3] << " ms";
   if (WorldRank() == 0) {
     std::printf(
         "[ balance  ] makespan %.1f ms; busy %.1f..%.1f ms per rank; long candidates %.0f..%.0f per rank; "
