@@ -35,7 +35,7 @@ using sges_bench::kSeed;
 using sges_bench::RunFloor;
 
 std::shared_ptr<const sges::NoiseTable> Table() {
-  static const auto table = sges::NoiseTable::Shared(kSeed);  // built once, outside every timing
+  static const auto table = sges::NoiseTable::Shared(kSeed, sges::NoiseTable::SizeFor(kN));  // built once, outside every timing
   return table;
 }
 

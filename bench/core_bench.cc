@@ -36,7 +36,7 @@ using sges_bench::RunFloor;
 double RunCachedFloor() {
   const sges::Sphere f(kN);
   const Eigen::MatrixXd eps =
-      Eigen::Map<const Eigen::MatrixXd>(sges::NoiseTable::Shared(kSeed)->data(), kN, kPairs);
+      Eigen::Map<const Eigen::MatrixXd>(sges::NoiseTable::Shared(kSeed, sges::NoiseTable::SizeFor(kN))->data(), kN, kPairs);
   Eigen::VectorXd theta = sges::InitialPoint(kSeed, kN), x(kN), g(kN);
   const double sigma = 0.01 / std::sqrt(double(kN)), lr = 0.5 / kN;
   const sges::Objective& obj = f;
@@ -71,7 +71,7 @@ template <bool kSgesRun>
 void BM_PaperRun(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const sges::Sphere f(kN);
-  auto table = sges::NoiseTable::Shared(kSeed);  // built once per process, outside the timing
+  auto table = sges::NoiseTable::Shared(kSeed, sges::NoiseTable::SizeFor(kN));  // built once per process, outside the timing
   sges::SgesOptions o;
   o.es.seed = kSeed;
   o.step.learning_rate = 0.5 / kN;
@@ -97,11 +97,11 @@ void BM_PaperRun(benchmark::State& state) {
 
 void BM_NoiseTableBuild(benchmark::State& state) {
   for (auto _ : state) {
-    sges::NoiseTable t(kSeed, sges::NoiseTable::kDefaultSize, static_cast<int>(state.range(0)));
+    sges::NoiseTable t(kSeed, sges::NoiseTable::kLargeSize, static_cast<int>(state.range(0)));
     benchmark::DoNotOptimize(t.data());
   }
   state.counters["ns_per_entry"] =
-      benchmark::Counter(static_cast<double>(sges::NoiseTable::kDefaultSize) * state.iterations(),
+      benchmark::Counter(static_cast<double>(sges::NoiseTable::kLargeSize) * state.iterations(),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
@@ -158,7 +158,7 @@ void BM_TallProduct50(benchmark::State& state) {
 // Guided ES's 50 directions sqrt(a) e + G w, e a panel-major block of the noise table at a new place each
 // time (as in a run): /0 copies e, then accumulates the product; /1 does both in one pass.
 void BM_TallProductAdd(benchmark::State& state) {
-  const auto table = sges::NoiseTable::Shared(kSeed);
+  const auto table = sges::NoiseTable::Shared(kSeed, sges::NoiseTable::SizeFor(kN));
   const Eigen::MatrixXd g = Eigen::MatrixXd::Random(kN, 20), w = Eigen::MatrixXd::Random(20, kPairs);
   Eigen::MatrixXd out(kN, kPairs);
   std::int64_t base = 0;
@@ -200,7 +200,7 @@ void BM_ParallelFor(benchmark::State& state) {
 void BM_SmallRastrigin(benchmark::State& state) {
   constexpr int kSmallN = 100;
   const sges::Rastrigin f(kSmallN);
-  auto table = sges::NoiseTable::Shared(kSeed);
+  auto table = sges::NoiseTable::Shared(kSeed, sges::NoiseTable::SizeFor(kN));
   sges::SgesOptions o;
   o.es.seed = kSeed;
   o.step.learning_rate = 0.01 / kSmallN;

@@ -35,7 +35,7 @@ inline const Eigen::MatrixXd& FloorPoints() {
     const std::uintptr_t first = (begin + huge - 1) & ~(huge - 1);
     const std::uintptr_t last = (begin + p.size() * sizeof(double)) & ~(huge - 1);
     if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
-    const auto table = sges::NoiseTable::Shared(kSeed);
+    const auto table = sges::NoiseTable::Shared(kSeed, sges::NoiseTable::SizeFor(kN));
     for (Eigen::Index j = 0; j < p.cols(); ++j) {
       p.col(j) = Eigen::Map<const Eigen::VectorXd>(table->data((j * 7919) % (table->size() - kN)), kN);
     }

@@ -132,8 +132,10 @@ std::unique_ptr<Strategy> MakeStrategy(const StrategySettings& settings, Eigen::
 std::int64_t NoiseTableSize(const StrategySettings& settings) {
   const OptionField& field = *GradientEsOptions::Description().Find("noise-table");
   const auto given = settings.values.find("noise-table");
-  return std::get<std::int64_t>(
-      field.Checked(given == settings.values.end() ? field.default_value : given->second));
+  GradientEsOptions o;
+  o.noise_table_size =
+      std::get<std::int64_t>(field.Checked(given == settings.values.end() ? field.default_value : given->second));
+  return o.ResolvedNoiseTableSize(settings.n);
 }
 
 }  // namespace sges

@@ -277,13 +277,16 @@ TEST(Minimize, StopsAtTargetIterationsAndUserRequest) {
 
 // A loss of -inf at the iterate is a non-finite value, not the default target of -inf reached.
 TEST(Minimize, MinusInfinityAtTheIterateIsNoTargetReached) {
-  FunctionObjective f(4, [](const Eigen::Ref<const Eigen::VectorXd>& x) {
-    return x[0] < 0.9 ? -std::numeric_limits<double>::infinity() : x.squaredNorm();
+  // On one thread the loop evaluates the iterate (row 0), iteration 1's 8 candidates, then the iterate
+  // after iteration 1: the 10th evaluation of each run.
+  int count = 0;
+  FunctionObjective f(4, [&count](const Eigen::Ref<const Eigen::VectorXd>& x) {
+    return ++count == 10 ? -std::numeric_limits<double>::infinity() : x.squaredNorm();
   });
   VanillaEsOptions o;
   o.es.num_directions = 4;
   o.es.sigma = 0.01;
-  o.step.learning_rate = 0.05;  // the first step takes x[0] from 1 to about 0.9
+  o.step.learning_rate = 0.05;
   RunOptions run;
   run.max_evaluations = 200;
   const RunResult r = Minimize(f, Eigen::VectorXd::Ones(4), o, run);
@@ -291,6 +294,7 @@ TEST(Minimize, MinusInfinityAtTheIterateIsNoTargetReached) {
   EXPECT_EQ(r.iterations, 1);
   EXPECT_NE(r.message.find("returned -inf at the iterate after iteration 1"), std::string::npos) << r.message;
   run.non_finite = NonFinitePolicy::kSkip;
+  count = 0;
   EXPECT_EQ(Minimize(f, Eigen::VectorXd::Ones(4), o, run).termination, Termination::kBudgetExhausted);
 }
 

@@ -8,12 +8,12 @@
 
 #include "commands.h"
 #include "parallel.h"
-#include "sges/strategy_registry.h"
 #include "sges/cmaes/cmaes_options.h"
 #include "sges/core/format.h"
 #include "sges/experiments/compare.h"
 #include "sges/experiments/machine_info.h"
 #include "sges/problems/functions.h"
+#include "sges/strategy_registry.h"
 #include "signals.h"
 #include "strategy_flags.h"
 
@@ -43,7 +43,7 @@ struct CompareFlags {
   std::string ks = "2,5,10,20,50";
   int variance_repeats = 10;
   int variance_every = 20;
-  std::int64_t noise_table = NoiseTable::kDefaultSize;
+  std::int64_t noise_table = NoiseTable::kLargeSize;
   double cmaes_max_cond = CmaesOptions{}.max_condition;
   std::string resume;
 };
@@ -182,7 +182,8 @@ void AddCompareCommand(CLI::App* app, CommandAction* action) {
       ->capture_default_str();
   cmd->add_option("--variance-every", flags->variance_every, "Fig. 2b: iterations between variance probes")
       ->capture_default_str();
-  cmd->add_option("--noise-table", flags->noise_table, "Entries of the shared noise table")
+  cmd->add_option("--noise-table", flags->noise_table,
+                  "Entries of the shared noise table (the study reads 2^24)")
       ->capture_default_str();
   cmd->add_option("--cmaes-max-cond", flags->cmaes_max_cond,
                   "CMA-ES: stop once C's condition number exceeds this (pycma's tolconditioncov; 0: never)")

@@ -121,7 +121,7 @@ std::string FullCommand(const CompareSettings& s, int threads, const std::string
   cmd += " --ks " + (s.ks.empty() ? std::string("none") : JoinNumbers(s.ks));
   cmd += " --variance-repeats " + std::to_string(s.variance_repeats) + " --variance-every " +
          std::to_string(s.variance_every);
-  if (s.noise_table != NoiseTable::kDefaultSize) cmd += " --noise-table " + std::to_string(s.noise_table);
+  if (s.noise_table != NoiseTable::kLargeSize) cmd += " --noise-table " + std::to_string(s.noise_table);
   if (s.cmaes_max_condition != CmaesOptions{}.max_condition)
     cmd += " --cmaes-max-cond " + Str(s.cmaes_max_condition);
   cmd += " --threads " + std::to_string(threads) + " --out " + ShellQuote(out);

@@ -50,7 +50,7 @@ std::string AlgorithmNames();
 std::unique_ptr<Strategy> MakeStrategy(const StrategySettings& settings, Eigen::VectorXd x0,
                                        std::shared_ptr<const NoiseTable> table = nullptr,
                                        nlohmann::json* recorded = nullptr);
-/// Returns the noise table size settings give (--noise-table), checked; the default when none is given.
+/// Returns the noise table size settings give (noise-table), checked; NoiseTable::SizeFor(n) for 0 or none.
 std::int64_t NoiseTableSize(const StrategySettings& settings);
 
 }  // namespace sges

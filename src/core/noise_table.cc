@@ -3,6 +3,7 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <bit>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -13,6 +14,13 @@
 #include "sges/core/rng.h"
 
 namespace sges {
+
+std::int64_t NoiseTable::SizeFor(int n) {
+  const auto wanted = std::bit_ceil(static_cast<std::uint64_t>(std::max(n, 1)) * 1024);
+  const auto size = std::clamp<std::int64_t>(static_cast<std::int64_t>(wanted), kSmallestDefault, kLargeSize);
+  return std::max<std::int64_t>(size,
+                                static_cast<std::int64_t>(std::bit_ceil(2 * static_cast<std::uint64_t>(n))));
+}
 
 void NoiseTable::Unmap::operator()(double* p) const { ::munmap(p, bytes); }
 

@@ -42,7 +42,7 @@ const OptionsDescription<GradientEsOptions>& GradientEsOptions::Description() {
                      "Direction scaling: gaussian or exact-norm", "Normalization",
                      {{Normalization::kGaussian, "gaussian"}, {Normalization::kExactNorm, "exact-norm"}})
           .Add(&O::noise_table_size, "noise_table_size", "noise-table", "Entries of the shared noise table",
-               NumberRange::AtLeast(1))
+               NumberRange::AtLeast(1).Or(0, "1024 n as a power of two in [2^20, 2^24]"))
           .AddChoice(&O::fitness_shaping, "fitness_shaping", "fitness-shaping",
                      "What the estimate reads: the values (none) or their centered ranks in [-0.5, 0.5] "
                      "(centered-ranks, OpenAI-ES)",
@@ -56,10 +56,14 @@ bool GradientEsOptions::IsValid(int n, Refusal* why) const {
   if (num_elite > num_directions) {
     return fail("num_elite", Str(num_elite), "must be in [0, num_directions = " + Str(num_directions) + "]");
   }
-  if (noise_table_size < n) {
+  if (noise_table_size != 0 && noise_table_size < n) {
     return fail("noise_table_size", Str(noise_table_size), "must be >= the dimension n = " + Str(n));
   }
   return true;
+}
+
+std::int64_t GradientEsOptions::ResolvedNoiseTableSize(int n) const {
+  return noise_table_size != 0 ? noise_table_size : NoiseTable::SizeFor(n);
 }
 
 GradientEs::GradientEs(Eigen::VectorXd x0, const GradientEsOptions& options,
@@ -75,7 +79,7 @@ GradientEs::GradientEs(Eigen::VectorXd x0, const GradientEsOptions& options,
   if (!x_.allFinite()) throw std::invalid_argument("GradientEs: x0 has non-finite entries");
   if (!sampler_) throw std::invalid_argument("GradientEs: sampler is null");
   internal::Validated("GradientEsOptions", options, n);
-  if (!table_) table_ = NoiseTable::Shared(options.seed, options.noise_table_size);
+  if (!table_) table_ = NoiseTable::Shared(options.seed, options.ResolvedNoiseTableSize(n));
   if (table_->size() < n) {
     throw std::invalid_argument("GradientEs: noise table has " + Str(table_->size()) +
                                 " entries, fewer than n = " + Str(n));

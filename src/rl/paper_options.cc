@@ -10,6 +10,9 @@ SgesOptions PaperSgesOptions(const RlPreset& preset, std::uint64_t seed) {
   o.es.sigma = preset.sigma;
   o.es.normalize_by_std = true;
   o.es.normalization = Normalization::kExactNorm;
+  // Every RL result in docs/ reads its directions from this table; its 128 MiB and tenth of a second are
+  // nothing beside a training run.
+  o.es.noise_table_size = NoiseTable::kLargeSize;
   o.sampler.subspace_dim = preset.subspace_dim;
   o.sampler.warmup = preset.warmup;
   o.sampler.exploration = Exploration::kFullSpace;

@@ -136,7 +136,10 @@ TEST(OptionFlags, EveryStrategyFieldIsAFlagThatReachesConfigJsonAndNamesItselfWh
       std::string base = "run --algo " + a.name + " --func sphere --dim 30 --budget 40 --seed 1";
       if (f.key != "k") base += " --k 3";
       if (f.key != "pop") base += " --pop 4";
-      const OptionValue v = f.Checked(OtherValue(f));
+      // The next value after noise-table's default (0, sized to n) is 1 entry, which the run refuses for
+      // n = 30 (IsValid's cross-field check): one block of entries is a value the run takes.
+      const OptionValue v =
+          f.key == "noise-table" ? OptionValue(NoiseTable::kBlockSize) : f.Checked(OtherValue(f));
       const auto out = dir / f.key;
       sges_test::Outcome o = sges_test::Sges(base + " " + Flag(f, v) + " --out " + out.string());
       ASSERT_EQ(o.status, 0) << o.output;

@@ -43,6 +43,18 @@ TEST(NoiseTable, SharedReturnsTheSameTableWhileAlive) {
   EXPECT_NE(a.get(), NoiseTable::Shared(78, NoiseTable::kBlockSize).get());
 }
 
+TEST(NoiseTable, SizeForIsAThousandTimesTheDimensionAsAPowerOfTwoWithinItsBounds) {
+  constexpr std::int64_t k = 1;
+  EXPECT_EQ(NoiseTable::SizeFor(1), k << 20);     // the floor
+  EXPECT_EQ(NoiseTable::SizeFor(1000), k << 20);  // 1,024,000 -> 2^20
+  EXPECT_EQ(NoiseTable::SizeFor(1024), k << 20);  // exactly 2^20
+  EXPECT_EQ(NoiseTable::SizeFor(1025), k << 21);
+  EXPECT_EQ(NoiseTable::SizeFor(6392), k << 23);  // Humanoid-v2's linear policy: 6,545,408 -> 2^23
+  EXPECT_EQ(NoiseTable::SizeFor(16384), k << 24);
+  EXPECT_EQ(NoiseTable::SizeFor(1 << 22), k << 24);        // the ceiling
+  EXPECT_EQ(NoiseTable::SizeFor((1 << 24) + 1), k << 26);  // never below 2 n
+}
+
 TEST(NoiseTable, RejectsEmptySize) { EXPECT_THROW(NoiseTable(1, 0), std::invalid_argument); }
 
 }  // namespace

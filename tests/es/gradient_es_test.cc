@@ -389,6 +389,19 @@ TEST(GradientEs, NoiseTableWithTooFewDistinctSlicesIsRejected) {
   EXPECT_NO_THROW(MakeVanillaEs(Eigen::VectorXd::Zero(1000), o));
 }
 
+TEST(GradientEs, DefaultNoiseTableIsSizedToTheDimension) {
+  for (const int n : {200, 1000, 3000}) {
+    VanillaEsOptions o;
+    o.es.seed = 5;
+    ASSERT_EQ(o.es.noise_table_size, 0);
+    auto es = MakeVanillaEs(Eigen::VectorXd::Zero(n), o);
+    EXPECT_EQ(es->noise_table().size(), NoiseTable::SizeFor(n)) << n;
+  }
+  VanillaEsOptions o;
+  o.es.noise_table_size = 3 * NoiseTable::kBlockSize;
+  EXPECT_EQ(MakeVanillaEs(Eigen::VectorXd::Zero(1000), o)->noise_table().size(), 3 * NoiseTable::kBlockSize);
+}
+
 TEST(GradientEs, TellChecksItsInput) {
   auto es = MakeVanillaEs(Eigen::VectorXd::Zero(kN), VanillaEsOptions{}, Table());
   EXPECT_THROW(es->Tell(std::vector<double>(100, 0.0)), std::logic_error);  // no Ask yet

@@ -23,14 +23,16 @@ struct GradientEsOptions {
   int num_elite = 0;                        ///< b: keep the b best directions by min(f+, f-); 0 keeps all.
   bool normalize_by_std = false;            ///< Divide by the std of the kept values (ARS, the RL code).
   bool inverse_covariance = false;          ///< Weight directions by Sigma^-1 (the paper's Eq. 5).
-  Normalization normalization = Normalization::kGaussian;    ///< How directions are scaled.
-  std::int64_t noise_table_size = NoiseTable::kDefaultSize;  ///< Entries of the shared noise table.
-  FitnessShaping fitness_shaping = FitnessShaping::kNone;    ///< What the estimate reads of the values.
+  Normalization normalization = Normalization::kGaussian;  ///< How directions are scaled.
+  std::int64_t noise_table_size = 0;  ///< Entries of the shared noise table; 0: NoiseTable::SizeFor(n).
+  FitnessShaping fitness_shaping = FitnessShaping::kNone;  ///< What the estimate reads of the values.
 
   /// Returns the description of the fields: keys, docs, defaults and checks.
   static const OptionsDescription<GradientEsOptions>& Description();
   /// Returns true if usable for dimension n; otherwise writes the offending field and value to why.
   bool IsValid(int n, Refusal* why = nullptr) const;
+  /// Returns the noise table size for dimension n: noise_table_size, or NoiseTable::SizeFor(n) if it is 0.
+  std::int64_t ResolvedNoiseTableSize(int n) const;
 };
 
 /// The antithetic ES loop: Ask draws P directions from the sampler and asks for x +/- sigma eps; Tell

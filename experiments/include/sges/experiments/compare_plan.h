@@ -34,7 +34,7 @@ struct CompareSettings {
   std::vector<int> ks;               ///< Fig. 2c: the k of the extra SGES runs on Sphere.
   int variance_repeats = 10;         ///< Fig. 2b: estimates per variance probe.
   int variance_every = 20;           ///< Fig. 2b: iterations between probes.
-  std::int64_t noise_table = NoiseTable::kDefaultSize;        ///< Noise table entries.
+  std::int64_t noise_table = NoiseTable::kLargeSize;        ///< Noise table entries.
   double cmaes_max_condition = CmaesOptions{}.max_condition;  ///< CMA-ES's max_condition (0: no stop).
 };
 
