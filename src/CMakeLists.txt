@@ -6,11 +6,14 @@ add_library(sges ${SGES_CORE_SOURCES})
 add_library(sges::sges ALIAS sges)
 set_target_properties(sges PROPERTIES EXPORT_NAME sges POSITION_INDEPENDENT_CODE ON)
 target_compile_features(sges PUBLIC cxx_std_20)
+# internal/ holds the headers that the library shares with the project's own targets (the command line, the
+# experiments, tests and benchmarks: atomic writes, JSON integers, the tall product kernel) but does not
+# install; src/ holds those only the library itself includes (core/enum_names.h).
 target_include_directories(sges PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/internal>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# src/ holds the headers only the library itself includes (core/enum_names.h); they are not installed.
 target_include_directories(sges PRIVATE ${RANDOM123_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sges PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
                            PRIVATE $<BUILD_INTERFACE:sges_warnings>)
