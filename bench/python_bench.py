@@ -3,7 +3,8 @@
 
 1. The paper's Sphere setting (n = 1000, P = 50, 1e5 evaluations, seed 2016) with SGES: `sges run`, a
    Python ask/tell loop with a vectorised numpy objective (and f at the mean every iteration, as sges run
-   records it), and sges.minimize on sges.functions.Sphere. Targets: ask/tell <= 1.5x, minimize <= 1.05x
+   records it) and with sges.functions.Sphere evaluating the batch in C++ (what the route itself costs), and
+   sges.minimize on sges.functions.Sphere. Targets: ask/tell <= 1.5x, minimize <= 1.05x
    the command line's run.
 2. CMA-ES from Python (sges.minimize on the C++ Sphere, and ask/tell with numpy) against python3-cmaes
    (CyberAgent's cmaes) on the same problem and start: in full at n = 100 (lambda = 100, 1e5
@@ -49,8 +50,10 @@ def sphere_rows(X):
     return np.einsum("ij,ij->i", X, X)
 
 
-def ask_tell_sges(n, budget, seed):
-    """The Python loop: ask, numpy values, tell, and f at the mean (as sges run records the loss)."""
+def ask_tell_sges(n, budget, seed, objective=None):
+    """The Python loop: ask, numpy values (or objective(X)), tell, and f at the mean (as sges run records
+    the loss)."""
+    objective = objective or sphere_rows
     t0 = time.perf_counter()
     es = sges.SGES(sges.initial_point(seed, n), seed=seed)
     t1 = time.perf_counter()
@@ -59,7 +62,7 @@ def ask_tell_sges(n, budget, seed):
         X = es.ask()
         if evaluations + X.shape[0] > budget:
             break
-        es.tell(X, sphere_rows(X))
+        es.tell(X, objective(X))
         evaluations += X.shape[0]
         m = es.mean
         loss = float(m @ m)
@@ -154,14 +157,18 @@ def main():
         return child(args)
 
     n, budget, seed = 1000, 100_000, args.seed
-    rows = {"cli": [], "ask_tell": [], "minimize": []}
+    rows = {"cli": [], "ask_tell": [], "ask_tell_cpp": [], "minimize": []}
+    cpp_sphere = sges.functions.Sphere(n)
     for _ in range(args.repeats):  # interleaved, so that a change in the machine's load hits all three
         rows["cli"].append(cli_run(args.cli, "sges", n, budget, seed))
         rows["ask_tell"].append(ask_tell_sges(n, budget, seed))
+        rows["ask_tell_cpp"].append(ask_tell_sges(n, budget, seed, cpp_sphere))
         rows["minimize"].append(minimize_sges(n, budget, seed))
     cli_run_s = median([r[1] for r in rows["cli"]])
     cli_wall = median([r[0] for r in rows["cli"]])
     at_loop, at_total = median([r[0] for r in rows["ask_tell"]]), median([r[1] for r in rows["ask_tell"]])
+    atc_loop = median([r[0] for r in rows["ask_tell_cpp"]])
+    atc_total = median([r[1] for r in rows["ask_tell_cpp"]])
     mn_run, mn_total = median([r[0] for r in rows["minimize"]]), median([r[1] for r in rows["minimize"]])
 
     # CMA-ES: sges from this process; python3-cmaes in child processes, with the machine's OpenBLAS
@@ -201,13 +208,15 @@ def main():
         cli_run_s, cli_wall, rows["cli"][0][2]))
     lines.append("| Python ask/tell, numpy objective | %.4f | %.4f | %.2fx | %.6g |" % (
         at_loop, at_total, at_loop / cli_run_s, rows["ask_tell"][0][2]))
+    lines.append("| Python ask/tell, `sges.functions.Sphere(1000)` on the batch | %.4f | %.4f | %.2fx | %.6g |" % (
+        atc_loop, atc_total, atc_loop / cli_run_s, rows["ask_tell_cpp"][0][2]))
     lines.append("| `sges.minimize(sges.functions.Sphere(1000), ...)` | %.4f | %.4f | %.2fx | %.6g |" % (
         mn_run, mn_total, mn_run / cli_run_s, rows["minimize"][0][2]))
     lines.append("")
     lines.append("Loop seconds: `sges run`'s own `seconds=` and the result's `seconds` (the loop from row 0 "
                  "to "
                  "the end), and for ask/tell the loop after the constructor; with set-up adds the "
-                 "strategy's construction (the 128 MiB noise table) and, for `sges run`, the process.")
+                 "strategy's construction (its noise table) and, for `sges run`, the process.")
     lines.append("")
     lines.append("### CMA-ES on the Sphere, lambda = 100, 1e5 evaluations, seed %d (median of %d)" % (
         seed, args.cmaes_repeats))
