@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "sges/cmaes/cmaes.h"
+#include "sges/cmaes/restarting_cmaes.h"
 #include "sges/core/format.h"
 #include "sges/loop/callbacks.h"
 #include "sges/loop/probes.h"
@@ -114,7 +114,7 @@ std::unique_ptr<Strategy> MakeStrategyFor(const Eigen::VectorXd& x0, const Asebo
   return MakeAsebo(x0, options);
 }
 std::unique_ptr<Strategy> MakeStrategyFor(const Eigen::VectorXd& x0, const CmaesOptions& options) {
-  return std::make_unique<Cmaes>(x0, options);
+  return MakeCmaes(x0, options);
 }
 
 void CheckStartSize(const Objective& f, const Eigen::VectorXd& x0) {

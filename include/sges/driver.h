@@ -78,8 +78,8 @@ std::unique_ptr<Strategy> MakeStrategyFor(const Eigen::VectorXd& x0, const Vanil
 std::unique_ptr<Strategy> MakeStrategyFor(const Eigen::VectorXd& x0, const GuidedEsOptions& options);
 /// Builds ASEBO at x0 (MakeAsebo), for the convenience Minimize.
 std::unique_ptr<Strategy> MakeStrategyFor(const Eigen::VectorXd& x0, const AseboOptions& options);
-/// Builds CMA-ES (full covariance) at x0, for the convenience Minimize; sep-CMA-ES goes through the factory
-/// form.
+/// Builds CMA-ES (full covariance) at x0 (MakeCmaes: with restarts if the options ask for them), for the
+/// convenience Minimize; sep-CMA-ES goes through the factory form.
 std::unique_ptr<Strategy> MakeStrategyFor(const Eigen::VectorXd& x0, const CmaesOptions& options);
 
 /// Throws std::invalid_argument naming both sizes if x0's size is not f's dimension.

@@ -27,6 +27,12 @@ CmaesBase::CmaesBase(const std::string& who, Eigen::VectorXd x0, const CmaesOpti
   if (n < 1) throw std::invalid_argument(who_ + ": x0 is empty");
   if (!mean_.allFinite()) throw std::invalid_argument(who_ + ": x0 has non-finite entries");
   internal::Validated("CmaesOptions", options_);
+  if (options_.restart.restarts != RestartKind::kNone) {
+    throw OptionError("CmaesOptions",
+                      Refusal{"restart.restarts", "restarts", ToString(options_.restart.restarts),
+                              "is not done by " + who_ + " itself (MakeCmaes or MakeSepCmaes build the " +
+                                  "RestartingCmaes that restarts it)"});
+  }
   const int lambda = options_.ResolvedPopulation(n);
   params_ = CmaesParameters::Make(n, lambda, options_.active, scale(n));
   sigma_ = options_.ResolvedSigma0(n);

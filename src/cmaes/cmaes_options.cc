@@ -27,13 +27,15 @@ const OptionsDescription<CmaesOptions>& CmaesOptions::Description() {
                "CMA-ES threads for its n x n products (same results)", NumberRange::Closed(1, kMaxThreads))
           .Add(&O::max_condition, "max_condition", "cmaes-max-cond",
                "CMA-ES: stop once C's condition number exceeds this (pycma's tolconditioncov)",
-               NumberRange::AtLeast(1).Or(0, "no stop"));
+               NumberRange::AtLeast(1).Or(0, "no stop"))
+          .Nest(&O::restart, "restart", RestartOptions::Description());
   return d;
 }
 
 bool CmaesOptions::IsValid(Refusal* why) const {
   const auto fail = internal::Refuser(why, Description());
   if (Refusal r = Description().Check(*this)) return fail(std::move(r));
+  if (Refusal r; !restart.IsValid(&r)) return fail(Refusal{"restart." + r.field, r.key, r.value, r.reason});
   return true;
 }
 

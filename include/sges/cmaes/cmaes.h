@@ -34,6 +34,8 @@ class Cmaes final : public CmaesBase {
   Eigen::MatrixXd covariance() const;
   /// Returns B of the last eigendecomposition (n x n, orthonormal columns; identity before the first one).
   const Eigen::MatrixXd& eigenvectors() const { return b_; }
+  /// Returns the diagonal of C (n): the current variances of the coordinates.
+  Eigen::VectorXd variances() const { return c_.diagonal(); }
   /// Returns D of the last eigendecomposition: the square roots of C's eigenvalues (n).
   const Eigen::VectorXd& axis_lengths() const { return d_; }
   /// Returns the number of eigendecompositions done so far.

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "sges/cmaes/restart_options.h"
 #include "sges/core/options_description.h"
 
 namespace sges {
@@ -19,6 +20,9 @@ struct CmaesOptions {
   int threads = 1;  ///< Threads for Cmaes's n x n matrix products, >= 1; results do not depend on it.
   /// Stop (StopReason) once the condition number of C exceeds this, pycma's tolconditioncov; 0: never.
   double max_condition = 1e14;
+  /// Restarts (IPOP, BIPOP) once the stop rules fire; Cmaes and SepCmaes refuse any but none (MakeCmaes,
+  /// MakeSepCmaes build a RestartingCmaes for them).
+  RestartOptions restart;
 
   /// Returns the description of the fields: keys, docs, defaults and checks.
   static const OptionsDescription<CmaesOptions>& Description();

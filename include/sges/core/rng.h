@@ -14,6 +14,7 @@ enum class RngDomain : std::uint64_t {
   kVariance = 4,      // repeated estimates for the variance probe (a = iteration, b = repeat)
   kEnvReset = 5,      // environment reset noise (a = iteration, b = episode key)
   kStrategy = 6,      // strategies that draw outside of directions (CMA-ES)
+  kRestart = 7,       // restart strategies (a = restart index, b = which draw: seed, regime, start)
   kUser = 100,        // first value free for user code
 };
 
