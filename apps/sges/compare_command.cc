@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -48,6 +49,11 @@ struct CompareFlags {
   std::string resume;
 };
 
+// The comparison's names of CMA-ES with restarts: --algos ipop-cmaes is `sges run --algo cmaes --restarts
+// ipop`.
+const std::map<std::string, std::string> kRestartingCmaes = {{"ipop-cmaes", "ipop"},
+                                                             {"bipop-cmaes", "bipop"}};
+
 CompareSettings Validate(const CompareFlags& flags) {
   CompareSettings s;
   s.funcs = ParseNameList("--funcs", flags.funcs);
@@ -61,14 +67,15 @@ CompareSettings Validate(const CompareFlags& flags) {
   s.algos = ParseNameList("--algos", flags.algos);
   std::vector<std::string> missing;
   for (const auto& a : s.algos) {
-    bool found = false;
+    bool found = kRestartingCmaes.count(a) > 0;
     for (const auto& e : Algorithms()) found |= e.name == a;
     if (!found) missing.push_back(a);
   }
   if (!missing.empty()) {
     std::string names;
     for (const auto& m : missing) names += (names.empty() ? "" : ", ") + m;
-    throw UsageError("--algos: not in the registry: " + names + " (registered: " + AlgorithmNames() + ")");
+    throw UsageError("--algos: not in the registry: " + names + " (registered: " + AlgorithmNames() +
+                     "; and ipop-cmaes, bipop-cmaes)");
   }
   s.seeds = ParseSeedList("--seeds", flags.seeds);
   s.lr_refs = ParsePositiveList("--lrs", flags.lrs);
@@ -103,6 +110,10 @@ CompareSettings Validate(const CompareFlags& flags) {
 // comparison's settings, eta = eta_ref / n.
 StrategySettings SettingsFor(const CompareSettings& settings, const RunSpec& spec) {
   StrategySettings s{spec.algo, spec.seed, settings.dim, {}};
+  if (const auto restarts = kRestartingCmaes.find(spec.algo); restarts != kRestartingCmaes.end()) {
+    s.algo = "cmaes";
+    s.values["restarts"] = restarts->second;
+  }
   s.values["pop"] = std::int64_t{settings.pop};
   if (settings.sigma) s.values["sigma"] = *settings.sigma;
   s.values["k"] = std::int64_t{spec.k};

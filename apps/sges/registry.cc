@@ -4,8 +4,7 @@
 #include <limits>
 #include <string>
 
-#include "sges/cmaes/cmaes.h"
-#include "sges/cmaes/sep_cmaes.h"
+#include "sges/cmaes/restarting_cmaes.h"
 #include "sges/es/factories.h"
 
 namespace sges::cli {
@@ -69,13 +68,13 @@ StrategyFactory EsFactory(std::unique_ptr<GradientEs> (*make)(Eigen::VectorXd, c
   };
 }
 
-template <class Cma>
-StrategyFactory CmaFactory() {
-  return [](const StrategySettings& s, Eigen::VectorXd x0, std::shared_ptr<const NoiseTable>,
-            nlohmann::json* recorded) -> std::unique_ptr<Strategy> {
+// make is MakeCmaes or MakeSepCmaes (which restart if --restarts says so).
+StrategyFactory CmaFactory(std::unique_ptr<Strategy> (*make)(Eigen::VectorXd, const CmaesOptions&)) {
+  return [make](const StrategySettings& s, Eigen::VectorXd x0, std::shared_ptr<const NoiseTable>,
+                nlohmann::json* recorded) -> std::unique_ptr<Strategy> {
     const CmaesOptions o = CmaOptions(s);
     if (recorded != nullptr) *recorded = CmaesOptions::Description().ToJson(o);
-    return std::make_unique<Cma>(std::move(x0), o);
+    return make(std::move(x0), o);
   };
 }
 
@@ -101,9 +100,9 @@ const std::vector<AlgorithmEntry>& Algorithms() {
       {"asebo", "ASEBO: directions around the principal subspace of a decayed gradient covariance",
        AseboOptions::Description().fields(), EsFactory<AseboOptions>(MakeAsebo)},
       {"cmaes", "CMA-ES: full covariance, lambda = 2P, sigma0 = sigma, lazy eigendecomposition", CmaFields(),
-       CmaFactory<Cmaes>()},
+       CmaFactory(MakeCmaes)},
       {"sep-cmaes", "sep-CMA-ES: diagonal covariance, O(n lambda) per iteration", CmaFields(),
-       CmaFactory<SepCmaes>()},
+       CmaFactory(MakeSepCmaes)},
   };
   return entries;
 }

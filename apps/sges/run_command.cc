@@ -13,7 +13,9 @@
 #include "recorded_options.h"
 #include "sges/checkpoint.h"
 #include "sges/cmaes/cmaes_options.h"
+#include "sges/cmaes/restarting_cmaes.h"
 #include "sges/config.h"
+#include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 #include "sges/driver.h"
@@ -63,6 +65,13 @@ nlohmann::json ResolvedOptions(const RunFlags& flags, nlohmann::json strategy_op
   return options;
 }
 
+// Where a run with restarts records its runs (RestartRunsCsv): restarts.csv in a run directory,
+// x.restarts.csv beside x.csv.
+std::string RestartsFile(const RunFiles& files) {
+  if (!files.directory.empty()) return files.directory + "/restarts.csv";
+  return files.rows.substr(0, files.rows.size() - 4) + ".restarts.csv";
+}
+
 // The options that only say where a run stops: a resumed one may be given a larger budget (evaluations and
 // iterations), and goes on exactly as a run given that budget from the start would have.
 const std::vector<std::string> kBudgetKeys = {"budget", "max-iterations"};
@@ -96,9 +105,12 @@ int Run(const RunFlags& flags) {
   if (flags.progress < 0) throw UsageError("--progress: " + Str(flags.progress) + " must be >= 0 (0: none)");
   const bool resume = !flags.resume.empty();
   const std::string out = resume ? flags.resume : flags.out;
+  RunFiles files = out.empty() ? RunFiles{} : RunFiles::ForRun(out);
+  const std::string restarts_file = out.empty() ? "" : RestartsFile(files);
+  if (!out.empty()) files.others.push_back(restarts_file);
   RunSession session({.command = "run",
                       .out = out,
-                      .files = out.empty() ? RunFiles{} : RunFiles::ForRun(out),
+                      .files = files,
                       .resume = resume,
                       .force = flags.force,
                       .budget_keys = kBudgetKeys,
@@ -116,6 +128,7 @@ int Run(const RunFlags& flags) {
   const nlohmann::json options = ResolvedOptions(flags, std::move(strategy_options));
   RequireFiniteNumbers(options);  // after the library's checks, whose messages say more
   auto evaluator = MakeRunEvaluator(flags.threads);
+  const auto* restarting = dynamic_cast<const RestartingCmaes*>(strategy.get());
 
   std::optional<RunResult> previous;
   if (resume) {
@@ -188,9 +201,15 @@ int Run(const RunFlags& flags) {
     OnOutputRank(
         [&] { history.emplace(paths.rows, previous ? previous->history : std::vector<IterationRecord>{}); });
     run.on_row = [&](const IterationRecord& row) { OnOutputRank([&] { history->Append(row); }); };
-    session.AttachTo(&run, [](const RunResult& so_far, const Strategy& s) {
+    // A run without restarts leaves no restarts file, not even one of the run --force replaces.
+    if (restarting == nullptr && !resume) OnOutputRank([&] { std::filesystem::remove(restarts_file); });
+    session.AttachTo(&run, [&restarts_file](const RunResult& so_far, const Strategy& s) {
       nlohmann::json state;
       s.SaveState(&state);
+      // The runs so far, as of this checkpoint (the checkpoint's strategy state holds them too).
+      if (const auto* r = dynamic_cast<const RestartingCmaes*>(&s)) {
+        WriteFileAtomically(restarts_file, RestartRunsCsv(r->runs()));
+      }
       return nlohmann::json{{"strategy", std::move(state)}, {"result", ToJsonWithoutHistory(so_far)}};
     });
   }
@@ -202,6 +221,13 @@ int Run(const RunFlags& flags) {
       flags.algo.c_str(), flags.func.c_str(), flags.dim, static_cast<unsigned long long>(seed),
       static_cast<long long>(result.iterations), static_cast<long long>(result.evaluations),
       result.final_loss, result.best_value, result.seconds, ToString(result.termination).c_str());
+  if (restarting != nullptr) {
+    std::string populations;
+    for (const RestartRun& r : restarting->runs())
+      populations += (populations.empty() ? "" : ",") + Str(r.population);
+    std::printf("sges run: %s: %zu runs, populations %s\n", restarting->name().c_str(),
+                restarting->runs().size(), populations.c_str());
+  }
   // Every rank stopped after the same iteration, but the signal may have reached only one of them.
   const int signal = result.termination == Termination::kUserStopped ? AgreedStopSignal() : 0;
   if (signal != 0) {

@@ -16,6 +16,8 @@ std::string AlgoColor(const std::string& algo) {
   if (algo == "asebo") return "#2ca02c";
   if (algo == "cmaes") return "#9467bd";
   if (algo == "sep-cmaes") return "#8c564b";
+  if (algo == "ipop-cmaes") return "#e377c2";
+  if (algo == "bipop-cmaes") return "#17becf";
   return "#ff7f0e";
 }
 

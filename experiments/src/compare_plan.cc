@@ -57,6 +57,8 @@ std::string AlgoTitle(const std::string& algo) {
   if (algo == "asebo") return "ASEBO";
   if (algo == "cmaes") return "CMA-ES";
   if (algo == "sep-cmaes") return "sep-CMA-ES";
+  if (algo == "ipop-cmaes") return "IPOP-CMA-ES";
+  if (algo == "bipop-cmaes") return "BIPOP-CMA-ES";
   return algo;
 }
 
