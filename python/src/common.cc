@@ -8,6 +8,7 @@
 
 #include "sges/cmaes/cmaes.h"
 #include "sges/cmaes/cmaes_options.h"
+#include "sges/cmaes/restarting_cmaes.h"
 #include "sges/cmaes/sep_cmaes.h"
 #include "sges/es/factories.h"
 
@@ -206,7 +207,7 @@ BuiltStrategy BuildCma(const Settings& s, Eigen::VectorXd x0) {
   const CmaesOptions o = CmaOptions(s);
   BuiltStrategy b;
   b.options = CmaesOptions::Description().ToJson(o);
-  b.strategy = std::make_unique<Cma>(std::move(x0), o);
+  b.strategy = std::is_same_v<Cma, Cmaes> ? MakeCmaes(std::move(x0), o) : MakeSepCmaes(std::move(x0), o);
   return b;
 }
 

@@ -129,7 +129,11 @@ struct PyResult {
   double seconds = 0.0;                 ///< Wall-clock seconds.
   std::uint64_t seed = 0;               ///< The run's seed.
   py::dict history;                     ///< The history, as HistoryDict gives it.
+  py::list restarts;                    ///< The runs of a CMA-ES with restarts, as RestartsOf gives them.
 };
+
+/// Returns the runs of a RestartingCmaes as a list of dicts (the columns of restarts.csv); [] for another.
+py::list RestartsOf(const Strategy& strategy);
 
 /// Returns a run's result as a PyResult.
 PyResult ToPyResult(const RunResult& r, std::uint64_t seed);

@@ -250,7 +250,9 @@ PyResult Minimize(py::object f, py::handle x0, const std::string& algo_name, dou
   }
   if (pending.interrupted) return Interrupted(result, run_seed);
   if (pending.error) Raise(pending, "", result.iterations, ToPyResult(result, run_seed));  // the callback's
-  return ToPyResult(result, run_seed);
+  PyResult p = ToPyResult(result, run_seed);
+  p.restarts = RestartsOf(*built.strategy);
+  return p;
 }
 
 // Evaluates f on x: one point (1-D) gives a float, a batch (m, n) gives m values.

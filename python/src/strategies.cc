@@ -5,10 +5,30 @@
 
 #include "common.h"
 #include "sges/cmaes/cmaes_options.h"
+#include "sges/cmaes/restarting_cmaes.h"
 #include "sges/es/factories.h"
 
 namespace sges::python {
-namespace {}  // namespace
+
+py::list RestartsOf(const Strategy& strategy) {
+  py::list out;
+  const auto* restarting = dynamic_cast<const RestartingCmaes*>(&strategy);
+  if (restarting == nullptr) return out;
+  for (const RestartRun& r : restarting->runs()) {
+    py::dict d;
+    d["restart"] = r.restart;
+    d["regime"] = ToString(r.regime);
+    d["population"] = r.population;
+    d["sigma0"] = r.sigma0;
+    d["first_iteration"] = r.first_iteration;
+    d["iterations"] = r.iterations;
+    d["evaluations"] = r.evaluations;
+    d["max_evaluations"] = r.max_evaluations;
+    d["stop"] = r.stop;
+    out.append(d);
+  }
+  return out;
+}
 
 /// A strategy driven by ask/tell from Python, with the history and the best point of what it was told.
 class PyStrategy {
@@ -167,6 +187,7 @@ class PyStrategy {
     p.seconds = Seconds();
     p.seed = seed_;
     p.history = History();
+    p.restarts = RestartsOf(*built_.strategy);
     return p;
   }
 
@@ -308,6 +329,9 @@ void BindStrategies(py::module_& m) {
       .def_readonly("seed", &PyResult::seed, "The run's seed.")
       .def_readonly("history", &PyResult::history,
                     "The history: a dict of arrays, the columns of history.csv.")
+      .def_readonly("restarts", &PyResult::restarts,
+                    "CMA-ES with restarts: one dict per run (restart, regime, population, sigma0, "
+                    "first_iteration, iterations, evaluations, max_evaluations, stop); [] without.")
       .def("__repr__", [](const PyResult& r) {
         return "sges.Result(fbest=" + py::repr(py::float_(r.fbest)).cast<std::string>() +
                ", final_loss=" + py::repr(py::float_(r.final_loss)).cast<std::string>() +
@@ -338,6 +362,9 @@ void BindStrategies(py::module_& m) {
       .def_property_readonly(
           "iteration", [](const PyStrategy& s) { return s.strategy().iteration(); }, "Completed iterations.")
       .def_property_readonly("sigma", &PyStrategy::Sigma, "The perturbation or step size (None if unknown).")
+      .def_property_readonly(
+          "restarts", [](const PyStrategy& s) { return RestartsOf(s.strategy()); },
+          "CMA-ES with restarts: one dict per run so far (the columns of restarts.csv); [] without.")
       .def("_state", &PyStrategy::State, "Returns the state that pickling saves.")
       .def(py::pickle([](const PyStrategy& s) { return s.State(); },
                       [](const py::dict& state) { return PyStrategy(state); }));
