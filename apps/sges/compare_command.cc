@@ -163,7 +163,8 @@ void AddCompareCommand(CLI::App* app, CommandAction* action) {
   auto flags = std::make_shared<CompareFlags>();
   cmd->fallthrough();  // --config belongs to the top-level app
   cmd->add_option("--funcs", flags->funcs, "Functions, comma-separated")->capture_default_str();
-  cmd->add_option("--algos", flags->algos, "Algorithms, comma-separated (see `sges list`)")
+  cmd->add_option("--algos", flags->algos,
+                  "Algorithms, comma-separated (see `sges list`; and ipop-cmaes, bipop-cmaes)")
       ->capture_default_str();
   cmd->add_option("--seeds", flags->seeds, "Seeds: a..b ranges and/or a comma list; the first picks the lr")
       ->capture_default_str();
