@@ -136,6 +136,9 @@ TEST(OptionFlags, EveryStrategyFieldIsAFlagThatReachesConfigJsonAndNamesItselfWh
       std::string base = "run --algo " + a.name + " --func sphere --dim 30 --budget 40 --seed 1";
       if (f.key != "k") base += " --k 3";
       if (f.key != "pop") base += " --pop 4";
+      // The restart settings are refused without restarts (they would have no effect).
+      if (f.key == "max-restarts" || f.key == "restart-factor" || f.key == "restart-spread")
+        base += " --restarts ipop";
       // The next value after noise-table's default (0, sized to n) is 1 entry, which the run refuses for
       // n = 30 (IsValid's cross-field check): one block of entries is a value the run takes.
       const OptionValue v =
