@@ -1,4 +1,4 @@
-// `sges train` and `sges eval`: linear-policy search on the MuJoCo locomotion tasks.
+// `sges train` and `sges eval`: policy search (linear or MLP policies) on the MuJoCo locomotion tasks.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -210,10 +210,23 @@ int Train(const TrainFlags& f) {
   const rl::TrainerOptions paper_trainer =
       authors ? rl::AuthorsCodeTrainerOptions(env->name(), seed) : rl::PaperTrainerOptions(preset, seed);
   const VanillaEsOptions ars_options = rl::ArsOptions(preset, seed);
-  const int n = env->observation_size() * env->action_size();
+  // The trainer's options first: the policy's hidden layers fix the number of parameters n.
+  rl::TrainerOptions t = paper_trainer;
+  if (ars) t.pair_resets = rl::PairResets::kIndependent;
+  if (!paper) {
+    t.max_timesteps = 1000000;
+    t.max_iterations = 0;
+  }
+  const std::map<std::string, OptionValue> given = f.options.Given();
+  const auto& trainer_fields = rl::TrainerOptions::Description();
+  for (const auto& [key, value] : given) {
+    if (key != "seed" && trainer_fields.Find(key) != nullptr) trainer_fields.Set(&t, key, value);
+  }
+  if (Refusal why; !t.IsValid(&why)) throw OptionError("TrainerOptions", why);
+  const Eigen::VectorXd initial = rl::InitialPolicy(*env, t);
+  const int n = static_cast<int>(initial.size());
   // The preset's options, then the ones given (flags, config file); with --preset none our small P, b,
   // sigma, eta, k and Tw = 2k stand in for the task's.
-  const std::map<std::string, OptionValue> given = f.options.Given();
   const auto is_given = [&given](const char* key) { return given.count(key) > 0; };
   SgesOptions base = paper_options;
   if (!paper) {
@@ -235,18 +248,6 @@ int Train(const TrainFlags& f) {
     settings.values["warmup"] =
         2 * std::get<std::int64_t>(sges_fields.Find("k")->Checked(settings.values["k"]));
   }
-
-  rl::TrainerOptions t = paper_trainer;
-  if (ars) t.pair_resets = rl::PairResets::kIndependent;
-  if (!paper) {
-    t.max_timesteps = 1000000;
-    t.max_iterations = 0;
-  }
-  const auto& trainer_fields = rl::TrainerOptions::Description();
-  for (const auto& [key, value] : given) {
-    if (key != "seed" && trainer_fields.Find(key) != nullptr) trainer_fields.Set(&t, key, value);
-  }
-  if (Refusal why; !t.IsValid(&why)) throw OptionError("TrainerOptions", why);
 
   const bool resume = !f.resume.empty();
   if (f.checkpoint_every < 0)
@@ -271,7 +272,7 @@ int Train(const TrainFlags& f) {
   auto evaluator = MakeRunEvaluator(f.threads);
   auto table = NoiseTable::Shared(seed, NoiseTableSize(settings), f.threads);
   nlohmann::json strategy_options;
-  auto strategy = MakeStrategy(settings, Eigen::VectorXd::Zero(n), table, &strategy_options);
+  auto strategy = MakeStrategy(settings, initial, table, &strategy_options);
   // Said once the options are known to be valid, so that a usage error is not preceded by it.
   if (!f.seed && IsOutputRank()) std::cout << "seed: " << seed << " (drawn; pass --seed to fix it)\n";
   const std::string env_name = env->name();
@@ -438,7 +439,7 @@ int Eval(const std::string& path, int episodes, std::uint64_t seed, int threads)
 }  // namespace
 
 void AddTrainCommand(CLI::App* app, CommandAction* action) {
-  auto* cmd = app->add_subcommand("train", "Train a linear policy on a MuJoCo task");
+  auto* cmd = app->add_subcommand("train", "Train a linear or MLP policy on a MuJoCo task");
   cmd->fallthrough();
   auto f = std::make_shared<TrainFlags>();
   cmd->add_option("--env", f->env,

@@ -30,15 +30,23 @@ std::string ToString(PairResets resets) { return kPairResets.Name(resets); }
 PairResets PairResetsFromString(const std::string& text) { return kPairResets.Parse(text, "pair_resets"); }
 
 RolloutObjective::RolloutObjective(std::unique_ptr<Environment> env, std::uint64_t seed, int max_steps,
-                                   PairResets pair_resets)
-    : RolloutObjective(std::move(env), seed, max_steps, pair_resets, std::make_shared<RolloutBatchState>()) {}
+                                   PairResets pair_resets, const std::vector<int>& hidden)
+    : RolloutObjective(std::move(env), seed, max_steps, pair_resets, hidden,
+                       std::make_shared<RolloutBatchState>()) {}
+
+PolicyNetwork RolloutObjective::NetworkFor(const Environment* env, const std::vector<int>& hidden) {
+  if (!env) throw std::invalid_argument("RolloutObjective: environment is null");
+  return PolicyNetwork(env->observation_size(), env->action_size(), hidden);
+}
 
 RolloutObjective::RolloutObjective(std::unique_ptr<Environment> env, std::uint64_t seed, int max_steps,
-                                   PairResets pair_resets, std::shared_ptr<RolloutBatchState> batch)
+                                   PairResets pair_resets, const std::vector<int>& hidden,
+                                   std::shared_ptr<RolloutBatchState> batch)
     : env_(std::move(env)),
       seed_(seed),
       max_steps_(max_steps),
       pair_resets_(pair_resets),
+      network_(NetworkFor(env_.get(), hidden)),
       batch_(std::move(batch)),
       scratch_(std::make_unique<RolloutScratch>()) {
   if (!env_) throw std::invalid_argument("RolloutObjective: environment is null");
@@ -50,11 +58,11 @@ RolloutObjective::RolloutObjective(std::unique_ptr<Environment> env, std::uint64
   if (batch_->filter.mean.size() == 0) batch_->filter = FilterSnapshot::Identity(env_->observation_size());
 }
 
-int RolloutObjective::dimension() const { return env_->observation_size() * env_->action_size(); }
+int RolloutObjective::dimension() const { return network_.parameter_count(); }
 
 std::unique_ptr<Objective> RolloutObjective::Clone() const {
   return std::unique_ptr<Objective>(
-      new RolloutObjective(env_->Clone(), seed_, max_steps_, pair_resets_, batch_));
+      new RolloutObjective(env_->Clone(), seed_, max_steps_, pair_resets_, network_.hidden(), batch_));
 }
 
 void RolloutObjective::BeginBatch(int size, const FilterSnapshot& filter, RolloutMode mode) {
@@ -83,8 +91,9 @@ double RolloutObjective::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, co
   RolloutRecord& record = batch_->records[key.candidate];
   const bool shared = mode == RolloutMode::kTrain && pair_resets_ == PairResets::kShared;
   const std::uint32_t index = shared ? key.pair : key.candidate;
-  record.episode = RunEpisode(*env_, x, batch_->filter, ResetSeed(mode, key.iteration, index), max_steps_,
-                              mode == RolloutMode::kTrain ? &record.observed : nullptr, scratch_.get());
+  record.episode =
+      RunEpisode(*env_, network_, x, batch_->filter, ResetSeed(mode, key.iteration, index), max_steps_,
+                 mode == RolloutMode::kTrain ? &record.observed : nullptr, scratch_.get());
   return -record.episode.total_return;
 }
 

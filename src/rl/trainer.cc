@@ -19,6 +19,24 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The widest hidden layer accepted: two of them on the largest task stay far below 2^31 parameters.
+constexpr double kMaxHiddenWidth = 10000;
+
+// Returns widths as "[64, 64]" ("[]": linear).
+std::string WidthsText(const std::vector<int>& widths) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < widths.size(); ++i) text += (i > 0 ? ", " : "") + Str(widths[i]);
+  return text + "]";
+}
+
+// Reads a JSON array of integers; throws std::invalid_argument for anything else.
+std::vector<int> Widths(const nlohmann::json& doc) {
+  if (!doc.is_array()) throw std::invalid_argument("hidden = " + doc.dump() + " must be an array of widths");
+  std::vector<int> widths;
+  for (const auto& w : doc) widths.push_back(JsonInteger<int>(w));
+  return widths;
+}
+
 ReturnSummary Summarize(const std::vector<double>& returns) {
   ReturnSummary s;
   s.episodes = static_cast<int>(returns.size());
@@ -86,8 +104,21 @@ const OptionsDescription<TrainerOptions>& TrainerOptions::Description() {
                      "Starts of a pair's two rollouts: shared (one reset seed per pair) or independent (one "
                      "per rollout: the authors' code, ARS)",
                      "PairResets",
-                     {{PairResets::kShared, "shared"}, {PairResets::kIndependent, "independent"}});
+                     {{PairResets::kShared, "shared"}, {PairResets::kIndependent, "independent"}})
+          .Add(&O::hidden, "hidden", "hidden",
+               "Units of the policy's first tanh hidden layer (0: the linear policy a = W z)",
+               NumberRange::Closed(0, kMaxHiddenWidth))
+          .Add(&O::hidden2, "hidden2", "hidden2",
+               "Units of a second tanh hidden layer (0: none; needs --hidden)",
+               NumberRange::Closed(0, kMaxHiddenWidth));
   return d;
+}
+
+std::vector<int> TrainerOptions::HiddenLayers() const {
+  std::vector<int> widths;
+  if (hidden > 0) widths.push_back(hidden);
+  if (hidden2 > 0) widths.push_back(hidden2);
+  return widths;
 }
 
 bool TrainerOptions::IsValid(Refusal* why) const {
@@ -96,19 +127,22 @@ bool TrainerOptions::IsValid(Refusal* why) const {
   if (max_timesteps == 0 && max_iterations == 0) {
     return fail("max_timesteps", "0", "needs a max_iterations when it is 0 (the training would never stop)");
   }
+  if (hidden2 > 0 && hidden == 0) {
+    return fail("hidden2", Str(hidden2), "needs a first hidden layer (hidden > 0)");
+  }
   return true;
 }
 
 Trainer::Trainer(std::unique_ptr<Environment> env, std::unique_ptr<Strategy> strategy,
                  const TrainerOptions& options, Evaluator* evaluator)
-    : objective_(std::move(env), options.seed, options.episode_steps, options.pair_resets),
+    : objective_(std::move(env), options.seed, options.episode_steps, options.pair_resets,
+                 internal::Validated("TrainerOptions", options).HiddenLayers()),
       strategy_(std::move(strategy)),
       options_(options),
       evaluator_(evaluator),
       filter_(objective_.environment().observation_size()),
       rollouts_(std::make_unique<Rollouts>(this)),
       evaluations_(std::make_unique<Evaluations>(this)) {
-  internal::Validated("TrainerOptions", options);
   if (!strategy_) throw std::invalid_argument("Trainer: strategy is null");
   if (!evaluator_) throw std::invalid_argument("Trainer: evaluator is null");
   if (strategy_->dimension() != objective_.dimension()) {
@@ -254,6 +288,11 @@ FilterSnapshot FilterFromJson(const nlohmann::json& doc, int n) {
   return f;
 }
 
+Eigen::VectorXd InitialPolicy(const Environment& env, const TrainerOptions& options) {
+  const std::vector<int> hidden = internal::Validated("TrainerOptions", options).HiddenLayers();
+  return PolicyNetwork(env.observation_size(), env.action_size(), hidden).InitialParameters(options.seed);
+}
+
 nlohmann::json Trainer::PolicyJson(const nlohmann::json& extra) const {
   const Eigen::VectorXd& w = strategy_->current();
   nlohmann::json doc = {{"format", "sges-policy"},
@@ -265,6 +304,9 @@ nlohmann::json Trainer::PolicyJson(const nlohmann::json& extra) const {
                         {"timesteps", timesteps_},
                         {"weights", std::vector<double>(w.data(), w.data() + w.size())},
                         {"filter", ToJson(filter_.snapshot())}};
+  // A linear policy's file has no "hidden" (as before MLPs); an MLP's weights do not have the linear
+  // count, so a reader that ignores "hidden" refuses them rather than misreading them.
+  if (!network().linear()) doc["hidden"] = network().hidden();
   for (auto it = extra.begin(); it != extra.end(); ++it) doc[it.key()] = it.value();
   return doc;
 }
@@ -282,6 +324,7 @@ void Trainer::SaveState(nlohmann::json* state) const {
             {"episodes", episodes_},
             {"unstable", unstable_},
             {"seconds", seconds_}};
+  if (!network().linear()) (*state)["hidden"] = network().hidden();
 }
 
 void Trainer::LoadState(const nlohmann::json& state) {
@@ -299,6 +342,11 @@ void Trainer::LoadStateUnchecked(const nlohmann::json& state) {
     throw std::invalid_argument("Trainer: state has seed " +
                                 std::to_string(JsonInteger<std::uint64_t>(state.at("seed"))) +
                                 ", this run has " + std::to_string(options_.seed));
+  }
+  const std::vector<int> hidden = state.contains("hidden") ? Widths(state.at("hidden")) : std::vector<int>{};
+  if (hidden != network().hidden()) {
+    throw std::invalid_argument("Trainer: state is for the policy with hidden layers " + WidthsText(hidden) +
+                                ", this run's has " + WidthsText(network().hidden()));
   }
   const auto timesteps = JsonCounter(state.at("timesteps"));
   const auto episodes = JsonCounter(state.at("episodes"));
@@ -353,10 +401,27 @@ Policy Policy::FromJson(const nlohmann::json& doc) {
     p.env = doc.at("env").get<std::string>();
     p.observation_size = JsonInteger<int>(doc.at("observation_size"));
     p.action_size = JsonInteger<int>(doc.at("action_size"));
+    if (doc.contains("hidden")) {
+      p.hidden = Widths(doc.at("hidden"));
+      if (p.hidden.empty() || p.hidden.size() > 2) {
+        throw std::invalid_argument("hidden = " + WidthsText(p.hidden) +
+                                    " must list one or two layer widths (no \"hidden\": linear)");
+      }
+      for (int width : p.hidden) {
+        if (width < 1 || width > kMaxHiddenWidth)
+          throw std::invalid_argument("hidden = " + WidthsText(p.hidden) + ": a width must be in [1, " +
+                                      Str(static_cast<int>(kMaxHiddenWidth)) + "]");
+      }
+    }
     const auto w = doc.at("weights").get<std::vector<double>>();
-    if (p.observation_size < 1 || p.action_size < 1 ||
-        static_cast<std::int64_t>(w.size()) != std::int64_t{p.observation_size} * p.action_size) {
-      throw std::invalid_argument("weights must have observation_size x action_size entries");
+    if (p.observation_size < 1 || p.action_size < 1) {
+      throw std::invalid_argument("observation_size and action_size must be >= 1");
+    }
+    if (static_cast<std::int64_t>(w.size()) != p.network().parameter_count()) {
+      throw std::invalid_argument(
+          p.hidden.empty() ? std::string("weights must have observation_size x action_size entries")
+                           : "weights must have the " + Str(p.network().parameter_count()) +
+                                 " parameters of the network with hidden layers " + WidthsText(p.hidden));
     }
     RequireFinite("weights", w);
     p.weights = Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size()));
@@ -373,7 +438,7 @@ ReturnSummary EvaluatePolicy(const Policy& policy, std::unique_ptr<Environment> 
     throw std::invalid_argument("policy sizes " + Str(policy.observation_size) + "/" +
                                 Str(policy.action_size) + " do not match " + env->name());
   }
-  RolloutObjective objective(std::move(env), seed);
+  RolloutObjective objective(std::move(env), seed, 0, PairResets::kShared, policy.hidden);
   return RunEvaluation(&objective, policy.weights, policy.filter, 0, episodes, evaluator);
 }
 

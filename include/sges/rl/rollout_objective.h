@@ -7,6 +7,7 @@
 
 #include "sges/objective.h"
 #include "sges/rl/environment.h"
+#include "sges/rl/policy_network.h"
 #include "sges/rl/rollout.h"
 
 namespace sges::rl {
@@ -44,12 +45,13 @@ struct RolloutBatchState {
   std::vector<RolloutRecord> records;      ///< One per candidate.
 };
 
-/// Minimises -(episode return) of a linear policy on an environment.
+/// Minimises -(episode return) of a policy (linear, or an MLP of the hidden widths) on an environment.
 class RolloutObjective final : public Objective {
  public:
-  /// Takes a prototype environment; episodes last at most max_steps (0: the task's own limit).
+  /// Takes a prototype environment; episodes last at most max_steps (0: the task's own limit); the policy
+  /// has the hidden tanh layers of these widths (none: linear).
   RolloutObjective(std::unique_ptr<Environment> env, std::uint64_t seed, int max_steps = 0,
-                   PairResets pair_resets = PairResets::kShared);
+                   PairResets pair_resets = PairResets::kShared, const std::vector<int>& hidden = {});
   int dimension() const override;
   double Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const EvalKey& key) const override;
   ThreadSafety thread_safety() const override { return ThreadSafety::kNone; }
@@ -73,18 +75,24 @@ class RolloutObjective final : public Objective {
   int max_steps() const { return max_steps_; }
   /// Returns where the members of a training pair start.
   PairResets pair_resets() const { return pair_resets_; }
+  /// Returns the policy's shape.
+  const PolicyNetwork& network() const { return network_; }
   /// Returns the reset seed of a training pair or an evaluation episode; throws std::invalid_argument if mode
   /// is no RolloutMode.
   std::uint64_t ResetSeed(RolloutMode mode, std::uint64_t iteration, std::uint32_t index) const;
 
  private:
   RolloutObjective(std::unique_ptr<Environment> env, std::uint64_t seed, int max_steps,
-                   PairResets pair_resets, std::shared_ptr<RolloutBatchState> batch);
+                   PairResets pair_resets, const std::vector<int>& hidden,
+                   std::shared_ptr<RolloutBatchState> batch);
+  // The network of env's sizes; throws std::invalid_argument if env is null.
+  static PolicyNetwork NetworkFor(const Environment* env, const std::vector<int>& hidden);
 
   std::unique_ptr<Environment> env_;
   std::uint64_t seed_;
   int max_steps_;
   PairResets pair_resets_;
+  PolicyNetwork network_;
   std::shared_ptr<RolloutBatchState> batch_;
   std::unique_ptr<RolloutScratch> scratch_;
 };

@@ -7,6 +7,7 @@
 #include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
+#include <vector>
 
 #include "sges/core/options_description.h"
 #include "sges/eval/evaluator.h"
@@ -27,7 +28,11 @@ struct TrainerOptions {
   int eval_episodes = 20;           ///< Evaluation episodes, filter frozen, not counted in timesteps.
   int episode_steps = 0;            ///< Step cap of an episode (0: the task's limit, 1000).
   PairResets pair_resets = PairResets::kShared;  ///< Where the members of a training pair start.
+  int hidden = 0;   ///< Width of the policy's first tanh hidden layer (0: the linear policy).
+  int hidden2 = 0;  ///< Width of a second tanh hidden layer (0: none; needs hidden).
 
+  /// Returns the hidden layers' widths: {}, {hidden} or {hidden, hidden2}.
+  std::vector<int> HiddenLayers() const;
   /// Returns the description of the fields: keys, docs, defaults and checks.
   static const OptionsDescription<TrainerOptions>& Description();
   /// Returns true if usable; otherwise writes the offending field and value to why.
@@ -57,13 +62,16 @@ struct TrainRecord {
   double steps_per_second = 0.0;       ///< Training steps per second in this iteration.
 };
 
-/// Trains a linear policy on a Loop over the rollout objective: each iteration asks the strategy for
-/// candidates, rolls them out on the evaluator's workers, merges their observation statistics in candidate
-/// order (an observer), tells the values, and runs the evaluation episodes when due (another observer).
-/// The stop rules are Done()'s, which the caller checks between Step()s.
+/// Trains a policy (linear, or the MLP of TrainerOptions::hidden) on a Loop over the rollout objective: each
+/// iteration asks the strategy for candidates, rolls them out on the evaluator's workers, merges their
+/// observation statistics in candidate order (an observer), tells the values, and runs the evaluation
+/// episodes when due (another observer). The stop rules are Done()'s, which the caller checks between
+/// Step()s.
 class Trainer {
  public:
-  /// Takes the task, a strategy over observation_size * action_size parameters, and the evaluator.
+  /// Takes the task, a strategy over the policy's parameters (PolicyNetwork::parameter_count(): the
+  /// network() of the options' hidden layers on the task), and the evaluator. Start the strategy at
+  /// InitialPolicy(): zero for the linear policy.
   Trainer(std::unique_ptr<Environment> env, std::unique_ptr<Strategy> strategy, const TrainerOptions& options,
           Evaluator* evaluator);
   /// Destroys the trainer and its loop.
@@ -88,7 +96,10 @@ class Trainer {
   std::string env_name() const { return objective_.name(); }
   /// Returns the options.
   const TrainerOptions& options() const { return options_; }
-  /// Returns the policy as JSON: weights, filter, env, sizes and iteration (fields in extra are added).
+  /// Returns the policy's shape.
+  const PolicyNetwork& network() const { return objective_.network(); }
+  /// Returns the policy as JSON: weights, filter, env, sizes, hidden widths (an MLP's only) and iteration
+  /// (fields in extra are added).
   nlohmann::json PolicyJson(const nlohmann::json& extra) const;
   /// Writes the complete state (strategy, filter, counters) for a bit-identical resume.
   void SaveState(nlohmann::json* state) const;
@@ -115,13 +126,22 @@ class Trainer {
   std::unique_ptr<Loop> loop_;  // started by the first Step after construction or LoadState
 };
 
-/// Reads a policy written by Trainer::PolicyJson: weights (row-major) and the frozen filter.
+/// Returns the policy's starting parameters for a run of options on env: PolicyNetwork::InitialParameters
+/// of options.HiddenLayers() and options.seed (zero for the linear policy); throws OptionError if options
+/// are refused.
+Eigen::VectorXd InitialPolicy(const Environment& env, const TrainerOptions& options);
+
+/// Reads a policy written by Trainer::PolicyJson: weights (the layout of PolicyNetwork) and the frozen
+/// filter.
 struct Policy {
   std::string env;           ///< Gym id.
   int observation_size = 0;  ///< Observation length.
   int action_size = 0;       ///< Action length.
-  Eigen::VectorXd weights;   ///< Row-major W.
+  std::vector<int> hidden;   ///< Hidden layers' widths (empty: linear; "hidden" absent from the file).
+  Eigen::VectorXd weights;   ///< The network's parameters: row-major W if linear.
   FilterSnapshot filter;     ///< Normalisation.
+  /// Returns the network the weights are for.
+  PolicyNetwork network() const { return PolicyNetwork(observation_size, action_size, hidden); }
   /// Parses a policy file's JSON; throws std::invalid_argument naming what is missing or inconsistent.
   static Policy FromJson(const nlohmann::json& doc);
 };
