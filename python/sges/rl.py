@@ -1,4 +1,4 @@
-"""Linear policies trained by evolution strategies, as ``sges train`` trains them.
+"""Linear and MLP policies trained by evolution strategies, as ``sges train`` trains them.
 
 :func:`train` takes a built-in MuJoCo task by name (``"Swimmer-v2"``, ..., when sges was built with
 MuJoCo: :data:`HAS_MUJOCO`) or your own task written in Python with the Gymnasium interface::
@@ -8,7 +8,8 @@ MuJoCo: :data:`HAS_MUJOCO`) or your own task written in Python with the Gymnasiu
 
 with ``observation_space.shape`` and ``action_space.shape`` giving the sizes (1-D) and, optionally,
 ``spec.max_episode_steps`` or ``max_episode_steps`` the step limit (1000 otherwise).  The policy is
-``a = W ((s - mean) / std)`` with the observation filter of the authors' code.
+``a = W z`` of the filtered observation ``z = (s - mean) / std`` (the authors' code's filter), or with
+``hidden=[64, 64]`` an MLP with one or two tanh hidden layers (docs/policies.md).
 """
 
 import json
@@ -28,7 +29,7 @@ PROGRESS_COLUMNS = tuple(_rl.PROGRESS_COLUMNS)
 
 
 class Policy:
-    """A linear policy with its frozen observation filter (the JSON of ``sges train``'s policy.json)."""
+    """A policy with its frozen observation filter (the JSON of ``sges train``'s policy.json)."""
 
     def __init__(self, doc):
         self.doc = dict(doc)
@@ -39,19 +40,45 @@ class Policy:
         return self.doc["env"]
 
     @property
+    def hidden(self):
+        """The hidden layers' widths: [] for the linear policy."""
+        return list(self.doc.get("hidden", []))
+
+    @property
+    def layers(self):
+        """The layers as (W, b) pairs, input first; the linear policy's one layer has b = None."""
+        theta = np.asarray(self.doc["weights"], dtype=np.float64)
+        sizes = [self.doc["observation_size"]] + self.hidden + [self.doc["action_size"]]
+        if not self.hidden:
+            return [(theta.reshape(sizes[1], sizes[0]), None)]
+        out, at = [], 0
+        for n_in, n_out in zip(sizes[:-1], sizes[1:]):
+            w = theta[at:at + n_out * n_in].reshape(n_out, n_in)
+            at += n_out * n_in
+            out.append((w, theta[at:at + n_out]))
+            at += n_out
+        return out
+
+    @property
     def weights(self):
-        """W as an (action_size, observation_size) array."""
-        return np.asarray(self.doc["weights"], dtype=np.float64).reshape(
-            self.doc["action_size"], self.doc["observation_size"])
+        """W as an (action_size, observation_size) array (the linear policy; see layers for an MLP)."""
+        if self.hidden:
+            raise ValueError("an MLP policy (hidden=%r) has no single W: use layers" % self.hidden)
+        return self.layers[0][0]
 
     def act(self, observation):
-        """Return the action for one observation: W ((s - mean) / (std + 1e-8)), 0 where std is infinite."""
+        """Return the action for one observation z = (s - mean) / (std + 1e-8), 0 where std is infinite:
+        W z for the linear policy, tanh hidden layers and a linear output for an MLP."""
         f = self.doc["filter"]
         mean = np.asarray(f["mean"], dtype=np.float64)
         std = np.array([np.inf if s is None else s for s in f["std"]], dtype=np.float64)
-        s = (np.asarray(observation, dtype=np.float64) - mean) / (std + 1e-8)
-        s[np.isinf(std)] = 0.0
-        return self.weights @ s
+        x = (np.asarray(observation, dtype=np.float64) - mean) / (std + 1e-8)
+        x[np.isinf(std)] = 0.0
+        layers = self.layers
+        for w, b in layers[:-1]:
+            x = np.tanh(w @ x + b)
+        w, b = layers[-1]
+        return w @ x if b is None else w @ x + b
 
     def save(self, path):
         """Write the policy as JSON (``sges eval --policy`` reads it)."""
@@ -66,8 +93,10 @@ class Policy:
             return cls(json.load(src))
 
     def __repr__(self):
-        return "sges.rl.Policy(env=%r, observation_size=%d, action_size=%d, iteration=%d)" % (
-            self.env, self.doc["observation_size"], self.doc["action_size"], self.doc.get("iteration", 0))
+        hidden = ", hidden=%r" % self.hidden if self.hidden else ""
+        return "sges.rl.Policy(env=%r, observation_size=%d, action_size=%d%s, iteration=%d)" % (
+            self.env, self.doc["observation_size"], self.doc["action_size"], hidden,
+            self.doc.get("iteration", 0))
 
 
 class Training:
@@ -88,16 +117,18 @@ class Training:
 
 
 def train(env, algo="sges", preset=None, seed=None, timesteps=None, iterations=None, threads=1,
-          callback=None, **options):
-    """Train a linear policy on env; return a :class:`Training` (history, policy, options).
+          callback=None, hidden=None, **options):
+    """Train a policy on env; return a :class:`Training` (history, policy, options).
 
     env is a built-in task's name or a Python task with the Gymnasium interface.  ``preset`` is
     ``"paper"`` (the paper's settings for the task, the default for built-in tasks), ``"authors-code"``
     or ``"none"`` (small settings; the default for your own task).  ``algo`` is sges, es, ges, asebo,
     cmaes, sep-cmaes or ars.  ``timesteps`` and ``iterations`` replace the preset's budget; the other
     keyword arguments are the strategy's and the trainer's options (``eval_every``, ``eval_episodes``,
-    ``episode_steps``, ``pair_resets``), as ``sges train`` takes them.  ``callback(row)`` is called after
-    every iteration with the row; returning False stops.  Ctrl-C stops after the current iteration.
+    ``episode_steps``, ``pair_resets``), as ``sges train`` takes them.  ``hidden`` makes the policy an
+    MLP: one width (``64``) or a list of one or two (``[64, 64]``), ``sges train``'s ``--hidden`` and
+    ``--hidden2``; None or ``[]`` keeps the linear policy.  ``callback(row)`` is called after every
+    iteration with the row; returning False stops.  Ctrl-C stops after the current iteration.
     """
     if preset is None:
         preset = "paper" if isinstance(env, str) else "none"
@@ -105,6 +136,15 @@ def train(env, algo="sges", preset=None, seed=None, timesteps=None, iterations=N
         options["timesteps"] = int(timesteps)
     if iterations is not None:
         options["iterations"] = int(iterations)
+    if hidden is not None:
+        widths = [hidden] if isinstance(hidden, (int, np.integer)) else list(hidden)
+        if len(widths) > 2:
+            raise ValueError("sges.rl.train: hidden=%r has %d layers; at most 2 are supported"
+                             % (hidden, len(widths)))
+        if "hidden2" in options:
+            raise ValueError("sges.rl.train: give hidden=[a, b] or hidden2, not both")
+        for key, width in zip(("hidden", "hidden2"), widths):
+            options[key] = width
     return Training(_rl._train(env, algo, preset, seed, int(threads), callback, options))
 
 

@@ -290,27 +290,28 @@ py::dict Train(py::handle env, const std::string& algo_name, const std::string& 
     base.es.normalization = ars_options.es.normalization;
     t.pair_resets = rl::PairResets::kIndependent;
   }
-  const int n = task.env->observation_size() * task.env->action_size();
+  // The trainer's options first: the policy's hidden layers fix the number of parameters n.
+  const auto& trainer_fields = rl::TrainerOptions::Description();
+  for (const auto& [key, value] : given) {
+    if (trainer_fields.Find(key) != nullptr) Refusing(who, [&] { trainer_fields.Set(&t, key, value); });
+  }
+  t.seed = seed;
+  if (Refusal why; !t.IsValid(&why)) RaiseRefusal(OptionError("TrainerOptions", why), who);
+  const Eigen::VectorXd initial = Refusing(who, [&] { return rl::InitialPolicy(*task.env, t); });
+  const int n = static_cast<int>(initial.size());
   Settings settings{algo.name, seed, n, {}};
   const auto& sges_fields = SgesOptions::Description();
   for (const auto& e : sges_fields.entries()) settings.values[e.field.key] = e.get(base);
-  const auto& trainer_fields = rl::TrainerOptions::Description();
   for (const auto& [key, value] : given) {
-    if (trainer_fields.Find(key) != nullptr) {
-      Refusing(who, [&] { trainer_fields.Set(&t, key, value); });
-    } else {
-      settings.values[key] = value;
-    }
+    if (trainer_fields.Find(key) == nullptr) settings.values[key] = value;
   }
   if (!paper && given.count("warmup") == 0) {
     settings.values["warmup"] = Refusing(who, [&] {
       return OptionValue(2 * std::get<std::int64_t>(sges_fields.Find("k")->Checked(settings.values["k"])));
     });
   }
-  t.seed = seed;
-  if (Refusal why; !t.IsValid(&why)) RaiseRefusal(OptionError("TrainerOptions", why), who);
   // The CMA-ES options take no pop from SGES's values unless given: lambda = 2 P of the preset.
-  BuiltStrategy built = Build(settings, Eigen::VectorXd::Zero(n), who);
+  BuiltStrategy built = Build(settings, initial, who);
   std::unique_ptr<Evaluator> evaluator = MakeEvaluator(threads);
   std::vector<rl::TrainRecord> rows;
   bool interrupted = false;
@@ -404,7 +405,7 @@ py::dict Evaluate(const std::string& policy_json, py::handle env, int episodes, 
 }  // namespace
 
 void BindRl(py::module_& m) {
-  py::module_ rm = m.def_submodule("rl", "Linear policies trained by the RL trainer.");
+  py::module_ rm = m.def_submodule("rl", "Linear and MLP policies trained by the RL trainer.");
   rm.attr("HAS_MUJOCO") = py::bool_(SGES_HAS_MUJOCO != 0);
   rm.attr("PROGRESS_COLUMNS") =
       py::make_tuple(kColumns[0], kColumns[1], kColumns[2], kColumns[3], kColumns[4], kColumns[5],

@@ -97,3 +97,56 @@ def test_short_swimmer_training_improves(models, tmp_path):
     path = tmp_path / "policy.json"
     out.policy.save(path)
     assert sges.rl.evaluate(str(path), episodes=3, seed=0) == end
+
+
+class Recording(Target):
+    """Target that keeps every (observation, action) pair the policy saw and chose."""
+
+    def __init__(self):
+        super().__init__()
+        self.pairs = []
+        self.last = None
+
+    def reset(self, seed=None):
+        obs, info = super().reset(seed)
+        self.last = obs
+        return obs, info
+
+    def step(self, action):
+        self.pairs.append((self.last.copy(), np.array(action, dtype=np.float64)))
+        obs, reward, terminated, truncated, info = super().step(action)
+        self.last = obs
+        return obs, reward, terminated, truncated, info
+
+
+def test_mlp_policy_trains_and_acts_as_its_layers_say():
+    out = sges.rl.train(Target(), algo="es", seed=3, iterations=8, pop=8, lr=0.05, sigma=0.1,
+                        eval_every=4, eval_episodes=2, hidden=[8, 4])
+    p = out.policy
+    assert p.hidden == [8, 4]
+    assert out.options["hidden"] == 8 and out.options["hidden2"] == 4
+    assert [(w.shape, b.shape) for w, b in p.layers] == [((8, 3), (8,)), ((4, 8), (4,)), ((3, 4), (3,))]
+    assert len(p.doc["weights"]) == (8 * 3 + 8) + (4 * 8 + 4) + (3 * 4 + 3)
+    with pytest.raises(ValueError, match="use layers"):
+        p.weights
+    # The C++ forward pass (what the task is given during sges.rl.evaluate) equals Policy.act's numpy one:
+    # the filter, then tanh(W x + b) per hidden layer, then W x + b. Tolerance: tanh's last bits may
+    # differ between Eigen and numpy (1e-12 is thousands of ulp at these magnitudes, and a layout error
+    # changes the action in its first digits).
+    task = Recording()
+    sges.rl.evaluate(p, task, episodes=2, seed=1)
+    assert len(task.pairs) == 60
+    for obs, action in task.pairs:
+        np.testing.assert_allclose(action, p.act(obs), rtol=0, atol=1e-12)
+    assert any(np.abs(a).max() > 1e-3 for _, a in task.pairs), "the MLP still acts 0: it did not train"
+
+
+def test_hidden_takes_one_width_or_two():
+    one = sges.rl.train(Target(), algo="es", seed=3, iterations=1, pop=2, hidden=5)
+    assert one.policy.hidden == [5]
+    linear = sges.rl.train(Target(), algo="es", seed=3, iterations=1, pop=2, hidden=[])
+    assert linear.policy.hidden == [] and "hidden" not in linear.policy.doc
+    with pytest.raises(ValueError, match="at most 2"):
+        sges.rl.train(Target(), iterations=1, hidden=[4, 4, 4])
+    with pytest.raises(ValueError, match="hidden2=3"):
+        sges.rl.train(Target(), iterations=1, hidden2=3)
