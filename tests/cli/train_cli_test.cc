@@ -690,4 +690,36 @@ TEST_F(TrainCli, EvalRefusesABadPolicyNamingTheFileAndField) {
       << o.output;
 }
 
+// An MLP policy (--hidden, --hidden2) trains, is recorded in config.json and policy.json, resumes after kill
+// -9 bit-identically, and sges eval replays its policy.json; a second layer without a first is refused.
+TEST_F(TrainCli, AnMlpPolicyTrainsResumesBitIdenticallyAndEvaluates) {
+  const fs::path full = Dir("mlp-full"), killed = Dir("mlp-killed");
+  const std::vector<std::string> mlp = With(kTrain, {"--hidden", "16", "--hidden2", "8"});
+  ASSERT_EQ(Wait(Spawn(With(mlp, {"--out", full.string()}))), 0);
+  const nlohmann::json config = nlohmann::json::parse(sges_test::ReadFile(full / "config.json"));
+  EXPECT_EQ(config.at("options").at("hidden"), 16) << config.dump();
+  EXPECT_EQ(config.at("options").at("hidden2"), 8) << config.dump();
+  const nlohmann::json policy = nlohmann::json::parse(sges_test::ReadFile(full / "policy.json"));
+  EXPECT_EQ(policy.at("hidden"), (std::vector<int>{16, 8}));
+  // HalfCheetah-v2: 17 observations, 6 actions.
+  EXPECT_EQ(policy.at("weights").size(), (16u * 17 + 16) + (8 * 16 + 8) + (6 * 8 + 6));
+  pid_t pid = Spawn(With(mlp, {"--out", killed.string()}));
+  SignalAfterCheckpoint(pid, killed, SIGKILL);
+  EXPECT_EQ(Wait(pid), 128 + SIGKILL);
+  ASSERT_EQ(Wait(Spawn({"train", "--resume", killed.string(), "--quiet"})), 0);
+  EXPECT_EQ(Progress(killed), Progress(full));
+  EXPECT_EQ(sges_test::ReadFile(killed / "policy.json"), sges_test::ReadFile(full / "policy.json"));
+  // The MLP learned something other than the linear run's policy: its rows differ.
+  const fs::path linear = Dir("mlp-linear");
+  ASSERT_EQ(Wait(Spawn(With(kTrain, {"--out", linear.string()}))), 0);
+  EXPECT_NE(Progress(linear), Progress(full));
+  sges_test::Outcome o = Sges("eval --episodes 2 --policy " + (full / "policy.json").string());
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("sges eval: env=HalfCheetah-v2 episodes=2 mean="), std::string::npos) << o.output;
+  o = Sges("train --env HalfCheetah-v2 --hidden2 8 --iterations 1 --out " + Dir("mlp-bad").string());
+  EXPECT_EQ(o.status, 2) << o.output;
+  EXPECT_NE(o.output.find("hidden2 = 8 needs a first hidden layer (hidden > 0)"), std::string::npos)
+      << o.output;
+}
+
 }  // namespace

@@ -13,6 +13,7 @@
 #include "sges/cmaes/sep_cmaes.h"
 #include "sges/es/factories.h"
 #include "sges/rl/paper_options.h"
+#include "sges/rl/rollout.h"
 
 namespace sges::rl {
 namespace {
@@ -20,7 +21,8 @@ namespace {
 using testing::PointEnv;
 
 // The RL conventions of the authors' code (PaperSgesOptions) with settings for the 4 x 2 toy task.
-std::unique_ptr<GradientEs> RlSges(std::uint64_t seed) {
+std::unique_ptr<GradientEs> RlSges(std::uint64_t seed,
+                                   const Eigen::VectorXd& start = Eigen::VectorXd::Zero(8)) {
   const RlPreset toy{"Point",
                      /*learning_rate=*/0.05,
                      /*sigma=*/0.1,
@@ -33,7 +35,7 @@ std::unique_ptr<GradientEs> RlSges(std::uint64_t seed) {
                      false};
   SgesOptions o = PaperSgesOptions(toy, seed);
   o.es.noise_table_size = NoiseTable::kBlockSize;
-  return MakeSges(Eigen::VectorXd::Zero(8), o);
+  return MakeSges(start, o);
 }
 
 TrainerOptions Options(std::int64_t iterations) {
@@ -307,6 +309,127 @@ TEST(Trainer, RejectsMismatchedStrategyAndOptions) {
       std::invalid_argument);
   EXPECT_THROW(Trainer(std::make_unique<PointEnv>(), RlSges(1), TrainerOptions{}, ev.get()),
                std::invalid_argument);
+}
+
+// The MLP of TrainerOptions::hidden on the toy task (4 observations, 2 actions).
+TrainerOptions MlpOptions(std::int64_t iterations, int hidden, int hidden2 = 0) {
+  TrainerOptions t = Options(iterations);
+  t.hidden = hidden;
+  t.hidden2 = hidden2;
+  return t;
+}
+
+std::unique_ptr<Trainer> MlpTrainer(const TrainerOptions& t, Evaluator* ev) {
+  const PointEnv env;
+  return std::make_unique<Trainer>(std::make_unique<PointEnv>(), RlSges(3, InitialPolicy(env, t)), t, ev);
+}
+
+TEST(Trainer, HiddenWidthsMakeTheMlpWithItsParameterCount) {
+  EXPECT_EQ(TrainerOptions{}.HiddenLayers(), std::vector<int>{});
+  EXPECT_EQ(MlpOptions(1, 8).HiddenLayers(), std::vector<int>{8});
+  EXPECT_EQ(MlpOptions(1, 8, 3).HiddenLayers(), (std::vector<int>{8, 3}));
+  const PointEnv env;
+  EXPECT_EQ(InitialPolicy(env, Options(1)), Eigen::VectorXd::Zero(8));
+  const Eigen::VectorXd start = InitialPolicy(env, MlpOptions(1, 8, 3));
+  EXPECT_EQ(start.size(), (8 * 4 + 8) + (3 * 8 + 3) + (2 * 3 + 2));
+  EXPECT_EQ(start, PolicyNetwork(4, 2, {8, 3}).InitialParameters(Options(1).seed));
+  auto ev = MakeEvaluator(1);
+  const auto trainer = MlpTrainer(MlpOptions(1, 8, 3), ev.get());
+  EXPECT_EQ(trainer->network().parameter_count(), start.size());
+  EXPECT_EQ(trainer->network().hidden(), (std::vector<int>{8, 3}));
+  // A strategy over the linear policy's 8 parameters does not fit the MLP.
+  EXPECT_THROW(Trainer(std::make_unique<PointEnv>(), RlSges(3), MlpOptions(1, 8), ev.get()),
+               std::invalid_argument);
+}
+
+TEST(Trainer, ASecondHiddenLayerNeedsAFirst) {
+  Refusal why;
+  EXPECT_FALSE(MlpOptions(1, 0, 4).IsValid(&why));
+  EXPECT_EQ(why.field, "hidden2");
+  EXPECT_EQ(why.value, "4");
+  EXPECT_FALSE(MlpOptions(1, -1).IsValid(&why));
+  EXPECT_EQ(why.field, "hidden");
+  EXPECT_TRUE(MlpOptions(1, 4, 4).IsValid(&why));
+}
+
+// An MLP trains (its rows are those of any run: the same for one and two threads) and a saved state
+// continues bit-identically; a state of another network is refused.
+TEST(Trainer, AnMlpTrainsAndResumesBitIdentically) {
+  auto ev1 = MakeEvaluator(1), ev2 = MakeEvaluator(2);
+  const TrainerOptions t = MlpOptions(12, 2, 5);
+  const auto whole = MlpTrainer(t, ev1.get());
+  std::vector<TrainRecord> all;
+  while (!whole->Done()) all.push_back(whole->Step());
+  EXPECT_NE(whole->strategy().current(), InitialPolicy(PointEnv(), t)) << "the MLP did not move";
+
+  const auto a = MlpTrainer(t, ev2.get());
+  std::vector<TrainRecord> resumed;
+  for (int i = 0; i < 5; ++i) resumed.push_back(a->Step());
+  nlohmann::json state;
+  a->SaveState(&state);
+  EXPECT_EQ(state.at("hidden"), (std::vector<int>{2, 5}));
+  const auto b = MlpTrainer(t, ev2.get());
+  b->LoadState(nlohmann::json::parse(state.dump()));
+  while (!b->Done()) resumed.push_back(b->Step());
+  ExpectSameRows(all, resumed);
+  EXPECT_EQ(whole->strategy().current(), b->strategy().current());
+
+  // 4 -> 5 -> 2 has the 37 parameters of 4 -> 2 -> 5 -> 2: (20 + 5) + (10 + 2) = (8 + 2) + (10 + 5) + (10 +
+  // 2).
+  const auto other = MlpTrainer(MlpOptions(12, 5), ev1.get());
+  ASSERT_EQ(other->network().parameter_count(), a->network().parameter_count());
+  try {
+    other->LoadState(state);
+    FAIL() << "accepted the state of another network";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "Trainer: state is for the policy with hidden layers [2, 5], this run's has [5]");
+  }
+  // A linear run's state has no "hidden", and an MLP run refuses it.
+  auto linear = std::make_unique<Trainer>(std::make_unique<PointEnv>(), RlSges(3), Options(12), ev1.get());
+  nlohmann::json linear_state;
+  linear->SaveState(&linear_state);
+  EXPECT_FALSE(linear_state.contains("hidden"));
+  EXPECT_THROW(other->LoadState(linear_state), std::invalid_argument);
+}
+
+// An MLP's policy file names its hidden layers and replays as the trainer's own rollouts do; without its
+// "hidden" (what a reader of linear policies sees) the weights are refused, not misread.
+TEST(Trainer, AnMlpPolicyJsonRoundTripsAndReplays) {
+  auto ev = MakeEvaluator(1);
+  const auto t = MlpTrainer(MlpOptions(6, 5), ev.get());
+  while (!t->Done()) t->Step();
+  const nlohmann::json doc = nlohmann::json::parse(t->PolicyJson({{"algo", "sges"}}).dump());
+  EXPECT_EQ(doc.at("hidden"), std::vector<int>{5});
+  const Policy p = Policy::FromJson(doc);
+  EXPECT_EQ(p.hidden, std::vector<int>{5});
+  EXPECT_EQ(p.weights, t->strategy().current());
+  const ReturnSummary s = EvaluatePolicy(p, std::make_unique<PointEnv>(), 5, 4, ev.get());
+  // The same episodes by hand: RunEpisode of the network from the evaluation reset seeds.
+  const RolloutObjective seeds(std::make_unique<PointEnv>(), 5);
+  PointEnv env;
+  RolloutScratch scratch;
+  double sum = 0;
+  for (std::uint32_t e = 0; e < 4; ++e) {
+    sum += RunEpisode(env, p.network(), p.weights, p.filter, seeds.ResetSeed(RolloutMode::kEvaluate, 0, e),
+                      50, nullptr, &scratch)
+               .total_return;
+  }
+  EXPECT_EQ(s.episodes, 4);
+  EXPECT_DOUBLE_EQ(s.mean, sum / 4);
+  nlohmann::json bad = doc;
+  bad.erase("hidden");
+  EXPECT_THROW(Policy::FromJson(bad), std::invalid_argument);
+  bad = doc;
+  bad["hidden"] = {5, 0};
+  EXPECT_THROW(Policy::FromJson(bad), std::invalid_argument);
+  bad["hidden"] = nlohmann::json::array();
+  EXPECT_THROW(Policy::FromJson(bad), std::invalid_argument);
+  bad["hidden"] = {2.5};
+  EXPECT_THROW(Policy::FromJson(bad), std::invalid_argument);
+  // A linear run's policy file has no "hidden".
+  auto linear = std::make_unique<Trainer>(std::make_unique<PointEnv>(), RlSges(3), Options(1), ev.get());
+  EXPECT_FALSE(linear->PolicyJson({}).contains("hidden"));
 }
 
 }  // namespace
