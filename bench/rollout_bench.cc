@@ -5,6 +5,17 @@
 //                             from the same reset state (identical trajectory, so identical physics cost).
 //                             Counters: env and bare environment steps per second and their ratio.
 //   BM_LinearPolicy/<task>    full episodes with a small random linear policy (obs -> action mat-vec).
+//   BM_PolicyVsBareStep/<task>  what a training rollout costs per step with each policy, beside the physics:
+//                             per iteration one episode as bare mj_step x frame_skip, then the same episode
+//                             through rl::RunEpisode (observation filter, statistics, policy, Step) with the
+//                             linear policy and with the MLP of 64, 64 tanh units, each at its
+//                             InitialParameters. Both start at the action 0 (an MLP's output layer is 0), so
+//                             the three follow the same trajectory and differ only by what is computed
+//                             around mj_step. Counters: steps per second of each and their ratio to bare,
+//                             from the thread's CPU time (CLOCK_THREAD_CPUTIME_ID), which time taken by
+//                             other processes does not inflate.
+//   BM_PolicyAct/<task>/<shape>  the policy's forward pass alone (PolicyNetwork::Act on a random input) at
+//                             the task's sizes: linear, and the MLPs 64 and 64, 64.
 //   BM_TwoThreads/<task>      the same per-thread workload (independent episodes, one environment per
 //                             thread) on 1 and then on 2 threads; counter speedup = throughput(2) /
 //                             throughput(1).
@@ -19,12 +30,15 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "sges/core/rng.h"
 #include "sges/mujoco/data.h"
 #include "sges/mujoco/environments.h"
 #include "sges/mujoco/mujoco_env.h"
+#include "sges/rl/policy_network.h"
+#include "sges/rl/rollout.h"
 
 namespace {
 
@@ -119,6 +133,70 @@ double ThreadCpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+void BM_PolicyVsBareStep(benchmark::State& state, const std::string& name) {
+  std::unique_ptr<MujocoEnv> env = MakeEnv(name);
+  sges::mujoco::DataPtr bare = sges::mujoco::MakeData(env->model());
+  Eigen::VectorXd qpos(env->model()->nq), qvel(env->model()->nv);
+  const int n_obs = env->observation_size(), n_act = env->action_size();
+  const sges::rl::PolicyNetwork linear(n_obs, n_act), mlp(n_obs, n_act, {64, 64});
+  const Eigen::VectorXd linear_theta = linear.InitialParameters(1), mlp_theta = mlp.InitialParameters(1);
+  const sges::rl::FilterSnapshot filter = sges::rl::FilterSnapshot::Identity(n_obs);
+  sges::rl::RolloutScratch scratch;
+  double bare_seconds = 0.0, linear_seconds = 0.0, mlp_seconds = 0.0;
+  std::int64_t steps = 0;
+  std::uint64_t seed = 0;
+  for (auto _ : state) {
+    sges::rl::RunningStat observed(n_obs);  // a training rollout's statistics, as the trainer keeps them
+    const Clock::time_point start = Clock::now();
+    const double t0 = ThreadCpuSeconds();
+    const sges::rl::EpisodeResult a = sges::rl::RunEpisode(*env, linear, linear_theta, filter, seed,
+                                                           env->max_episode_steps(), &observed, &scratch);
+    const double t1 = ThreadCpuSeconds();
+    const sges::rl::EpisodeResult b = sges::rl::RunEpisode(*env, mlp, mlp_theta, filter, seed,
+                                                           env->max_episode_steps(), &observed, &scratch);
+    const double t2 = ThreadCpuSeconds();
+    BareEpisode(*env, bare.get(), seed, static_cast<int>(a.steps), qpos, qvel);
+    const double t3 = ThreadCpuSeconds();
+    benchmark::DoNotOptimize(bare->qpos[0]);
+    benchmark::DoNotOptimize(observed.count());
+    if (a.steps != b.steps || a.total_return != b.total_return) {
+      state.SkipWithError("the linear and MLP episodes differ: the MLP's initial action is not 0");
+      return;
+    }
+    linear_seconds += t1 - t0;
+    mlp_seconds += t2 - t1;
+    bare_seconds += t3 - t2;
+    steps += a.steps;
+    ++seed;
+    state.SetIterationTime(Seconds(start, Clock::now()));
+  }
+  const double n = static_cast<double>(steps);
+  state.counters["bare_steps_per_s"] = n / bare_seconds;
+  state.counters["linear_steps_per_s"] = n / linear_seconds;
+  state.counters["mlp_steps_per_s"] = n / mlp_seconds;
+  state.counters["linear_ratio"] = bare_seconds / linear_seconds;
+  state.counters["mlp_ratio"] = bare_seconds / mlp_seconds;
+  state.counters["mlp_us_over_linear"] = 1e6 * (mlp_seconds - linear_seconds) / n;
+  state.counters["episode_len"] = n / static_cast<double>(state.iterations());
+  state.counters["mlp_parameters"] = mlp.parameter_count();
+}
+
+void BM_PolicyAct(benchmark::State& state, const std::string& name, std::vector<int> hidden) {
+  std::unique_ptr<MujocoEnv> env = MakeEnv(name);
+  const sges::rl::PolicyNetwork net(env->observation_size(), env->action_size(), std::move(hidden));
+  sges::Rng rng(7, sges::RngDomain::kUser);
+  Eigen::VectorXd theta(net.parameter_count()), z(net.observation_size()), action(net.action_size());
+  for (double& v : theta) v = 0.1 * rng.Normal();
+  for (double& v : z) v = rng.Normal();
+  sges::rl::PolicyScratch scratch;
+  for (auto _ : state) {
+    net.Act(theta, z, action, &scratch);
+    benchmark::DoNotOptimize(action.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["parameters"] = net.parameter_count();
+}
+
 // Runs `steps_per_thread` environment steps of zero-action episodes on each of `threads` threads.
 // Returns the wall time; adds the threads' CPU time to *cpu_seconds.
 double ParallelSeconds(const MujocoEnv& prototype, int threads, int steps_per_thread, std::uint64_t seed,
@@ -188,6 +266,16 @@ int RegisterAll() {
     benchmark::RegisterBenchmark(("BM_LinearPolicy/" + name).c_str(), BM_LinearPolicy, name)
         ->Unit(benchmark::kMillisecond)
         ->MinTime(0.5);
+    benchmark::RegisterBenchmark(("BM_PolicyVsBareStep/" + name).c_str(), BM_PolicyVsBareStep, name)
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(1.0);
+    for (const auto& [shape, hidden] : std::vector<std::pair<std::string, std::vector<int>>>{
+             {"linear", {}}, {"mlp64", {64}}, {"mlp64x64", {64, 64}}}) {
+      benchmark::RegisterBenchmark(("BM_PolicyAct/" + name + "/" + shape).c_str(), BM_PolicyAct, name, hidden)
+          ->Unit(benchmark::kMicrosecond)
+          ->MinTime(0.2);
+    }
     benchmark::RegisterBenchmark(("BM_TwoThreads/" + name).c_str(), BM_TwoThreads, name, task.parallel_steps)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime()
