@@ -53,7 +53,7 @@ Conventions shared by all commands:
 | [`sges list`](#sges-list) | lists the algorithms, functions and MuJoCo tasks, with their defaults |
 | [`sges run`](#sges-run) | minimises one benchmark function with one strategy |
 | [`sges compare`](#sges-compare) | runs the paper's black-box study: functions x algorithms x seeds |
-| [`sges train`](#sges-train) | trains a linear policy on a MuJoCo task |
+| [`sges train`](#sges-train) | trains a linear or MLP policy on a MuJoCo task |
 | [`sges eval`](#sges-eval) | replays a saved policy and prints its returns |
 
 ## sges
@@ -111,9 +111,10 @@ cat <<'EOF'
 
 ## sges train
 
-Trains a linear policy a = W ((s - mu) / sd) on a MuJoCo task (`--env`) with any of the strategies. The
-`--preset` sets the per-task eta, sigma, P, b, k, Tw, iteration cap and timestep budget; any flag given with
-a preset overrides that one setting, and flags whose help gives no default take the preset's value. The run
+Trains a linear policy a = W ((s - mu) / sd), or with `--hidden` an MLP ([policies.md](policies.md)), on a
+MuJoCo task (`--env`) with any of the strategies. The `--preset` sets the per-task eta, sigma, P, b, k, Tw,
+iteration cap and timestep budget; any flag given with a preset overrides that one setting, and flags whose
+help gives no default take the preset's value. The run
 directory (`--out`) holds `config.json`, `progress.csv`, `policy.json` and `checkpoint.ckpt`;
 `--resume DIR` continues it bit for bit, and a larger `--timesteps` or `--iterations` extends it. See
 [training.md](training.md) and [mujoco.md](mujoco.md).
