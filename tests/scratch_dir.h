@@ -29,4 +29,11 @@ inline std::filesystem::path ScratchDir(const std::string& prefix) {
   return it->second;
 }
 
+/// Returns ScratchDir(prefix)/name after removing whatever a previous test left there (it is not created).
+inline std::filesystem::path EmptyScratchDir(const std::string& prefix, const std::string& name) {
+  const std::filesystem::path dir = ScratchDir(prefix) / name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
 }  // namespace sges_test

@@ -30,11 +30,7 @@ namespace fs = std::filesystem;
 using sges_test::Outcome;
 using sges_test::Sges;
 
-fs::path TempDir(const std::string& name) {
-  auto dir = sges_test::ScratchDir("sges_compare_test") / name;
-  fs::remove_all(dir);
-  return dir;
-}
+fs::path TempDir(const std::string& name) { return sges_test::EmptyScratchDir("sges_compare_test", name); }
 
 // The tiny grid: 2 functions x 2 algorithms x 2 seeds, 2 candidate learning rates, 20 iterations per run.
 std::string TinyGrid(const fs::path& out, int threads, const std::string& funcs = "sphere,rastrigin") {

@@ -26,11 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path Dir(const std::string& name) {
-  const fs::path d = sges_test::ScratchDir("sges_resume") / name;
-  fs::remove_all(d);
-  return d;
-}
+fs::path Dir(const std::string& name) { return sges_test::EmptyScratchDir("sges_resume", name); }
 
 pid_t Spawn(const std::vector<std::string>& args) { return sges_test::SpawnSges(args); }
 using sges_test::Wait;

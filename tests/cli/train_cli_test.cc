@@ -28,11 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path Dir(const std::string& name) {
-  const fs::path d = sges_test::ScratchDir("sges_train") / name;
-  fs::remove_all(d);
-  return d;
-}
+fs::path Dir(const std::string& name) { return sges_test::EmptyScratchDir("sges_train", name); }
 
 pid_t Spawn(std::vector<std::string> args, const std::string& model_dir = SGES_MODEL_DIR_SOURCE) {
   return sges_test::SpawnSges(std::move(args), {{"SGES_MODEL_DIR", model_dir}});

@@ -32,8 +32,7 @@ class CmaesCli : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(CmaesCli, RunsAndItsConfigReRunsTheSameHistory) {
   const std::string algo = GetParam();
-  const auto dir = sges_test::ScratchDir("sges_cmaes_cli") / algo;
-  std::filesystem::remove_all(dir);
+  const auto dir = sges_test::EmptyScratchDir("sges_cmaes_cli", algo);
   std::filesystem::create_directories(dir);
   const std::string csv = (dir / "run.csv").string();
   Outcome o = Sges("run --algo " + algo +
@@ -66,8 +65,7 @@ std::string RosenbrockRun(const std::string& algo, const std::string& more) {
 }
 
 TEST(CmaesCliStop, MaxConditionEndsTheRunWithStatusZeroAndResumeLeavesItAsItIs) {
-  const auto dir = sges_test::ScratchDir("sges_cmaes_cli") / "stop";
-  std::filesystem::remove_all(dir);
+  const auto dir = sges_test::EmptyScratchDir("sges_cmaes_cli", "stop");
   Outcome o = Sges(RosenbrockRun("cmaes", "--budget 10000 --cmaes-max-cond 1e3 --out " + dir.string()));
   ASSERT_EQ(o.status, 0) << o.output;
   EXPECT_NE(o.output.find("termination=strategy_stopped"), std::string::npos) << o.output;
@@ -91,8 +89,7 @@ TEST(CmaesCliStop, MaxConditionEndsTheRunWithStatusZeroAndResumeLeavesItAsItIs) 
   EXPECT_EQ(o.status, 2) << o.output;
   EXPECT_NE(o.output.find("belongs to another run"), std::string::npos) << o.output;
   // With the stop off, the same run spends its budget, along the same path until the stop.
-  const auto off = sges_test::ScratchDir("sges_cmaes_cli") / "stop-off";
-  std::filesystem::remove_all(off);
+  const auto off = sges_test::EmptyScratchDir("sges_cmaes_cli", "stop-off");
   o = Sges(RosenbrockRun("cmaes", "--budget 10000 --cmaes-max-cond 0 --out " + off.string()));
   ASSERT_EQ(o.status, 0) << o.output;
   EXPECT_NE(o.output.find("termination=budget_exhausted"), std::string::npos) << o.output;
@@ -111,10 +108,8 @@ TEST(CmaesCliStop, MaxConditionEndsTheRunWithStatusZeroAndResumeLeavesItAsItIs) 
 // A run recorded before --cmaes-max-cond existed (no such key in its config.json nor in its checkpoint's
 // options) resumes, with the default limit.
 TEST(CmaesCliStop, RunRecordedWithoutTheKeyResumesWithTheDefault) {
-  const auto dir = sges_test::ScratchDir("sges_cmaes_cli") / "old";
-  const auto straight = sges_test::ScratchDir("sges_cmaes_cli") / "straight";
-  std::filesystem::remove_all(dir);
-  std::filesystem::remove_all(straight);
+  const auto dir = sges_test::EmptyScratchDir("sges_cmaes_cli", "old");
+  const auto straight = sges_test::EmptyScratchDir("sges_cmaes_cli", "straight");
   ASSERT_EQ(Sges(RosenbrockRun("cmaes", "--budget 3000 --out " + dir.string())).status, 0);
   nlohmann::json config = nlohmann::json::parse(sges_test::ReadFile(dir / "config.json"));
   ASSERT_EQ(config["options"].erase("cmaes-max-cond"), 1u);

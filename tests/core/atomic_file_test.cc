@@ -44,8 +44,7 @@ TEST(WriteFileAtomically, AFailureNamesTheFileAskedFor) {
 // WriteFileAtomically names them stay.
 TEST(RemoveStaleTemporaries, RemovesOnlyTheTemporariesOfDeadProcesses) {
   namespace fs = std::filesystem;
-  const fs::path dir = sges_test::ScratchDir("atomic_file_test") / "stale";
-  fs::remove_all(dir);
+  const fs::path dir = sges_test::EmptyScratchDir("atomic_file_test", "stale");
   fs::create_directories(dir / "sub");
   const std::string dead = std::to_string(sges_test::DeadPid());
   ASSERT_EQ(::kill(sges_test::DeadPid(), 0), -1);

@@ -16,11 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path Dir(const std::string& name) {
-  const fs::path dir = sges_test::ScratchDir("run_session_test") / name;
-  fs::remove_all(dir);
-  return dir;
-}
+fs::path Dir(const std::string& name) { return sges_test::EmptyScratchDir("run_session_test", name); }
 
 SessionOptions InDir(const fs::path& dir, int checkpoint_every = 0) {
   return {.command = "run",
