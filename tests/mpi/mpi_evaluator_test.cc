@@ -14,12 +14,12 @@
 #include <thread>
 #include <vector>
 
-#include "point_env.h"
+#include "point_training.h"
+#include "same_rows.h"
 #include "sges/driver.h"
 #include "sges/es/factories.h"
 #include "sges/mpi/mpi_context.h"
 #include "sges/problems/functions.h"
-#include "sges/rl/trainer.h"
 
 namespace sges::mpi {
 namespace {
@@ -115,48 +115,12 @@ TEST(MpiEvaluator, SameHistoryAndIterateAsSerialForOneAndTwoThreads) {
 
 // The RL objective's side data (episode results and observation statistics) reaches every rank.
 TEST(MpiEvaluator, TrainerGivesTheSameRowsWeightsAndFilterAsSerial) {
-  auto train = [](Evaluator& ev, Eigen::VectorXd* weights, Eigen::VectorXd* filter_mean) {
-    SgesOptions o;
-    o.es.seed = 3;
-    o.es.num_directions = 8;
-    o.es.num_elite = 4;
-    o.es.sigma = 0.1;
-    o.es.normalize_by_std = true;
-    o.es.normalization = Normalization::kExactNorm;
-    o.es.noise_table_size = NoiseTable::kBlockSize;
-    o.sampler.subspace_dim = 3;
-    o.sampler.warmup = 4;
-    o.step.kind = StepKind::kMomentum;
-    o.step.learning_rate = 0.05;
-    rl::TrainerOptions t;
-    t.seed = 11;
-    t.max_iterations = 15;
-    t.eval_every = 5;
-    t.eval_episodes = 6;
-    rl::Trainer trainer(std::make_unique<rl::testing::PointEnv>(), MakeSges(Eigen::VectorXd::Zero(8), o), t,
-                        &ev);
-    std::vector<rl::TrainRecord> rows;
-    while (!trainer.Done()) rows.push_back(trainer.Step());
-    *weights = trainer.strategy().current();
-    *filter_mean = trainer.filter().snapshot().mean;
-    return rows;
-  };
   SerialEvaluator serial;
   Eigen::VectorXd w1, m1, w2, m2;
-  const auto one = train(serial, &w1, &m1);
+  const auto one = rl::testing::TrainOnPoint(serial, 15, &w1, &m1);
   MpiEvaluator ev(MPI_COMM_WORLD, MpiEvaluatorOptions{.threads = 2});
-  const auto many = train(ev, &w2, &m2);
-  EXPECT_EQ(one.size(), many.size());
-  for (size_t i = 0; i < std::min(one.size(), many.size()); ++i) {
-    EXPECT_EQ(one[i].timesteps, many[i].timesteps) << i;
-    EXPECT_EQ(one[i].unstable_episodes, many[i].unstable_episodes) << i;
-    EXPECT_EQ(one[i].train_return_mean, many[i].train_return_mean) << i;
-    EXPECT_EQ(one[i].eval.episodes, many[i].eval.episodes) << i;
-    if (one[i].eval.episodes > 0) {
-      EXPECT_EQ(one[i].eval.mean, many[i].eval.mean) << i;
-    }
-    EXPECT_EQ(one[i].alpha, many[i].alpha) << i;
-  }
+  const auto many = rl::testing::TrainOnPoint(ev, 15, &w2, &m2);
+  rl::testing::ExpectSameRows(one, many);
   EXPECT_EQ(w1, w2);
   EXPECT_EQ(m1, m2);
 }

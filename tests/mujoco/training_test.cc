@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli/cli_support.h"
+#include "rl/same_rows.h"
 #include "scratch_dir.h"
 #include "sges/es/factories.h"
 #include "sges/mujoco/environments.h"
@@ -48,15 +49,7 @@ TEST(MujocoTraining, SameRunForOneAndTwoThreads) {
     Eigen::VectorXd w1, w2;
     const auto a = Train(env, 1, t, &w1);
     const auto b = Train(env, 2, t, &w2);
-    ASSERT_EQ(a.size(), b.size());
-    for (size_t i = 0; i < a.size(); ++i) {
-      EXPECT_EQ(a[i].timesteps, b[i].timesteps) << env;
-      EXPECT_EQ(a[i].train_return_mean, b[i].train_return_mean) << env;
-      EXPECT_EQ(a[i].eval.episodes, b[i].eval.episodes) << env;
-      if (a[i].eval.episodes > 0) {
-        EXPECT_EQ(a[i].eval.mean, b[i].eval.mean) << env;
-      }
-    }
+    rl::testing::ExpectSameRows(a, b, env);
     EXPECT_EQ(w1, w2) << env;
   }
 }

@@ -10,6 +10,8 @@
 
 #include "edited_state.h"
 #include "point_env.h"
+#include "point_training.h"
+#include "same_rows.h"
 #include "sges/cmaes/sep_cmaes.h"
 #include "sges/es/factories.h"
 #include "sges/rl/paper_options.h"
@@ -19,59 +21,25 @@ namespace {
 
 using testing::PointEnv;
 
-// The RL conventions of the authors' code (PaperSgesOptions) with settings for the 4 x 2 toy task.
-std::unique_ptr<GradientEs> RlSges(std::uint64_t seed) {
-  const RlPreset toy{"Point",
-                     /*learning_rate=*/0.05,
-                     /*sigma=*/0.1,
-                     /*num_directions=*/8,
-                     /*num_elite=*/4,
-                     /*subspace_dim=*/3,
-                     /*warmup=*/4,
-                     /*iterations=*/0,
-                     /*timesteps=*/0,
-                     false};
-  SgesOptions o = PaperSgesOptions(toy, seed);
-  o.es.noise_table_size = NoiseTable::kBlockSize;
-  return MakeSges(Eigen::VectorXd::Zero(8), o);
-}
-
-TrainerOptions Options(std::int64_t iterations) {
-  TrainerOptions t;
-  t.seed = 11;
-  t.max_iterations = iterations;
-  t.eval_every = 5;
-  t.eval_episodes = 6;
-  return t;
-}
+using testing::PointSges;
+using testing::PointTrainerOptions;
 
 std::vector<TrainRecord> Train(int threads, std::int64_t iterations, Eigen::VectorXd* weights = nullptr) {
   auto ev = MakeEvaluator(threads);
-  Trainer trainer(std::make_unique<PointEnv>(), RlSges(3), Options(iterations), ev.get());
-  std::vector<TrainRecord> rows;
-  while (!trainer.Done()) rows.push_back(trainer.Step());
-  if (weights) *weights = trainer.strategy().current();
-  return rows;
+  return testing::TrainOnPoint(*ev, iterations, weights);
 }
 
-void ExpectSameRows(const std::vector<TrainRecord>& a, const std::vector<TrainRecord>& b) {
-  ASSERT_EQ(a.size(), b.size());
-  for (size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a[i].timesteps, b[i].timesteps) << i;
-    EXPECT_EQ(a[i].train_return_mean, b[i].train_return_mean) << i;
-    EXPECT_EQ(a[i].eval.episodes, b[i].eval.episodes) << i;
-    if (a[i].eval.episodes > 0) {
-      EXPECT_EQ(a[i].eval.mean, b[i].eval.mean) << i;
-    }
-    EXPECT_EQ(a[i].alpha, b[i].alpha) << i;
-  }
+nlohmann::json SavedState(const Trainer& trainer) {
+  nlohmann::json state;
+  trainer.SaveState(&state);
+  return state;
 }
 
 TEST(Trainer, SameRunForOneAndTwoThreads) {
   Eigen::VectorXd w1, w2;
   const auto one = Train(1, 20, &w1);
   const auto two = Train(2, 20, &w2);
-  ExpectSameRows(one, two);
+  testing::ExpectSameRows(one, two);
   EXPECT_EQ(w1, w2);
 }
 
@@ -106,7 +74,7 @@ TEST(Trainer, StrategyStopReasonEndsTraining) {
     o.max_condition = max_condition;
     auto ev = MakeEvaluator(1);
     Trainer trainer(std::make_unique<PointEnv>(), std::make_unique<SepCmaes>(Eigen::VectorXd::Zero(8), o),
-                    Options(40), ev.get());
+                    PointTrainerOptions(40), ev.get());
     std::int64_t steps = 0;
     while (!trainer.Done()) {
       EXPECT_TRUE(trainer.StopReason().empty()) << "Done() missed the stop at " << steps;
@@ -157,8 +125,8 @@ class RefusesOnce : public Strategy {
 // trainer can go on: the next Step runs the iteration again.
 TEST(Trainer, ARefusedUpdateThrowsAndTrainingCanGoOn) {
   auto ev = MakeEvaluator(1);
-  Trainer trainer(std::make_unique<PointEnv>(), std::make_unique<RefusesOnce>(RlSges(3), 2), Options(4),
-                  ev.get());
+  Trainer trainer(std::make_unique<PointEnv>(), std::make_unique<RefusesOnce>(PointSges(3), 2),
+                  PointTrainerOptions(4), ev.get());
   trainer.Step();
   trainer.Step();
   try {
@@ -175,17 +143,15 @@ TEST(Trainer, ARefusedUpdateThrowsAndTrainingCanGoOn) {
 
 TEST(Trainer, SaveLoadContinuesIdentically) {
   auto ev = MakeEvaluator(2);
-  Trainer a(std::make_unique<PointEnv>(), RlSges(3), Options(12), ev.get());
-  for (int i = 0; i < 6; ++i) a.Step();
-  nlohmann::json state;
-  a.SaveState(&state);
-  Trainer b(std::make_unique<PointEnv>(), RlSges(3), Options(12), ev.get());
-  b.LoadState(nlohmann::json::parse(state.dump()));
+  const auto a = testing::MakePointTrainer(*ev, 12);
+  for (int i = 0; i < 6; ++i) a->Step();
+  const auto b = testing::MakePointTrainer(*ev, 12);
+  b->LoadState(nlohmann::json::parse(SavedState(*a).dump()));
   std::vector<TrainRecord> ra, rb;
-  while (!a.Done()) ra.push_back(a.Step());
-  while (!b.Done()) rb.push_back(b.Step());
-  ExpectSameRows(ra, rb);
-  EXPECT_EQ(a.strategy().current(), b.strategy().current());
+  while (!a->Done()) ra.push_back(a->Step());
+  while (!b->Done()) rb.push_back(b->Step());
+  testing::ExpectSameRows(ra, rb);
+  EXPECT_EQ(a->strategy().current(), b->strategy().current());
 }
 
 // Counters and statistics no run produces, edited into a saved state by hand, are refused naming the field
@@ -194,49 +160,48 @@ TEST(Trainer, LoadStateRefusesValuesNoRunProduces) {
   using sges::testing::Edited;
   using sges::testing::ExpectRefusedAndKept;
   auto ev = MakeEvaluator(1);
-  Trainer a(std::make_unique<PointEnv>(), RlSges(3), Options(12), ev.get());
-  for (int i = 0; i < 6; ++i) a.Step();
-  nlohmann::json saved;
-  a.SaveState(&saved);
-  Trainer b(std::make_unique<PointEnv>(), RlSges(3), Options(12), ev.get());
-  b.Step();
+  const auto a = testing::MakePointTrainer(*ev, 12);
+  for (int i = 0; i < 6; ++i) a->Step();
+  const nlohmann::json saved = SavedState(*a);
+  const auto b = testing::MakePointTrainer(*ev, 12);
+  b->Step();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  ExpectRefusedAndKept(b, Edited(saved, "/timesteps", -100), "Trainer: saved timesteps = -100 must be >= 0");
-  ExpectRefusedAndKept(b, Edited(saved, "/episodes", -1), "Trainer: saved episodes = -1 must be >= 0");
+  ExpectRefusedAndKept(*b, Edited(saved, "/timesteps", -100), "Trainer: saved timesteps = -100 must be >= 0");
+  ExpectRefusedAndKept(*b, Edited(saved, "/episodes", -1), "Trainer: saved episodes = -1 must be >= 0");
   const std::int64_t episodes = saved.at("episodes").get<std::int64_t>();
-  ExpectRefusedAndKept(b, Edited(saved, "/unstable", episodes + 1),
+  ExpectRefusedAndKept(*b, Edited(saved, "/unstable", episodes + 1),
                        "Trainer: saved unstable = " + std::to_string(episodes + 1) +
                            " must be in [0, episodes = " + std::to_string(episodes) + "]");
-  ExpectRefusedAndKept(b, Edited(saved, "/seconds", nan),
+  ExpectRefusedAndKept(*b, Edited(saved, "/seconds", nan),
                        "Trainer: saved seconds = nan must be a finite number");
-  ExpectRefusedAndKept(b, Edited(saved, "/seconds", -1.0), "Trainer: saved seconds = -1");
-  ExpectRefusedAndKept(b, Edited(saved, "/strategy/iteration", -5),
+  ExpectRefusedAndKept(*b, Edited(saved, "/seconds", -1.0), "Trainer: saved seconds = -1");
+  ExpectRefusedAndKept(*b, Edited(saved, "/strategy/iteration", -5),
                        "GradientEs: saved iteration = -5 must be >= 0");
-  ExpectRefusedAndKept(b, Edited(saved, "/strategy/sampler/alpha", nan),
+  ExpectRefusedAndKept(*b, Edited(saved, "/strategy/sampler/alpha", nan),
                        "saved alpha = nan must be in (0, 1)");
-  ExpectRefusedAndKept(b, Edited(saved, "/filter_stat/count", -1),
+  ExpectRefusedAndKept(*b, Edited(saved, "/filter_stat/count", -1),
                        "RunningStat: saved count = -1 must be >= 0");
-  ExpectRefusedAndKept(b, Edited(saved, "/filter_stat/m2/0", -2.0),
+  ExpectRefusedAndKept(*b, Edited(saved, "/filter_stat/m2/0", -2.0),
                        "RunningStat: saved m2[0] = -2 must be >= 0");
   ExpectRefusedAndKept(
-      b, Edited(saved, "/filter_stat/mean/2", nan),
+      *b, Edited(saved, "/filter_stat/mean/2", nan),
       "Trainer: saved filter_stat mean[2] = nan must be finite (a mean of finite observations)");
-  ExpectRefusedAndKept(b, Edited(saved, "/filter_stat/mean/0", -INFINITY),
+  ExpectRefusedAndKept(*b, Edited(saved, "/filter_stat/mean/0", -INFINITY),
                        "Trainer: saved filter_stat mean[0] = -inf must be finite");
-  ExpectRefusedAndKept(b, Edited(saved, "/filter_stat/m2/3", nan), "Trainer: saved filter_stat m2[3] = nan");
-  ExpectRefusedAndKept(b, Edited(saved, "/filter_snapshot/std/1", 0.0), "filter: std[1] = 0 must be > 0");
-  b.LoadState(Edited(saved, "/unstable", episodes));  // every episode unstable: possible
+  ExpectRefusedAndKept(*b, Edited(saved, "/filter_stat/m2/3", nan), "Trainer: saved filter_stat m2[3] = nan");
+  ExpectRefusedAndKept(*b, Edited(saved, "/filter_snapshot/std/1", 0.0), "filter: std[1] = 0 must be > 0");
+  b->LoadState(Edited(saved, "/unstable", episodes));  // every episode unstable: possible
   nlohmann::json back;
-  b.SaveState(&back);
+  b->SaveState(&back);
   EXPECT_EQ(back.at("unstable"), episodes);
-  b.LoadState(Edited(saved, "/filter_stat/m2/1", INFINITY));  // observations large enough to overflow m2
-  b.SaveState(&back);
+  b->LoadState(Edited(saved, "/filter_stat/m2/1", INFINITY));  // observations large enough to overflow m2
+  b->SaveState(&back);
   EXPECT_EQ(back.at("filter_stat").at("m2").at(1), INFINITY);
 }
 
 TEST(Trainer, PolicyJsonRoundTripsAndReplays) {
   auto ev = MakeEvaluator(1);
-  Trainer t(std::make_unique<PointEnv>(), RlSges(3), Options(8), ev.get());
+  Trainer t(std::make_unique<PointEnv>(), PointSges(3), PointTrainerOptions(8), ev.get());
   while (!t.Done()) t.Step();
   const nlohmann::json doc = nlohmann::json::parse(t.PolicyJson({{"algo", "sges"}}).dump());
   const Policy p = Policy::FromJson(doc);
@@ -302,10 +267,10 @@ TEST(Trainer, RejectsMismatchedStrategyAndOptions) {
   o.es.noise_table_size = NoiseTable::kBlockSize;
   o.sampler.subspace_dim = 2;
   o.sampler.warmup = 2;
-  EXPECT_THROW(
-      Trainer(std::make_unique<PointEnv>(), MakeSges(Eigen::VectorXd::Zero(9), o), Options(3), ev.get()),
-      std::invalid_argument);
-  EXPECT_THROW(Trainer(std::make_unique<PointEnv>(), RlSges(1), TrainerOptions{}, ev.get()),
+  EXPECT_THROW(Trainer(std::make_unique<PointEnv>(), MakeSges(Eigen::VectorXd::Zero(9), o),
+                       PointTrainerOptions(3), ev.get()),
+               std::invalid_argument);
+  EXPECT_THROW(Trainer(std::make_unique<PointEnv>(), PointSges(1), TrainerOptions{}, ev.get()),
                std::invalid_argument);
 }
 
