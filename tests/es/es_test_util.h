@@ -6,12 +6,11 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
-#include <functional>
-#include <stdexcept>
 #include <string>
 
 #include "sges/core/noise_table.h"
 #include "sges/es/direction_sampler.h"
+#include "throws.h"
 
 namespace sges::testing {
 
@@ -29,25 +28,8 @@ inline DirectionSet DrawSet(DirectionSampler& s, const NoiseTable& table, std::u
   return set;
 }
 
-/// Returns the message of the std::invalid_argument f throws; "" if f returns.
-inline std::string InvalidArgumentMessage(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return std::string(e.what());
-  }
-  return std::string();
-}
-
-/// Expects f to throw std::invalid_argument with exactly the message expected.
-inline void ExpectRefused(const std::function<void()>& f, const std::string& expected) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected '" << expected << "'";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), expected);
-  }
-}
+using sges_test::ExpectRefused;
+using sges_test::InvalidArgumentMessage;
 
 /// Expects every entry of the empirical second moment of the columns of eps to lie within 5 standard errors
 /// (estimated from the draws as sd(eps_i eps_j) / sqrt(m)) of sigma's; a names the case in messages.

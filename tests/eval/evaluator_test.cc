@@ -14,7 +14,9 @@
 #include <utility>
 #include <vector>
 
+#include "eval/confused_objective.h"
 #include "sges/problems/functions.h"
+#include "throws.h"
 
 namespace sges {
 namespace {
@@ -238,44 +240,24 @@ TEST(Evaluators, RejectValueSpansOfTheWrongSize) {
 
 // A scheduling cast in from an integer would silently act as kAdaptive.
 TEST(ThreadPoolEvaluator, SchedulingOutsideTheEnumIsRefusedNamingTheValue) {
-  try {
-    ThreadPoolEvaluator pool(2, static_cast<Scheduling>(6));
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "ThreadPoolEvaluator: scheduling = 6 is not a Scheduling (adaptive or parallel)");
-  }
+  sges_test::ExpectRefused([] { ThreadPoolEvaluator pool(2, static_cast<Scheduling>(6)); },
+                           "ThreadPoolEvaluator: scheduling = 6 is not a Scheduling (adaptive or parallel)");
   EXPECT_NO_THROW(ThreadPoolEvaluator(2, Scheduling::kParallel));
 }
 
 // An objective whose thread_safety() is no ThreadSafety would be run concurrently without clones, as kConst.
 TEST(Evaluators, RefuseAThreadSafetyOutsideTheEnum) {
-  class Confused final : public Objective {
-   public:
-    int dimension() const override { return 10; }
-    double Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const EvalKey&) const override {
-      return x.sum();
-    }
-    ThreadSafety thread_safety() const override { return static_cast<ThreadSafety>(3); }
-    std::string name() const override { return "confused"; }
-  };
-  const Confused f;
+  const testing::ConfusedObjective f(10);
   Batch b(10, 6);
   SerialEvaluator serial;
   ThreadPoolEvaluator pool(2);
   std::vector<double> values(6, -1.0);
   for (Evaluator* e : {static_cast<Evaluator*>(&serial), static_cast<Evaluator*>(&pool)}) {
-    try {
-      e->Evaluate(f, b.batch, values);
-      ADD_FAILURE() << "no exception";
-    } catch (const std::invalid_argument& error) {
-      EXPECT_NE(
-          std::string(error.what())
-              .find("Evaluate: thread_safety() = 3 of objective 'confused' is not a ThreadSafety (none or "
-                    "const)"),
-          std::string::npos)
-          << error.what();
-    }
+    const std::string why = sges_test::InvalidArgumentMessage([&] { e->Evaluate(f, b.batch, values); });
+    EXPECT_NE(why.find("Evaluate: thread_safety() = 3 of objective 'confused' is not a ThreadSafety (none or "
+                       "const)"),
+              std::string::npos)
+        << why;
   }
   EXPECT_EQ(values, std::vector<double>(6, -1.0));  // nothing evaluated
 }

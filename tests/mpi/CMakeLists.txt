@@ -5,7 +5,7 @@ if(NOT SGES_MPI_RUN)  # set in the top-level CMakeLists.txt
 endif()
 
 add_executable(sges_mpi_tests mpi_evaluator_test.cc)
-target_include_directories(sges_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../rl)
+target_include_directories(sges_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_CURRENT_SOURCE_DIR}/../rl)
 target_link_libraries(sges_mpi_tests PRIVATE sges::mpi GTest::gtest sges_warnings)
 add_test(NAME mpi.evaluator.np1 COMMAND ${SGES_MPI_RUN} -np 1 $<TARGET_FILE:sges_mpi_tests>)
 add_test(NAME mpi.evaluator.np2 COMMAND ${SGES_MPI_RUN} -np 2 $<TARGET_FILE:sges_mpi_tests>)

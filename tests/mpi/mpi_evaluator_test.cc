@@ -14,12 +14,14 @@
 #include <thread>
 #include <vector>
 
+#include "eval/confused_objective.h"
 #include "point_training.h"
 #include "same_rows.h"
 #include "sges/driver.h"
 #include "sges/es/factories.h"
 #include "sges/mpi/mpi_context.h"
 #include "sges/problems/functions.h"
+#include "throws.h"
 
 namespace sges::mpi {
 namespace {
@@ -71,29 +73,15 @@ TEST(MpiEvaluator, RejectsZeroThreads) {
 
 // Every rank refuses an objective whose thread_safety() is no ThreadSafety before any message is sent.
 TEST(MpiEvaluator, RefusesAThreadSafetyOutsideTheEnumOnEveryRank) {
-  class Confused final : public Objective {
-   public:
-    int dimension() const override { return 20; }
-    double Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const EvalKey&) const override {
-      return x.sum();
-    }
-    ThreadSafety thread_safety() const override { return static_cast<ThreadSafety>(3); }
-    std::string name() const override { return "confused"; }
-  };
-  const Confused f;
+  const testing::ConfusedObjective f(20);
   auto strategy = Sphere20Sges(5);
   const CandidateBatch& batch = strategy->Ask();
   std::vector<double> values(static_cast<size_t>(batch.size()));
   MpiEvaluator ev(MPI_COMM_WORLD, MpiEvaluatorOptions{.threads = 2});
-  try {
-    ev.Evaluate(f, batch, values);
-    ADD_FAILURE() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(
-        std::string(e.what()),
-        "MpiEvaluator::Evaluate: thread_safety() = 3 of objective 'confused' is not a ThreadSafety (none or "
-        "const)");
-  }
+  sges_test::ExpectRefused(
+      [&] { ev.Evaluate(f, batch, values); },
+      "MpiEvaluator::Evaluate: thread_safety() = 3 of objective 'confused' is not a ThreadSafety (none or "
+      "const)");
   auto sphere = MakeBenchmarkFunction("sphere", 20);
   EXPECT_NO_THROW(ev.Evaluate(*sphere, batch, values));  // the evaluator is still usable
 }

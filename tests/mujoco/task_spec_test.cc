@@ -12,6 +12,7 @@
 
 #include "mujoco_test_support.h"
 #include "sges/mujoco/gym_tasks.h"
+#include "throws.h"
 
 namespace sges::mujoco {
 namespace {
@@ -169,15 +170,10 @@ TEST_F(TaskSpecTest, ASpecThatDoesNotFitItsModelIsRefusedNamingTheTaskAndField) 
 TEST_F(TaskSpecTest, TheGymSpecsAreFoundByNameAndAnUnknownNameIsRefused) {
   ASSERT_EQ(GymTaskSpecs().size(), 6u);
   for (const TaskSpec& spec : GymTaskSpecs()) EXPECT_EQ(&GymTaskSpec(spec.name), &spec);
-  try {
-    GymTaskSpec("Pendulum-v0");
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(
-        std::string(e.what()),
-        "GymTaskSpec: unknown task 'Pendulum-v0' (valid: HalfCheetah-v2, Swimmer-v2, Ant-v2, Humanoid-v2, "
-        "Hopper-v2, Walker2d-v2)");
-  }
+  sges_test::ExpectRefused(
+      [] { GymTaskSpec("Pendulum-v0"); },
+      "GymTaskSpec: unknown task 'Pendulum-v0' (valid: HalfCheetah-v2, Swimmer-v2, Ant-v2, Humanoid-v2, "
+      "Hopper-v2, Walker2d-v2)");
 }
 
 }  // namespace
