@@ -9,6 +9,14 @@
 
 namespace sges::testing {
 
+/// Returns the state object.SaveState writes.
+template <typename T>
+nlohmann::json SavedState(const T& object) {
+  nlohmann::json state;
+  object.SaveState(&state);
+  return state;
+}
+
 /// Returns state with the field at pointer (a JSON pointer such as "/sampler/alpha") set to value.
 inline nlohmann::json Edited(nlohmann::json state, const std::string& pointer, const nlohmann::json& value) {
   state[nlohmann::json::json_pointer(pointer)] = value;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -22,18 +23,22 @@
 namespace sges {
 namespace {
 
+using testing::AbsX0;
+using testing::AbsX0Options;
+using testing::Edited;
+using testing::ExpectRefusedAndKept;
 using testing::ExpectSameBaseState;
+using testing::ExpectSameCandidatesFor;
+using testing::ExpectSameHistory;
+using testing::Iterate;
 using testing::LinearObjective;
+using testing::ReplaceBest;
 using testing::RunOn;
 using testing::SameCandidates;
+using testing::SavedState;
+using testing::SeededOptions;
+using testing::SigmaTrace;
 using testing::Values;
-
-CmaesOptions Options(std::uint64_t seed, double sigma0) {
-  CmaesOptions o;
-  o.seed = seed;
-  o.sigma0 = sigma0;
-  return o;
-}
 
 TEST(Cmaes, DefaultParametersAreTheTutorials) {
   const int n = 10;
@@ -83,7 +88,7 @@ TEST(Cmaes, EigendecompositionGapIsLambdaOverLearningRatesOverTenN) {
 
 TEST(Cmaes, DecomposesOnlyEveryEigenGapIterations) {
   const int n = 10;
-  Cmaes cma(Eigen::VectorXd::Constant(n, 1.0), Options(1, 0.3));  // gap 2.82: every 3rd iteration
+  Cmaes cma(Eigen::VectorXd::Constant(n, 1.0), SeededOptions(1, 0.3));  // gap 2.82: every 3rd iteration
   Sphere f(n);
   Eigen::MatrixXd b_before = cma.eigenvectors();
   for (int t = 1; t <= 30; ++t) {
@@ -98,7 +103,7 @@ TEST(Cmaes, DecomposesOnlyEveryEigenGapIterations) {
 
 TEST(Cmaes, ConvergesOnSphereInDimension20) {
   const int n = 20;
-  Cmaes cma(InitialPoint(2016, n), Options(2016, 0.5));
+  Cmaes cma(InitialPoint(2016, n), SeededOptions(2016, 0.5));
   Sphere f(n);
   const RunResult r = RunOn(cma, f, 4'000);
   std::printf("sphere n=20, lambda=12, 4000 evaluations: final loss %.3g\n", r.final_loss);
@@ -108,7 +113,7 @@ TEST(Cmaes, ConvergesOnSphereInDimension20) {
 
 TEST(Cmaes, ConvergesOnRosenbrockInDimension10) {
   const int n = 10;
-  Cmaes cma(InitialPoint(2016, n), Options(2016, 0.5));
+  Cmaes cma(InitialPoint(2016, n), SeededOptions(2016, 0.5));
   Rosenbrock f(n);
   const RunResult r = RunOn(cma, f, 6'000);
   std::printf("rosenbrock n=10, lambda=10, 6000 evaluations: final loss %.3g, |x - 1| = %.3g\n", r.final_loss,
@@ -119,7 +124,7 @@ TEST(Cmaes, ConvergesOnRosenbrockInDimension10) {
 
 TEST(Cmaes, CovarianceStaysSymmetricPositiveDefinite) {
   const int n = 10;
-  Cmaes cma(InitialPoint(7, n), Options(7, 0.5));
+  Cmaes cma(InitialPoint(7, n), SeededOptions(7, 0.5));
   Rosenbrock f(n);
   double min_ratio = std::numeric_limits<double>::infinity();
   for (int t = 1; t <= 400; ++t) {
@@ -147,8 +152,8 @@ TEST(Cmaes, CovarianceStaysSymmetricPositiveDefinite) {
 // number 68) on |x_0|. Rounding alone makes C indefinite only near condition number 1e16, so the check
 // stops at 1e12: up to there the smallest eigenvalue must stay positive.
 TEST(Cmaes, DefaultEigenGapKeepsTheCovariancePositiveDefiniteWhenLambdaExceedsN) {
-  const FunctionObjective f(3, [](const Eigen::Ref<const Eigen::VectorXd>& x) { return std::abs(x[0]); });
-  CmaesOptions o = Options(1, 1.0);
+  const FunctionObjective& f = AbsX0();
+  CmaesOptions o = SeededOptions(1, 1.0);
   o.population = 20;
   Cmaes cma(Eigen::VectorXd::Zero(3), o);
   double condition = 1.0;
@@ -165,20 +170,8 @@ TEST(Cmaes, DefaultEigenGapKeepsTheCovariancePositiveDefiniteWhenLambdaExceedsN)
               condition, t);
 }
 
-// f = |x_0| in dimension 3 (seed 1, sigma0 1, lambda 20, a decomposition every iteration): C's condition
-// number about doubles every iteration, and past ~1e16 rounding turns C indefinite.
-const FunctionObjective& AbsX0() {
-  static const FunctionObjective f(3,
-                                   [](const Eigen::Ref<const Eigen::VectorXd>& x) { return std::abs(x[0]); });
-  return f;
-}
-
-CmaesOptions AbsX0Options(double max_condition) {
-  CmaesOptions o = Options(1, 1.0);
-  o.population = 20;
-  o.max_condition = max_condition;
-  return o;
-}
+// On AbsX0 (seed 1, sigma0 1, lambda 20, a decomposition every iteration) C's condition number about
+// doubles every iteration, and past ~1e16 rounding turns C indefinite.
 
 // The condition number after each iteration of an |x_0| run without the stop (entry t: after t iterations).
 std::vector<double> AbsX0Conditions(int iterations) {
@@ -246,10 +239,9 @@ TEST(Cmaes, TheStopSurvivesSaveAndLoad) {
   const double limit = 1e14;
   Cmaes straight(Eigen::VectorXd::Zero(3), AbsX0Options(limit));
   Cmaes first(Eigen::VectorXd::Zero(3), AbsX0Options(limit));
-  for (int t = 0; t < 30; ++t) first.Tell(Values(first.Ask(), AbsX0()));
+  Iterate(first, AbsX0(), 30);
   ASSERT_EQ(first.StopReason(), "");
-  nlohmann::json state;
-  first.SaveState(&state);
+  nlohmann::json state = SavedState(first);
   // No field of its own: the model is what it was before the stop existed (C, B, D and the counters).
   std::vector<std::string> keys;
   for (const auto& [key, value] : state.at("model").items()) keys.push_back(key);
@@ -286,13 +278,8 @@ TEST(Cmaes, TheStopSurvivesSaveAndLoad) {
 
 TEST(Cmaes, StepSizeGrowsOnALinearFunction) {
   const int n = 10;
-  Cmaes cma(Eigen::VectorXd::Zero(n), Options(3, 1e-3));
-  const FunctionObjective f = LinearObjective(n);
-  std::vector<double> sigma = {cma.sigma()};
-  for (int t = 0; t < 60; ++t) {
-    cma.Tell(Values(cma.Ask(), f));
-    sigma.push_back(cma.sigma());
-  }
+  Cmaes cma(Eigen::VectorXd::Zero(n), SeededOptions(3, 1e-3));
+  const std::vector<double> sigma = SigmaTrace(cma, LinearObjective(n), 60);
   std::printf("linear n=10: sigma after 10, 30, 60 iterations: %.3g %.3g %.3g\n", sigma[10], sigma[30],
               sigma[60]);
   EXPECT_GT(sigma[10], sigma[0]);
@@ -304,24 +291,17 @@ TEST(Cmaes, StepSizeGrowsOnALinearFunction) {
 TEST(Cmaes, NonFiniteValuesAreRankedWorst) {
   const int n = 6;
   Sphere f(n);
-  Cmaes with_nan(InitialPoint(5, n), Options(5, 0.3));
-  Cmaes with_huge(InitialPoint(5, n), Options(5, 0.3));
+  Cmaes with_nan(InitialPoint(5, n), SeededOptions(5, 0.3));
+  Cmaes with_huge(InitialPoint(5, n), SeededOptions(5, 0.3));
   for (int t = 0; t < 15; ++t) {
     const CandidateBatch& a = with_nan.Ask();
     const CandidateBatch& b = with_huge.Ask();
     ASSERT_TRUE(SameCandidates(a, b));
     std::vector<double> va = Values(a, f), vb = va;
     // The three best candidates become NaN, +inf and -inf (all worst) in one run and 1e300 in the other.
-    std::vector<int> idx(va.size());
-    std::iota(idx.begin(), idx.end(), 0);
-    std::sort(idx.begin(), idx.end(), [&](int i, int j) { return va[i] < va[j]; });
-    std::sort(idx.begin(), idx.begin() + 3);
-    const double bad[3] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
-                           -std::numeric_limits<double>::infinity()};
-    for (int k = 0; k < 3; ++k) {
-      va[idx[k]] = bad[k];
-      vb[idx[k]] = 1e300;
-    }
+    ReplaceBest({std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                 -std::numeric_limits<double>::infinity()},
+                &va, &vb);
     with_nan.Tell(va);
     with_huge.Tell(vb);
     ExpectSameBaseState(with_nan, with_huge);
@@ -331,9 +311,9 @@ TEST(Cmaes, NonFiniteValuesAreRankedWorst) {
 
 TEST(Cmaes, AllNonFiniteValuesLeaveTheDistributionAsItIs) {
   const int n = 5;
-  Cmaes cma(InitialPoint(9, n), Options(9, 0.3));
+  Cmaes cma(InitialPoint(9, n), SeededOptions(9, 0.3));
   Sphere f(n);
-  for (int t = 0; t < 4; ++t) cma.Tell(Values(cma.Ask(), f));
+  Iterate(cma, f, 4);
   const Eigen::VectorXd mean = cma.current();
   const Eigen::MatrixXd c = cma.covariance();
   const double sigma = cma.sigma();
@@ -347,7 +327,7 @@ TEST(Cmaes, AllNonFiniteValuesLeaveTheDistributionAsItIs) {
 
 TEST(Cmaes, SkipPolicyRunsThroughNanRegions) {
   const int n = 8;
-  Cmaes cma(Eigen::VectorXd::Constant(n, 3.0), Options(11, 0.5));
+  Cmaes cma(Eigen::VectorXd::Constant(n, 3.0), SeededOptions(11, 0.5));
   // NaN wherever x_0 > 3.5: the driver passes the NaN values on, and the strategy must rank them worst.
   FunctionObjective f(n, [](const Eigen::Ref<const Eigen::VectorXd>& x) {
     return x[0] > 3.5 ? std::numeric_limits<double>::quiet_NaN() : x.squaredNorm();
@@ -416,7 +396,7 @@ TEST(Cmaes, InvalidOptionsThrowNamingTheField) {
 TEST(Cmaes, SmallestPopulationsAndDimensionOneWork) {
   for (int n : {1, 3}) {
     for (int lambda : {2, 3}) {
-      CmaesOptions o = Options(4, 0.5);
+      CmaesOptions o = SeededOptions(4, 0.5);
       o.population = lambda;
       Cmaes cma(Eigen::VectorXd::Constant(n, 2.0), o);
       Sphere f(n);
@@ -429,7 +409,7 @@ TEST(Cmaes, SmallestPopulationsAndDimensionOneWork) {
 }
 
 TEST(Cmaes, AskTellContract) {
-  Cmaes cma(Eigen::VectorXd::Zero(4), Options(1, 0.5));
+  Cmaes cma(Eigen::VectorXd::Zero(4), SeededOptions(1, 0.5));
   EXPECT_THROW(cma.Tell(std::vector<double>(cma.parameters().lambda, 1.0)), std::logic_error);
   const CandidateBatch& a = cma.Ask();
   EXPECT_EQ(a.size(), cma.parameters().lambda);
@@ -452,13 +432,11 @@ TEST(Cmaes, AskTellContract) {
 TEST(Cmaes, SameSeedGivesTheSameHistory) {
   const int n = 12;
   Rosenbrock f(n);
-  Cmaes a(InitialPoint(42, n), Options(42, 0.4));
-  Cmaes b(InitialPoint(42, n), Options(42, 0.4));
-  Cmaes c(InitialPoint(42, n), Options(43, 0.4));
+  Cmaes a(InitialPoint(42, n), SeededOptions(42, 0.4));
+  Cmaes b(InitialPoint(42, n), SeededOptions(42, 0.4));
+  Cmaes c(InitialPoint(42, n), SeededOptions(43, 0.4));
   const RunResult ra = RunOn(a, f, 3'000), rb = RunOn(b, f, 3'000), rc = RunOn(c, f, 3'000);
-  ASSERT_EQ(ra.history.size(), rb.history.size());
-  for (size_t i = 0; i < ra.history.size(); ++i)
-    EXPECT_TRUE(ra.history[i].SameAs(rb.history[i])) << "row " << i;
+  ExpectSameHistory(ra, rb);
   EXPECT_TRUE(ra.final_x == rb.final_x);
   EXPECT_TRUE(a.covariance() == b.covariance());
   EXPECT_FALSE(ra.final_x == rc.final_x);
@@ -467,18 +445,12 @@ TEST(Cmaes, SameSeedGivesTheSameHistory) {
 TEST(Cmaes, ThreadsDoNotChangeTheHistory) {
   const int n = 300;  // two row blocks of B D and five panels of C
   Sphere f(n);
-  CmaesOptions o = Options(8, 0.5);
+  CmaesOptions o = SeededOptions(8, 0.5);
   o.eigen_gap = 4.0;
   Cmaes one(InitialPoint(8, n), o);
   o.threads = 2;
   Cmaes two(InitialPoint(8, n), o);
-  for (int t = 0; t < 12; ++t) {
-    const CandidateBatch& a = one.Ask();
-    const CandidateBatch& b = two.Ask();
-    ASSERT_TRUE(SameCandidates(a, b)) << "iteration " << t;
-    one.Tell(Values(a, f));
-    two.Tell(Values(b, f));
-  }
+  ExpectSameCandidatesFor(one, two, f, 12);
   EXPECT_EQ(one.eigen_count(), 3);
   ExpectSameBaseState(one, two);
   EXPECT_TRUE(one.covariance() == two.covariance());
@@ -487,7 +459,7 @@ TEST(Cmaes, ThreadsDoNotChangeTheHistory) {
 TEST(Cmaes, SaveAndLoadMidRunContinuesBitIdentically) {
   const int n = 8;
   Rosenbrock f(n);
-  const CmaesOptions o = Options(77, 0.4);
+  const CmaesOptions o = SeededOptions(77, 0.4);
   Cmaes straight(InitialPoint(77, n), o);
   Cmaes first(InitialPoint(77, n), o);
   // At least 14 iterations, stopping between two decompositions.
@@ -497,19 +469,10 @@ TEST(Cmaes, SaveAndLoadMidRunContinuesBitIdentically) {
   }
   ASSERT_GT(first.eigen_count(), 0);
   ASSERT_NE(first.eigen_iteration(), first.iteration());  // mid-gap: B and D are stale, C is not
-  nlohmann::json state;
-  first.SaveState(&state);
-  const nlohmann::json reread = nlohmann::json::parse(state.dump());
   Cmaes resumed(Eigen::VectorXd::Zero(n), o);
-  resumed.LoadState(reread);
+  resumed.LoadState(nlohmann::json::parse(SavedState(first).dump()));
   ExpectSameBaseState(straight, resumed);
-  for (int t = 0; t < 40; ++t) {
-    const CandidateBatch& a = straight.Ask();
-    const CandidateBatch& b = resumed.Ask();
-    ASSERT_TRUE(SameCandidates(a, b)) << "iteration " << straight.iteration();
-    straight.Tell(Values(a, f));
-    resumed.Tell(Values(b, f));
-  }
+  ExpectSameCandidatesFor(straight, resumed, f, 40);
   ExpectSameBaseState(straight, resumed);
   EXPECT_TRUE(straight.covariance() == resumed.covariance());
   EXPECT_TRUE(straight.eigenvectors() == resumed.eigenvectors());
@@ -517,31 +480,34 @@ TEST(Cmaes, SaveAndLoadMidRunContinuesBitIdentically) {
 }
 
 TEST(Cmaes, LoadStateRejectsAnotherRun) {
-  Cmaes a(Eigen::VectorXd::Zero(5), Options(1, 0.5));
-  nlohmann::json state;
-  a.SaveState(&state);
-  EXPECT_THROW(Cmaes(Eigen::VectorXd::Zero(5), Options(2, 0.5)).LoadState(state), std::invalid_argument);
-  EXPECT_THROW(Cmaes(Eigen::VectorXd::Zero(6), Options(1, 0.5)).LoadState(state), std::invalid_argument);
-  CmaesOptions bigger = Options(1, 0.5);
+  nlohmann::json state = SavedState(Cmaes(Eigen::VectorXd::Zero(5), SeededOptions(1, 0.5)));
+  EXPECT_THROW(Cmaes(Eigen::VectorXd::Zero(5), SeededOptions(2, 0.5)).LoadState(state),
+               std::invalid_argument);
+  EXPECT_THROW(Cmaes(Eigen::VectorXd::Zero(6), SeededOptions(1, 0.5)).LoadState(state),
+               std::invalid_argument);
+  CmaesOptions bigger = SeededOptions(1, 0.5);
   bigger.population = 20;
   EXPECT_THROW(Cmaes(Eigen::VectorXd::Zero(5), bigger).LoadState(state), std::invalid_argument);
   state["mean"] = std::vector<double>(4, 0.0);
-  EXPECT_THROW(Cmaes(Eigen::VectorXd::Zero(5), Options(1, 0.5)).LoadState(state), std::invalid_argument);
+  EXPECT_THROW(Cmaes(Eigen::VectorXd::Zero(5), SeededOptions(1, 0.5)).LoadState(state),
+               std::invalid_argument);
 }
 
 // A state edited by hand to hold a value no run produces is refused naming the field and value, and the
 // strategy stays as it was; an infinite sigma, which a run on an objective unbounded below reaches, loads.
+// A run of 30 iterations on the 5-dimensional Sphere, its model decomposed more than once, for the LoadState
+// tests to edit the state of.
+std::unique_ptr<Cmaes> SphereRunOfThirtyIterations() {
+  auto a = std::make_unique<Cmaes>(InitialPoint(3, 5), SeededOptions(1, 0.5));
+  Iterate(*a, Sphere(5), 30);
+  EXPECT_GT(a->eigen_count(), 1);
+  return a;
+}
+
 TEST(Cmaes, LoadStateRefusesValuesNoRunProduces) {
-  using testing::Edited;
-  using testing::ExpectRefusedAndKept;
-  const Sphere f(5);
-  Cmaes a(InitialPoint(3, 5), Options(1, 0.5));
-  for (int t = 0; t < 30; ++t) a.Tell(Values(a.Ask(), f));
-  ASSERT_GT(a.eigen_count(), 0);
-  nlohmann::json saved;
-  a.SaveState(&saved);
-  Cmaes b(Eigen::VectorXd::Zero(5), Options(1, 0.5));
-  for (int t = 0; t < 2; ++t) b.Tell(Values(b.Ask(), f));
+  const nlohmann::json saved = SavedState(*SphereRunOfThirtyIterations());
+  Cmaes b(Eigen::VectorXd::Zero(5), SeededOptions(1, 0.5));
+  Iterate(b, Sphere(5), 2);  // differs from the saved state
   const double nan = std::numeric_limits<double>::quiet_NaN();
   ExpectRefusedAndKept(b, Edited(saved, "/iteration", -5), "Cmaes: saved iteration = -5 must be >= 0");
   ExpectRefusedAndKept(
@@ -562,10 +528,7 @@ TEST(Cmaes, LoadStateRefusesValuesNoRunProduces) {
                        "Cmaes: state field 'p_c' has 6 entries, expected 5");
   b.LoadState(Edited(saved, "/sigma", std::numeric_limits<double>::infinity()));
   EXPECT_TRUE(std::isinf(b.sigma()));
-  Cmaes fresh(Eigen::VectorXd::Zero(5), Options(1, 0.5));
-  nlohmann::json start;
-  fresh.SaveState(&start);
-  b.LoadState(start);  // iteration 0, C = I
+  b.LoadState(SavedState(Cmaes(Eigen::VectorXd::Zero(5), SeededOptions(1, 0.5))));  // iteration 0, C = I
   EXPECT_EQ(b.iteration(), 0);
 }
 
@@ -573,16 +536,10 @@ TEST(Cmaes, LoadStateRefusesValuesNoRunProduces) {
 // field and value, the strategy left as it was. C's entries and the mean are not checked (a run reaches a
 // negative diagonal, infinite entries and a NaN mean), nor their sizes beyond what the format fixes.
 TEST(Cmaes, LoadStateRefusesModelValuesNoRunProduces) {
-  using testing::Edited;
-  using testing::ExpectRefusedAndKept;
-  const Sphere f(5);
-  Cmaes a(InitialPoint(3, 5), Options(1, 0.5));
-  for (int t = 0; t < 30; ++t) a.Tell(Values(a.Ask(), f));
-  ASSERT_GT(a.eigen_count(), 1);
-  nlohmann::json saved;
-  a.SaveState(&saved);
-  Cmaes b(Eigen::VectorXd::Zero(5), Options(1, 0.5));
-  for (int t = 0; t < 2; ++t) b.Tell(Values(b.Ask(), f));
+  const auto a = SphereRunOfThirtyIterations();
+  const nlohmann::json saved = SavedState(*a);
+  Cmaes b(Eigen::VectorXd::Zero(5), SeededOptions(1, 0.5));
+  Iterate(b, Sphere(5), 2);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   ExpectRefusedAndKept(
@@ -599,15 +556,13 @@ TEST(Cmaes, LoadStateRefusesModelValuesNoRunProduces) {
                        "Cmaes: state field 'b' has 20 entries, expected 25");
   ExpectRefusedAndKept(b, Edited(saved, "/model/eigen_iteration", 31),
                        "Cmaes: saved eigen_iteration = 31 must be <= iteration = 30");
-  const std::int64_t last = a.eigen_iteration();
+  const std::int64_t last = a->eigen_iteration();
   ExpectRefusedAndKept(
       b, Edited(saved, "/model/eigen_count", last + 1),
       "Cmaes: saved eigen_count = " + Str(last + 1) + " must be <= eigen_iteration = " + Str(last));
   ExpectRefusedAndKept(b, Edited(saved, "/model/b_is_identity", true),
-                       "Cmaes: saved b_is_identity = true with eigen_count = " + Str(a.eigen_count()));
-  Cmaes fresh(Eigen::VectorXd::Zero(5), Options(1, 0.5));
-  nlohmann::json start;
-  fresh.SaveState(&start);
+                       "Cmaes: saved b_is_identity = true with eigen_count = " + Str(a->eigen_count()));
+  const nlohmann::json start = SavedState(Cmaes(Eigen::VectorXd::Zero(5), SeededOptions(1, 0.5)));
   std::vector<double> identity(25, 0.0);
   for (int i = 0; i < 5; ++i) identity[6 * i] = 1.0;
   ExpectRefusedAndKept(b, Edited(Edited(start, "/model/b_is_identity", false), "/model/b", identity),
@@ -635,20 +590,12 @@ TEST(Cmaes, LoadStateRefusesModelValuesNoRunProduces) {
 // overflows (after about 53000 iterations, 0.3 s). Such states are saved as they are and must load again, and
 // continue bit for bit.
 TEST(Cmaes, CovarianceTurnsIndefiniteThenInfiniteOnAPlainObjectiveAndTheStateLoads) {
-  const FunctionObjective f(3, [](const Eigen::Ref<const Eigen::VectorXd>& x) { return std::abs(x[0]); });
-  Cmaes a(Eigen::VectorXd::Zero(3), Options(1, 1.0));
+  const FunctionObjective& f = AbsX0();
+  Cmaes a(Eigen::VectorXd::Zero(3), SeededOptions(1, 1.0));
   auto expect_loads_and_continues = [&] {
-    nlohmann::json state;
-    a.SaveState(&state);
-    Cmaes b(Eigen::VectorXd::Zero(3), Options(1, 1.0));
-    b.LoadState(nlohmann::json::from_cbor(nlohmann::json::to_cbor(state)));
-    for (int t = 0; t < 20; ++t) {
-      const CandidateBatch& ca = a.Ask();
-      const CandidateBatch& cb = b.Ask();
-      ASSERT_TRUE(SameCandidates(ca, cb));
-      a.Tell(Values(ca, f));
-      b.Tell(Values(cb, f));
-    }
+    Cmaes b(Eigen::VectorXd::Zero(3), SeededOptions(1, 1.0));
+    b.LoadState(nlohmann::json::from_cbor(nlohmann::json::to_cbor(SavedState(a))));
+    ExpectSameCandidatesFor(a, b, f, 20);
     ExpectSameBaseState(a, b);
   };
   while (a.iteration() < 1000 && !(a.covariance().diagonal().minCoeff() < 0.0)) a.Tell(Values(a.Ask(), f));
@@ -667,13 +614,11 @@ TEST(Cmaes, CovarianceTurnsIndefiniteThenInfiniteOnAPlainObjectiveAndTheStateLoa
 // as it is and must load again (resuming a run that ended so must not fail).
 TEST(Cmaes, StepSizeOverflowsOnAnUnboundedObjectiveAndTheStateLoads) {
   const FunctionObjective f = LinearObjective(3);
-  Cmaes a(Eigen::VectorXd::Zero(3), Options(2, 1.0));
+  Cmaes a(Eigen::VectorXd::Zero(3), SeededOptions(2, 1.0));
   for (int t = 0; t < 100000 && std::isfinite(a.sigma()); ++t) a.Tell(Values(a.Ask(), f));
   ASSERT_TRUE(std::isinf(a.sigma()));
-  nlohmann::json state;
-  a.SaveState(&state);
-  Cmaes b(Eigen::VectorXd::Zero(3), Options(2, 1.0));
-  b.LoadState(nlohmann::json::from_cbor(nlohmann::json::to_cbor(state)));
+  Cmaes b(Eigen::VectorXd::Zero(3), SeededOptions(2, 1.0));
+  b.LoadState(nlohmann::json::from_cbor(nlohmann::json::to_cbor(SavedState(a))));
   EXPECT_EQ(b.iteration(), a.iteration());
 }
 
@@ -681,12 +626,11 @@ TEST(Cmaes, StepSizeOverflowsOnAnUnboundedObjectiveAndTheStateLoads) {
 // was, and the json exception comes out as an invalid_argument.
 TEST(Cmaes, FailedLoadStateLeavesTheStrategyAsItWas) {
   const Sphere f(5);
-  Cmaes a(InitialPoint(3, 5), Options(1, 0.5));
-  for (int t = 0; t < 5; ++t) a.Tell(Values(a.Ask(), f));
-  nlohmann::json state, before, after;
-  a.SaveState(&state);
+  Cmaes a(InitialPoint(3, 5), SeededOptions(1, 0.5));
+  Iterate(a, f, 5);
+  nlohmann::json state = SavedState(a), before, after;
   state["model"] = nlohmann::json::object();
-  Cmaes b(Eigen::VectorXd::Zero(5), Options(1, 0.5));
+  Cmaes b(Eigen::VectorXd::Zero(5), SeededOptions(1, 0.5));
   b.SaveState(&before);
   EXPECT_THROW(b.LoadState(state), std::invalid_argument);
   b.SaveState(&after);

@@ -21,18 +21,22 @@
 namespace sges {
 namespace {
 
+using testing::AbsX0;
+using testing::AbsX0Options;
+using testing::Edited;
+using testing::ExpectRefusedAndKept;
 using testing::ExpectSameBaseState;
+using testing::ExpectSameCandidatesFor;
+using testing::ExpectSameHistory;
+using testing::Iterate;
 using testing::LinearObjective;
+using testing::ReplaceBest;
 using testing::RunOn;
 using testing::SameCandidates;
+using testing::SavedState;
+using testing::SeededOptions;
+using testing::SigmaTrace;
 using testing::Values;
-
-CmaesOptions Options(std::uint64_t seed, double sigma0) {
-  CmaesOptions o;
-  o.seed = seed;
-  o.sigma0 = sigma0;
-  return o;
-}
 
 // f(x) = sum_i 10^(4 i / (n - 1)) x_i^2: separable, condition number 1e4.
 FunctionObjective Ellipsoid(int n) {
@@ -65,7 +69,7 @@ TEST(SepCmaes, LearningRatesAreTheFullOnesTimesNPlus2Over3) {
 
 TEST(SepCmaes, ConvergesOnSphereInDimension30) {
   const int n = 30;
-  SepCmaes sep(InitialPoint(2016, n), Options(2016, 0.5));
+  SepCmaes sep(InitialPoint(2016, n), SeededOptions(2016, 0.5));
   Sphere f(n);
   const RunResult r = RunOn(sep, f, 5'000);
   std::printf("sphere n=30, lambda=14, 5000 evaluations: final loss %.3g\n", r.final_loss);
@@ -75,7 +79,7 @@ TEST(SepCmaes, ConvergesOnSphereInDimension30) {
 
 TEST(SepCmaes, LearnsTheAxisScalesOfASeparableEllipsoid) {
   const int n = 10;
-  SepCmaes sep(InitialPoint(3, n), Options(3, 0.5));
+  SepCmaes sep(InitialPoint(3, n), SeededOptions(3, 0.5));
   const FunctionObjective f = Ellipsoid(n);
   const RunResult r = RunOn(sep, f, 3'000);
   const Eigen::VectorXd& c = sep.variances();
@@ -89,7 +93,7 @@ TEST(SepCmaes, LearnsTheAxisScalesOfASeparableEllipsoid) {
 
 TEST(SepCmaes, VariancesStayPositive) {
   const int n = 10;
-  SepCmaes sep(InitialPoint(7, n), Options(7, 0.5));
+  SepCmaes sep(InitialPoint(7, n), SeededOptions(7, 0.5));
   Rosenbrock f(n);
   for (int t = 1; t <= 400; ++t) {
     sep.Tell(Values(sep.Ask(), f));
@@ -100,13 +104,8 @@ TEST(SepCmaes, VariancesStayPositive) {
 
 TEST(SepCmaes, StepSizeGrowsOnALinearFunction) {
   const int n = 10;
-  SepCmaes sep(Eigen::VectorXd::Zero(n), Options(3, 1e-3));
-  const FunctionObjective f = LinearObjective(n);
-  std::vector<double> sigma = {sep.sigma()};
-  for (int t = 0; t < 60; ++t) {
-    sep.Tell(Values(sep.Ask(), f));
-    sigma.push_back(sep.sigma());
-  }
+  SepCmaes sep(Eigen::VectorXd::Zero(n), SeededOptions(3, 1e-3));
+  const std::vector<double> sigma = SigmaTrace(sep, LinearObjective(n), 60);
   std::printf("linear n=10 (sep): sigma after 10, 30, 60 iterations: %.3g %.3g %.3g\n", sigma[10], sigma[30],
               sigma[60]);
   EXPECT_GT(sigma[10], sigma[0]);
@@ -117,20 +116,16 @@ TEST(SepCmaes, StepSizeGrowsOnALinearFunction) {
 TEST(SepCmaes, NonFiniteValuesAreRankedWorst) {
   const int n = 6;
   Sphere f(n);
-  SepCmaes with_nan(InitialPoint(5, n), Options(5, 0.3));
-  SepCmaes with_huge(InitialPoint(5, n), Options(5, 0.3));
+  SepCmaes with_nan(InitialPoint(5, n), SeededOptions(5, 0.3));
+  SepCmaes with_huge(InitialPoint(5, n), SeededOptions(5, 0.3));
   for (int t = 0; t < 15; ++t) {
     const CandidateBatch& a = with_nan.Ask();
     const CandidateBatch& b = with_huge.Ask();
     ASSERT_TRUE(SameCandidates(a, b));
     std::vector<double> va = Values(a, f), vb = va;
-    std::vector<int> idx(va.size());
-    std::iota(idx.begin(), idx.end(), 0);
-    std::sort(idx.begin(), idx.end(), [&](int i, int j) { return va[i] < va[j]; });
-    std::sort(idx.begin(), idx.begin() + 2);
-    va[idx[0]] = std::numeric_limits<double>::quiet_NaN();
-    va[idx[1]] = -std::numeric_limits<double>::infinity();
-    vb[idx[0]] = vb[idx[1]] = 1e300;
+    // The two best candidates become NaN and -inf (both worst) in one run and 1e300 in the other.
+    ReplaceBest({std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::infinity()}, &va,
+                &vb);
     with_nan.Tell(va);
     with_huge.Tell(vb);
     ExpectSameBaseState(with_nan, with_huge);
@@ -166,21 +161,8 @@ TEST(SepCmaes, InvalidOptionsThrowNamingTheField) {
   }
 }
 
-// f = |x_0| in dimension 3 (seed 1, sigma0 1, lambda 20): the variance of x_0 shrinks while the others, on
-// which f is flat, do not, so their ratio diverges (about x2.3 per iteration; 1e172 after 400 iterations).
-const FunctionObjective& AbsX0() {
-  static const FunctionObjective f(3,
-                                   [](const Eigen::Ref<const Eigen::VectorXd>& x) { return std::abs(x[0]); });
-  return f;
-}
-
-CmaesOptions AbsX0Options(double max_condition) {
-  CmaesOptions o = Options(1, 1.0);
-  o.population = 20;
-  o.max_condition = max_condition;
-  return o;
-}
-
+// On AbsX0 (seed 1, sigma0 1, lambda 20) the variance of x_0 shrinks while the others, on which f is flat,
+// do not, so their ratio diverges (about x2.3 per iteration; 1e172 after 400 iterations).
 TEST(SepCmaes, StopsOnceTheConditionNumberOfTheVariancesPassesMaxCondition) {
   // Without the stop: the condition number is max c / min c after every iteration, and runs on to the budget.
   SepCmaes off(Eigen::VectorXd::Zero(3), AbsX0Options(0.0));
@@ -222,9 +204,8 @@ TEST(SepCmaes, StopsOnceTheConditionNumberOfTheVariancesPassesMaxCondition) {
 
 TEST(SepCmaes, TheStopSurvivesSaveAndLoad) {
   SepCmaes straight(Eigen::VectorXd::Zero(3), AbsX0Options(1e14));
-  for (int t = 0; t < 20; ++t) straight.Tell(Values(straight.Ask(), AbsX0()));
-  nlohmann::json state;
-  straight.SaveState(&state);
+  Iterate(straight, AbsX0(), 20);
+  nlohmann::json state = SavedState(straight);
   EXPECT_EQ(state.at("model").size(), 1u);  // c_diag only: the stop is a function of it
   SepCmaes resumed(Eigen::VectorXd::Zero(3), AbsX0Options(1e14));
   resumed.LoadState(nlohmann::json::parse(state.dump()));
@@ -245,25 +226,23 @@ TEST(SepCmaes, TheStopSurvivesSaveAndLoad) {
 TEST(SepCmaes, SameSeedGivesTheSameHistory) {
   const int n = 40;
   Rastrigin f(n);
-  SepCmaes a(InitialPoint(42, n), Options(42, 0.4));
-  SepCmaes b(InitialPoint(42, n), Options(42, 0.4));
-  const RunResult ra = RunOn(a, f, 3'000), rb = RunOn(b, f, 3'000);
-  ASSERT_EQ(ra.history.size(), rb.history.size());
-  for (size_t i = 0; i < ra.history.size(); ++i)
-    EXPECT_TRUE(ra.history[i].SameAs(rb.history[i])) << "row " << i;
+  SepCmaes a(InitialPoint(42, n), SeededOptions(42, 0.4));
+  SepCmaes b(InitialPoint(42, n), SeededOptions(42, 0.4));
+  ExpectSameHistory(RunOn(a, f, 3'000), RunOn(b, f, 3'000));
   EXPECT_TRUE(a.variances() == b.variances());
 }
 
+// The state of 10 iterations on the 6-dimensional Sphere, for the LoadState tests to edit.
+nlohmann::json SphereStateAfterTenIterations() {
+  SepCmaes a(InitialPoint(3, 6), SeededOptions(1, 0.5));
+  Iterate(a, Sphere(6), 10);
+  return SavedState(a);
+}
+
 TEST(SepCmaes, LoadStateRefusesAStepSizeOrIterationNoRunProduces) {
-  using testing::Edited;
-  using testing::ExpectRefusedAndKept;
-  const Sphere f(6);
-  SepCmaes a(InitialPoint(3, 6), Options(1, 0.5));
-  for (int t = 0; t < 10; ++t) a.Tell(Values(a.Ask(), f));
-  nlohmann::json saved;
-  a.SaveState(&saved);
-  SepCmaes b(Eigen::VectorXd::Zero(6), Options(1, 0.5));
-  b.Tell(Values(b.Ask(), f));
+  const nlohmann::json saved = SphereStateAfterTenIterations();
+  SepCmaes b(Eigen::VectorXd::Zero(6), SeededOptions(1, 0.5));
+  Iterate(b, Sphere(6), 1);  // differs from the saved state
   ExpectRefusedAndKept(b, Edited(saved, "/sigma", -1.0), "SepCmaes: saved sigma = -1 must be > 0");
   ExpectRefusedAndKept(b, Edited(saved, "/iteration", -3), "SepCmaes: saved iteration = -3 must be >= 0");
   ExpectRefusedAndKept(b, Edited(saved, "/model/c_diag", std::vector<double>(5, 1.0)),
@@ -274,15 +253,9 @@ TEST(SepCmaes, LoadStateRefusesAStepSizeOrIterationNoRunProduces) {
 // field and value, the strategy left as it was. What an underflow or an overflow leaves loads: a variance
 // of 0, +-inf or NaN, and then a non-finite p_c entry beside it.
 TEST(SepCmaes, LoadStateRefusesVariancesAndPathsNoRunProduces) {
-  using testing::Edited;
-  using testing::ExpectRefusedAndKept;
-  const Sphere f(6);
-  SepCmaes a(InitialPoint(3, 6), Options(1, 0.5));
-  for (int t = 0; t < 10; ++t) a.Tell(Values(a.Ask(), f));
-  nlohmann::json saved;
-  a.SaveState(&saved);
-  SepCmaes b(Eigen::VectorXd::Zero(6), Options(1, 0.5));
-  b.Tell(Values(b.Ask(), f));
+  const nlohmann::json saved = SphereStateAfterTenIterations();
+  SepCmaes b(Eigen::VectorXd::Zero(6), SeededOptions(1, 0.5));
+  Iterate(b, Sphere(6), 1);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   ExpectRefusedAndKept(b, Edited(saved, "/model/c_diag/2", -0.5),
@@ -309,39 +282,28 @@ TEST(SepCmaes, LoadStateRefusesVariancesAndPathsNoRunProduces) {
 // underflows to 0 after about 20000 iterations in dimension 3; the state is saved so and must load again.
 TEST(SepCmaes, VarianceUnderflowsToZeroOnAFlatObjectiveAndTheStateLoads) {
   const FunctionObjective flat(3, [](const Eigen::Ref<const Eigen::VectorXd>&) { return 1.0; });
-  SepCmaes a(Eigen::VectorXd::Zero(3), Options(1, 1.0));
+  SepCmaes a(Eigen::VectorXd::Zero(3), SeededOptions(1, 1.0));
   while (a.iteration() < 40000 && !(a.variances().minCoeff() == 0.0)) a.Tell(Values(a.Ask(), flat));
   ASSERT_EQ(a.variances().minCoeff(), 0.0);
   std::printf("flat objective, n = 3: a variance is 0 after %lld iterations\n",
               static_cast<long long>(a.iteration()));
-  nlohmann::json state;
-  a.SaveState(&state);
-  SepCmaes b(Eigen::VectorXd::Zero(3), Options(1, 1.0));
-  b.LoadState(nlohmann::json::from_cbor(nlohmann::json::to_cbor(state)));
+  SepCmaes b(Eigen::VectorXd::Zero(3), SeededOptions(1, 1.0));
+  b.LoadState(nlohmann::json::from_cbor(nlohmann::json::to_cbor(SavedState(a))));
   EXPECT_TRUE(b.variances() == a.variances());
 }
 
 TEST(SepCmaes, SaveAndLoadMidRunContinuesBitIdentically) {
   const int n = 9;
   Rosenbrock f(n);
-  const CmaesOptions o = Options(77, 0.4);
+  const CmaesOptions o = SeededOptions(77, 0.4);
   SepCmaes straight(InitialPoint(77, n), o);
-  for (int t = 0; t < 17; ++t) straight.Tell(Values(straight.Ask(), f));
-  nlohmann::json state;
-  straight.SaveState(&state);
+  Iterate(straight, f, 17);
   SepCmaes resumed(Eigen::VectorXd::Zero(n), o);
-  resumed.LoadState(nlohmann::json::parse(state.dump()));
-  for (int t = 0; t < 40; ++t) {
-    const CandidateBatch& a = straight.Ask();
-    const CandidateBatch& b = resumed.Ask();
-    ASSERT_TRUE(SameCandidates(a, b)) << "iteration " << straight.iteration();
-    straight.Tell(Values(a, f));
-    resumed.Tell(Values(b, f));
-  }
+  resumed.LoadState(nlohmann::json::parse(SavedState(straight).dump()));
+  ExpectSameCandidatesFor(straight, resumed, f, 40);
   ExpectSameBaseState(straight, resumed);
   EXPECT_TRUE(straight.variances() == resumed.variances());
-  nlohmann::json cma_state;
-  Cmaes(Eigen::VectorXd::Zero(n), o).SaveState(&cma_state);
+  const nlohmann::json cma_state = SavedState(Cmaes(Eigen::VectorXd::Zero(n), o));
   EXPECT_THROW(resumed.LoadState(cma_state), std::invalid_argument);  // another strategy's state
 }
 

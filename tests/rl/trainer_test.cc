@@ -29,12 +29,6 @@ std::vector<TrainRecord> Train(int threads, std::int64_t iterations, Eigen::Vect
   return testing::TrainOnPoint(*ev, iterations, weights);
 }
 
-nlohmann::json SavedState(const Trainer& trainer) {
-  nlohmann::json state;
-  trainer.SaveState(&state);
-  return state;
-}
-
 TEST(Trainer, SameRunForOneAndTwoThreads) {
   Eigen::VectorXd w1, w2;
   const auto one = Train(1, 20, &w1);
@@ -146,7 +140,7 @@ TEST(Trainer, SaveLoadContinuesIdentically) {
   const auto a = testing::MakePointTrainer(*ev, 12);
   for (int i = 0; i < 6; ++i) a->Step();
   const auto b = testing::MakePointTrainer(*ev, 12);
-  b->LoadState(nlohmann::json::parse(SavedState(*a).dump()));
+  b->LoadState(nlohmann::json::parse(sges::testing::SavedState(*a).dump()));
   std::vector<TrainRecord> ra, rb;
   while (!a->Done()) ra.push_back(a->Step());
   while (!b->Done()) rb.push_back(b->Step());
@@ -162,7 +156,7 @@ TEST(Trainer, LoadStateRefusesValuesNoRunProduces) {
   auto ev = MakeEvaluator(1);
   const auto a = testing::MakePointTrainer(*ev, 12);
   for (int i = 0; i < 6; ++i) a->Step();
-  const nlohmann::json saved = SavedState(*a);
+  const nlohmann::json saved = sges::testing::SavedState(*a);
   const auto b = testing::MakePointTrainer(*ev, 12);
   b->Step();
   const double nan = std::numeric_limits<double>::quiet_NaN();
