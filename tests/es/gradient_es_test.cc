@@ -79,6 +79,14 @@ void WarmUp(GradientEs& es, const Objective& f, int iterations) {
   for (int t = 0; t < iterations; ++t) es.Tell(Values(f, es.Ask()));
 }
 
+// SGES with options o from InitialPoint(seed, kN), after iterations on f.
+std::unique_ptr<GradientEs> SgesAfter(std::uint64_t seed, const SgesOptions& o, const Objective& f,
+                                      int iterations) {
+  auto es = MakeSges(InitialPoint(seed, kN), o, Table());
+  WarmUp(*es, f, iterations);
+  return es;
+}
+
 TEST(GradientEs, VanillaEstimateIsUnbiasedOnALinearFunction) {
   const Eigen::VectorXd a = InitialPoint(1, kN);
   const FunctionObjective f = Linear(a);
@@ -212,10 +220,8 @@ TEST(GradientEs, SaveLoadContinuesBitIdentically) {
   SgesOptions o = SmallSges(Exploration::kFullSpace, false, 0.5);
   o.sampler.alpha.adaptive = true;
   o.step.kind = StepKind::kAdam;
-  auto a = MakeSges(InitialPoint(1, kN), o, Table());
-  WarmUp(*a, f, 7);
-  nlohmann::json state;
-  a->SaveState(&state);
+  auto a = SgesAfter(1, o, f, 7);
+  const nlohmann::json state = testing::SavedState(*a);
   auto b = MakeSges(InitialPoint(1, kN), o, Table());
   b->LoadState(nlohmann::json::parse(state.dump()));
   WarmUp(*a, f, 5);
@@ -232,13 +238,10 @@ TEST(GradientEs, SaveLoadContinuesBitIdentically) {
 TEST(GradientEs, LoadStateIsAllOrNothing) {
   const Sphere f(kN);
   SgesOptions o = SmallSges(Exploration::kFullSpace, false, 0.5);
-  auto a = MakeSges(InitialPoint(1, kN), o, Table());
-  WarmUp(*a, f, 7);
-  nlohmann::json saved, before, after;
-  a->SaveState(&saved);
+  const nlohmann::json saved = testing::SavedState(*SgesAfter(1, o, f, 7));
   o.step.kind = StepKind::kAdam;
   auto b = MakeSges(InitialPoint(1, kN), o, Table());
-  b->SaveState(&before);
+  nlohmann::json before = testing::SavedState(*b), after;
   EXPECT_THROW(b->LoadState(saved), std::invalid_argument);
   b->SaveState(&after);
   EXPECT_EQ(after.dump(), before.dump());
@@ -261,12 +264,8 @@ TEST(GradientEs, LoadStateRefusesValuesNoRunProduces) {
   SgesOptions o = SmallSges(Exploration::kFullSpace, false, 0.5);
   o.sampler.alpha.adaptive = true;
   o.step.kind = StepKind::kAdam;
-  auto a = MakeSges(InitialPoint(1, kN), o, Table());
-  WarmUp(*a, f, 7);
-  nlohmann::json saved;
-  a->SaveState(&saved);
-  auto b = MakeSges(InitialPoint(2, kN), o, Table());
-  WarmUp(*b, f, 2);  // differs from the saved state everywhere
+  const nlohmann::json saved = testing::SavedState(*SgesAfter(1, o, f, 7));
+  auto b = SgesAfter(2, o, f, 2);  // differs from the saved state everywhere
   const double nan = std::numeric_limits<double>::quiet_NaN();
   ExpectRefusedAndKept(*b, Edited(saved, "/iteration", -5), "GradientEs: saved iteration = -5 must be >= 0");
   // Integers are read exactly (JsonInteger): get<int>() took 2.5 as 2 and NaN with undefined behaviour.
@@ -304,9 +303,7 @@ TEST(GradientEs, LoadStateRefusesValuesNoRunProduces) {
   }
   b->LoadState(Edited(saved, "/step/v/0", std::numeric_limits<double>::infinity()));
   auto fresh = MakeSges(InitialPoint(1, kN), o, Table());
-  nlohmann::json start;
-  fresh->SaveState(&start);
-  b->LoadState(start);
+  b->LoadState(testing::SavedState(*fresh));
   EXPECT_EQ(b->iteration(), 0);
   EXPECT_EQ(b->current(), fresh->current());
 }
@@ -320,12 +317,8 @@ TEST(GradientEs, LoadStateRefusesCountsThatDisagree) {
   const Sphere f(kN);
   SgesOptions o = SmallSges(Exploration::kFullSpace, false, 0.5);
   o.step.kind = StepKind::kMomentum;
-  auto a = MakeSges(InitialPoint(1, kN), o, Table());
-  WarmUp(*a, f, 7);
-  nlohmann::json saved;
-  a->SaveState(&saved);
-  auto b = MakeSges(InitialPoint(2, kN), o, Table());
-  WarmUp(*b, f, 2);
+  const nlohmann::json saved = testing::SavedState(*SgesAfter(1, o, f, 7));
+  auto b = SgesAfter(2, o, f, 2);
   ExpectRefusedAndKept(*b, Edited(saved, "/step/steps", 6),
                        "GradientEs: saved step count = 6 must equal iteration = 7 (one step per iteration)");
   ExpectRefusedAndKept(*b, Edited(saved, "/iteration", 8),
