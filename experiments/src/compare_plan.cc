@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <set>
+#include <type_traits>
 
 #include "sges/core/format.h"
 
@@ -44,6 +45,25 @@ void RejectDuplicates(const std::string& flag, const std::vector<T>& items, cons
 
 bool Contains(const std::vector<std::string>& v, const std::string& x) {
   return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+// Parses text as a comma list of distinct positive numbers of type T (finite, and whole for an integral T);
+// an item that is not one is refused naming it.
+template <typename T>
+std::vector<T> ParsePositives(const std::string& flag, const std::string& text) {
+  std::vector<T> values;
+  for (const auto& item : SplitCommas(flag, text)) {
+    T value = 0;
+    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
+    if (ec != std::errc() || end != item.data() + item.size() || !std::isfinite(static_cast<double>(value)) ||
+        value <= 0) {
+      throw SettingsError(flag + ": '" + item + "' is not a positive " +
+                          (std::is_integral_v<T> ? "integer" : "number"));
+    }
+    values.push_back(value);
+  }
+  RejectDuplicates(flag, values, text);
+  return values;
 }
 
 }  // namespace
@@ -192,31 +212,11 @@ std::vector<std::uint64_t> ParseSeedList(const std::string& flag, const std::str
 }
 
 std::vector<double> ParsePositiveList(const std::string& flag, const std::string& text) {
-  std::vector<double> values;
-  for (const auto& item : SplitCommas(flag, text)) {
-    double value = 0.0;
-    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
-    if (ec != std::errc() || end != item.data() + item.size() || !std::isfinite(value) || value <= 0.0) {
-      throw SettingsError(flag + ": '" + item + "' is not a positive number");
-    }
-    values.push_back(value);
-  }
-  RejectDuplicates(flag, values, text);
-  return values;
+  return ParsePositives<double>(flag, text);
 }
 
 std::vector<int> ParsePositiveIntList(const std::string& flag, const std::string& text) {
-  std::vector<int> values;
-  for (const auto& item : SplitCommas(flag, text)) {
-    int value = 0;
-    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
-    if (ec != std::errc() || end != item.data() + item.size() || value < 1) {
-      throw SettingsError(flag + ": '" + item + "' is not a positive integer");
-    }
-    values.push_back(value);
-  }
-  RejectDuplicates(flag, values, text);
-  return values;
+  return ParsePositives<int>(flag, text);
 }
 
 }  // namespace sges::experiments
