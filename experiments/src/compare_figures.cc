@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "sges/core/format.h"
 #include "sges/experiments/plots.h"
@@ -45,6 +46,44 @@ std::string SeedsNote(const Comparison& c) {
   return "median over " + std::to_string(c.settings.seeds.size()) + " seeds, band: min-max";
 }
 
+// A figure of one panel per function, in two columns when there are several, each panel width x height
+// pixels.
+Figure PerFunctionFigure(const std::string& name, std::size_t functions, int width, int height) {
+  Figure fig;
+  fig.name = name;
+  fig.cols = functions > 1 ? 2 : 1;
+  fig.rows = static_cast<int>((functions + fig.cols - 1) / fig.cols);
+  fig.width = width * fig.cols;
+  fig.height = height * fig.rows;
+  return fig;
+}
+
+// A panel of one of the Sphere figures, its legend outside on the right.
+PlotPanel SpherePanel(const std::string& title, const std::string& xlabel, const std::string& ylabel) {
+  PlotPanel panel;
+  panel.title = title;
+  panel.xlabel = xlabel;
+  panel.ylabel = ylabel;
+  panel.key_position = "outside right top";
+  return panel;
+}
+
+// Writes fig into dir and lists it in *entries with caption.
+void Emit(const std::string& dir, const Figure& fig, const std::string& caption,
+          std::vector<FigureEntry>* entries) {
+  WriteFigure(dir, fig);
+  entries->push_back({fig.name, caption});
+}
+
+// Emits the figure name of the one panel.
+void EmitPanel(const std::string& dir, const std::string& name, PlotPanel panel, const std::string& caption,
+               std::vector<FigureEntry>* entries) {
+  Figure fig;
+  fig.name = name;
+  fig.panels.push_back(std::move(panel));
+  Emit(dir, fig, caption, entries);
+}
+
 }  // namespace
 
 std::vector<FigureEntry> WriteComparisonFigures(const std::string& dir, const Comparison& c) {
@@ -55,12 +94,7 @@ std::vector<FigureEntry> WriteComparisonFigures(const std::string& dir, const Co
 
   // Fig. 1: loss against evaluations on every function.
   {
-    Figure fig;
-    fig.name = "fig1_loss";
-    fig.cols = s.funcs.size() > 1 ? 2 : 1;
-    fig.rows = static_cast<int>((s.funcs.size() + fig.cols - 1) / fig.cols);
-    fig.width = 620 * fig.cols;
-    fig.height = 440 * fig.rows;
+    Figure fig = PerFunctionFigure("fig1_loss", s.funcs.size(), 620, 440);
     for (std::size_t f = 0; f < s.funcs.size(); ++f) {
       PlotPanel panel;
       panel.id = s.funcs[f];
@@ -77,45 +111,34 @@ std::vector<FigureEntry> WriteComparisonFigures(const std::string& dir, const Co
       panel.log_y = SpansDecades(panel.series);
       fig.panels.push_back(panel);
     }
-    WriteFigure(dir, fig);
-    entries.push_back({fig.name, "Fig. 1: loss against evaluations on each function (" + SeedsNote(c) +
-                                     "; the loss axis is logarithmic where it spans decades)."});
+    Emit(dir, fig,
+         "Fig. 1: loss against evaluations on each function (" + SeedsNote(c) +
+             "; the loss axis is logarithmic where it spans decades).",
+         &entries);
   }
   const bool sphere = Has(s.funcs, "sphere");
 
   // Fig. 2a: cosine between the estimate and the true gradient on Sphere.
   if (sphere) {
-    Figure fig;
-    fig.name = "fig2a_cosine";
-    PlotPanel panel;
-    panel.title = "Sphere: cosine with the true gradient";
-    panel.xlabel = "evaluations";
-    panel.ylabel = "cos(estimate, true gradient)";
-    panel.key_position = "outside right top";
+    PlotPanel panel =
+        SpherePanel("Sphere: cosine with the true gradient", "evaluations", "cos(estimate, true gradient)");
     for (const auto& algo : s.algos) {
       if (!HasLearningRate(algo)) continue;
       auto runs = c.Select(RunKind::kGrid, "sphere", algo);
       panel.series.push_back({AlgoTitle(algo), AlgoColor(algo),
                               MedianBand(Histories(runs), Cosine, coarse, Resample::kWindowMean), true});
     }
-    fig.panels.push_back(panel);
-    WriteFigure(dir, fig);
-    entries.push_back({fig.name,
-                       "Fig. 2a: cosine similarity between the estimated and the true gradient on "
-                       "Sphere (mean over windows of " +
-                           Str(static_cast<double>(s.budget) / 100) + " evaluations, " + SeedsNote(c) +
-                           ")."});
+    EmitPanel(dir, "fig2a_cosine", std::move(panel),
+              "Fig. 2a: cosine similarity between the estimated and the true gradient on Sphere (mean over "
+              "windows of " +
+                  Str(static_cast<double>(s.budget) / 100) + " evaluations, " + SeedsNote(c) + ").",
+              &entries);
   }
 
   // Fig. 2b: variance of the estimator on Sphere (the probe runs).
   if (sphere && s.variance_repeats >= 2 && (Has(s.algos, "es") || Has(s.algos, "sges"))) {
-    Figure fig;
-    fig.name = "fig2b_variance";
-    PlotPanel panel;
-    panel.title = "Sphere: variance of the gradient estimator";
-    panel.xlabel = "evaluations (probe evaluations not counted)";
-    panel.ylabel = "E|g - E g|^2";
-    panel.key_position = "outside right top";
+    PlotPanel panel = SpherePanel("Sphere: variance of the gradient estimator",
+                                  "evaluations (probe evaluations not counted)", "E|g - E g|^2");
     for (const char* algo : {"es", "sges"}) {
       if (!Has(s.algos, algo)) continue;
       auto runs = c.Select(RunKind::kVariance, "sphere", algo);
@@ -126,25 +149,16 @@ std::vector<FigureEntry> WriteComparisonFigures(const std::string& dir, const Co
                               true});
     }
     panel.log_y = SpansDecades(panel.series);
-    fig.panels.push_back(panel);
-    WriteFigure(dir, fig);
-    entries.push_back({fig.name, "Fig. 2b: variance of the gradient estimator on Sphere, from " +
-                                     std::to_string(s.variance_repeats) +
-                                     " independent estimates at the iterate "
-                                     "every " +
-                                     std::to_string(s.variance_every) + " iterations (" + SeedsNote(c) +
-                                     ")."});
+    EmitPanel(dir, "fig2b_variance", std::move(panel),
+              "Fig. 2b: variance of the gradient estimator on Sphere, from " +
+                  std::to_string(s.variance_repeats) + " independent estimates at the iterate every " +
+                  std::to_string(s.variance_every) + " iterations (" + SeedsNote(c) + ").",
+              &entries);
   }
 
   // Fig. 2c: SGES on Sphere for several k.
   if (sphere && Has(s.algos, "sges") && !s.ks.empty()) {
-    Figure fig;
-    fig.name = "fig2c_k";
-    PlotPanel panel;
-    panel.title = "Sphere: SGES with different k";
-    panel.xlabel = "evaluations";
-    panel.ylabel = "loss";
-    panel.key_position = "outside right top";
+    PlotPanel panel = SpherePanel("Sphere: SGES with different k", "evaluations", "loss");
     for (std::size_t i = 0; i < s.ks.size(); ++i) {
       const int k = s.ks[i];
       auto runs = k == s.k ? c.Select(RunKind::kGrid, "sphere", "sges")
@@ -153,20 +167,14 @@ std::vector<FigureEntry> WriteComparisonFigures(const std::string& dir, const Co
                               MedianBand(Histories(runs), Loss, fine, Resample::kLast), true});
     }
     panel.log_y = SpansDecades(panel.series);
-    fig.panels.push_back(panel);
-    WriteFigure(dir, fig);
-    entries.push_back({fig.name, "Fig. 2c: SGES on Sphere with subspace dimension k (warm-up Tw = k; " +
-                                     SeedsNote(c) + ")."});
+    EmitPanel(dir, "fig2c_k", std::move(panel),
+              "Fig. 2c: SGES on Sphere with subspace dimension k (warm-up Tw = k; " + SeedsNote(c) + ").",
+              &entries);
   }
 
   // alpha of SGES over the run, one panel per function (the curves coincide where alpha sits at a clamp).
   if (Has(s.algos, "sges")) {
-    Figure fig;
-    fig.name = "alpha";
-    fig.cols = s.funcs.size() > 1 ? 2 : 1;
-    fig.rows = static_cast<int>((s.funcs.size() + fig.cols - 1) / fig.cols);
-    fig.width = 520 * fig.cols;
-    fig.height = 340 * fig.rows;
+    Figure fig = PerFunctionFigure("alpha", s.funcs.size(), 520, 340);
     const double per_iteration = 2.0 * s.pop;
     for (std::size_t f = 0; f < s.funcs.size(); ++f) {
       PlotPanel panel;
@@ -182,12 +190,11 @@ std::vector<FigureEntry> WriteComparisonFigures(const std::string& dir, const Co
       panel.series.push_back({FuncTitle(s.funcs[f]), AlgoColor("sges"), band, true});
       fig.panels.push_back(panel);
     }
-    WriteFigure(dir, fig);
-    entries.push_back({fig.name,
-                       "alpha of SGES (the probability of drawing a direction from the gradient "
-                       "subspace) over the iterations on each function (mean over windows of " +
-                           Str(static_cast<double>(s.budget) / 100 / per_iteration) + " iterations, " +
-                           SeedsNote(c) + ")."});
+    Emit(dir, fig,
+         "alpha of SGES (the probability of drawing a direction from the gradient subspace) over the "
+         "iterations on each function (mean over windows of " +
+             Str(static_cast<double>(s.budget) / 100 / per_iteration) + " iterations, " + SeedsNote(c) + ").",
+         &entries);
   }
   return entries;
 }
