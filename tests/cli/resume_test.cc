@@ -120,12 +120,17 @@ void SignalAfterFirstCheckpoint(const ReportingRun& run, const fs::path& dir, in
   close(run.reports);
 }
 
+// Runs kRun to its end in full, and in interrupted until sig ends it after its first checkpoint.
+void RunWholeAndInterrupted(const fs::path& full, const fs::path& interrupted, int sig) {
+  ASSERT_EQ(Sges(With(kRun, {"--out", full.string()})), 0);
+  const ReportingRun run = SpawnReporting(With(kRun, {"--out", interrupted.string()}));
+  SignalAfterFirstCheckpoint(run, interrupted, sig);
+  EXPECT_EQ(Wait(run.pid), 128 + sig);
+}
+
 TEST(Resume, KilledRunResumesBitIdentically) {
   const fs::path full = Dir("full"), killed = Dir("killed");
-  ASSERT_EQ(Sges(With(kRun, {"--out", full.string()})), 0);
-  const ReportingRun run = SpawnReporting(With(kRun, {"--out", killed.string()}));
-  SignalAfterFirstCheckpoint(run, killed, SIGKILL);
-  EXPECT_EQ(Wait(run.pid), 128 + SIGKILL);
+  ASSERT_NO_FATAL_FAILURE(RunWholeAndInterrupted(full, killed, SIGKILL));
   ASSERT_EQ(Sges({"run", "--resume", killed.string(), "--threads", "2"}), 0);
   EXPECT_EQ(History(killed), History(full));
 }
@@ -172,10 +177,7 @@ TEST(Resume, RunKilledAtRandomPointsWithACheckpointEveryIterationResumesBitIdent
 
 TEST(Resume, SigintCheckpointsExitsCleanlyAndResumes) {
   const fs::path full = Dir("full2"), stopped = Dir("stopped");
-  ASSERT_EQ(Sges(With(kRun, {"--out", full.string()})), 0);
-  const ReportingRun run = SpawnReporting(With(kRun, {"--out", stopped.string()}));
-  SignalAfterFirstCheckpoint(run, stopped, SIGINT);
-  EXPECT_EQ(Wait(run.pid), 128 + SIGINT);
+  ASSERT_NO_FATAL_FAILURE(RunWholeAndInterrupted(full, stopped, SIGINT));
   const std::string partial = History(stopped);
   EXPECT_LT(partial.size(), History(full).size());  // it stopped early, and wrote what it had
   EXPECT_EQ(Sges({"run", "--resume", stopped.string(), "--budget", "100"}), 2);  // below what it has spent
