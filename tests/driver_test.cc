@@ -19,24 +19,26 @@
 #include "sges/es/factories.h"
 #include "sges/eval/evaluator.h"
 #include "sges/problems/functions.h"
+#include "throws.h"
 
 namespace sges {
 namespace {
 
-SgesOptions PaperSges(std::uint64_t seed, int n = 1000) {
+// The paper's black-box settings in dimension n: sigma = 0.01 / sqrt(n), eta = 0.5 / n, k = Tw.
+SgesOptions PaperSges(std::uint64_t seed, int n = 1000, int k = 20) {
   SgesOptions o;
   o.es.seed = seed;
   o.es.sigma = 0.01 / std::sqrt(double(n));
   o.step.learning_rate = 0.5 / n;
+  o.sampler.subspace_dim = k;
+  o.sampler.warmup = k;
   return o;
 }
 
 TEST(Minimize, HistoryIsIdenticalForOneTwoAndThreeThreads) {
   const int n = 100;
   const Rastrigin f(n);
-  SgesOptions o = PaperSges(7, n);
-  o.sampler.subspace_dim = 5;
-  o.sampler.warmup = 5;
+  const SgesOptions o = PaperSges(7, n, 5);
   RunOptions run;
   run.max_evaluations = 40 * 100;
   std::vector<RunResult> results;
@@ -75,9 +77,7 @@ TEST(Minimize, SgesBeatsVanillaEsWithThePaperDefaultsOnSphere) {
 TEST(Minimize, HistoryHasTheDocumentedColumns) {
   const int n = 50;
   const Sphere f(n);
-  SgesOptions o = PaperSges(1, n);
-  o.sampler.subspace_dim = 3;
-  o.sampler.warmup = 3;
+  const SgesOptions o = PaperSges(1, n, 3);
   RunOptions run;
   run.max_evaluations = 2000;
   run.variance_repeats = 3;
@@ -200,20 +200,12 @@ TEST(Minimize, RefusesAPreviousResultThatDoesNotFitTheStrategy) {
   run.max_iterations = 5;
   RunResult other = done;
   other.iterations = 2;
-  try {
-    Minimize(*strategy, f, ev, run, &other);
-    ADD_FAILURE() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "the result ends at iteration 2, the strategy's state at iteration 3");
-  }
+  sges_test::ExpectRefused([&] { Minimize(*strategy, f, ev, run, &other); },
+                           "the result ends at iteration 2, the strategy's state at iteration 3");
   other = done;
   other.best_x = Eigen::VectorXd::Zero(4);
-  try {
-    Minimize(*strategy, f, ev, run, &other);
-    ADD_FAILURE() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "the result's best_x has 4 entries, the strategy's dimension is 10");
-  }
+  sges_test::ExpectRefused([&] { Minimize(*strategy, f, ev, run, &other); },
+                           "the result's best_x has 4 entries, the strategy's dimension is 10");
   EXPECT_EQ(strategy->iteration(), 3);  // nothing ran
   EXPECT_EQ(Minimize(*strategy, f, ev, run, &done).history.size(), 6u);
 }
@@ -223,20 +215,12 @@ TEST(Minimize, WrongSizedStartOrBadRunOptionsThrow) {
   EXPECT_THROW(Minimize(f, Eigen::VectorXd::Zero(9), SgesOptions{}), std::invalid_argument);
   RunOptions run;
   run.max_evaluations = 0;
-  try {
-    Minimize(f, Eigen::VectorXd::Zero(10), VanillaEsOptions{}, run);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "RunOptions: max_evaluations = 0 must be >= 1");
-  }
+  sges_test::ExpectRefused([&] { Minimize(f, Eigen::VectorXd::Zero(10), VanillaEsOptions{}, run); },
+                           "RunOptions: max_evaluations = 0 must be >= 1");
   run = {};
   run.variance_repeats = 1;
-  try {
-    Minimize(f, Eigen::VectorXd::Zero(10), VanillaEsOptions{}, run);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "RunOptions: variance_repeats = 1 must be 0 (off) or >= 2");
-  }
+  sges_test::ExpectRefused([&] { Minimize(f, Eigen::VectorXd::Zero(10), VanillaEsOptions{}, run); },
+                           "RunOptions: variance_repeats = 1 must be 0 (off) or >= 2");
 }
 
 // A policy cast in from an integer would behave as kSkip without saying so.
@@ -247,12 +231,8 @@ TEST(Minimize, NonFinitePolicyOutsideTheEnumIsRefusedNamingTheValue) {
   std::string why;
   EXPECT_FALSE(run.IsValid(&why));
   EXPECT_EQ(why, "non_finite = 4 is not a NonFinitePolicy (stop or skip)");
-  try {
-    Minimize(f, Eigen::VectorXd::Zero(10), VanillaEsOptions{}, run);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), "RunOptions: non_finite = 4 is not a NonFinitePolicy (stop or skip)");
-  }
+  sges_test::ExpectRefused([&] { Minimize(f, Eigen::VectorXd::Zero(10), VanillaEsOptions{}, run); },
+                           "RunOptions: non_finite = 4 is not a NonFinitePolicy (stop or skip)");
   run.non_finite = NonFinitePolicy::kSkip;
   EXPECT_TRUE(run.IsValid(&why));
 }
