@@ -5,22 +5,11 @@
 #include <utility>
 
 #include "sges/core/format.h"
+#include "sges/experiments/compare_plan.h"
 #include "sges/experiments/plots.h"
 
 namespace sges::experiments {
 namespace {
-
-std::string AlgoColor(const std::string& algo) {
-  if (algo == "es") return "#555555";
-  if (algo == "ges") return "#1f77b4";
-  if (algo == "sges") return "#d62728";
-  if (algo == "asebo") return "#2ca02c";
-  if (algo == "cmaes") return "#9467bd";
-  if (algo == "sep-cmaes") return "#8c564b";
-  if (algo == "ipop-cmaes") return "#e377c2";
-  if (algo == "bipop-cmaes") return "#17becf";
-  return "#ff7f0e";
-}
 
 const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
                           "#9467bd", "#8c564b", "#e377c2", "#17becf"};

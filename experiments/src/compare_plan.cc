@@ -66,20 +66,41 @@ std::vector<T> ParsePositives(const std::string& flag, const std::string& text) 
   return values;
 }
 
+// How the report and the figures show an algorithm: its name in the paper and its colour.
+struct AlgoLook {
+  const char* algo;
+  const char* title;
+  const char* color;
+};
+
+constexpr AlgoLook kAlgoLooks[] = {{"es", "Vanilla ES", "#555555"},
+                                   {"ges", "Guided ES", "#1f77b4"},
+                                   {"sges", "SGES", "#d62728"},
+                                   {"asebo", "ASEBO", "#2ca02c"},
+                                   {"cmaes", "CMA-ES", "#9467bd"},
+                                   {"sep-cmaes", "sep-CMA-ES", "#8c564b"},
+                                   {"ipop-cmaes", "IPOP-CMA-ES", "#e377c2"},
+                                   {"bipop-cmaes", "BIPOP-CMA-ES", "#17becf"}};
+
+const AlgoLook* FindLook(const std::string& algo) {
+  for (const AlgoLook& look : kAlgoLooks) {
+    if (algo == look.algo) return &look;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 bool HasLearningRate(const std::string& algo) { return algo.find("cmaes") == std::string::npos; }
 
 std::string AlgoTitle(const std::string& algo) {
-  if (algo == "es") return "Vanilla ES";
-  if (algo == "ges") return "Guided ES";
-  if (algo == "sges") return "SGES";
-  if (algo == "asebo") return "ASEBO";
-  if (algo == "cmaes") return "CMA-ES";
-  if (algo == "sep-cmaes") return "sep-CMA-ES";
-  if (algo == "ipop-cmaes") return "IPOP-CMA-ES";
-  if (algo == "bipop-cmaes") return "BIPOP-CMA-ES";
-  return algo;
+  const AlgoLook* look = FindLook(algo);
+  return look ? look->title : algo;
+}
+
+std::string AlgoColor(const std::string& algo) {
+  const AlgoLook* look = FindLook(algo);
+  return look ? look->color : "#ff7f0e";
 }
 
 std::string FuncTitle(const std::string& func) {

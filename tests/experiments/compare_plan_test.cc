@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -99,6 +100,21 @@ TEST(HasLearningRate, IsFalseForTheCmaesFamilyOnly) {
   EXPECT_FALSE(HasLearningRate("sep-cmaes"));
   EXPECT_EQ(AlgoTitle("es"), "Vanilla ES");
   EXPECT_EQ(FuncTitle("rastrigin"), "Rastrigin");
+}
+
+// Each algorithm of the comparison has its paper name and a colour of its own; another keeps its name.
+TEST(AlgoTitle, NamesAndColoursEveryAlgorithmApart) {
+  std::set<std::string> titles, colors;
+  for (const char* algo : {"es", "ges", "sges", "asebo", "cmaes", "sep-cmaes", "ipop-cmaes", "bipop-cmaes"}) {
+    titles.insert(AlgoTitle(algo));
+    colors.insert(AlgoColor(algo));
+  }
+  EXPECT_EQ(titles.size(), 8u);
+  EXPECT_EQ(colors.size(), 8u);
+  EXPECT_EQ(AlgoTitle("sep-cmaes"), "sep-CMA-ES");
+  EXPECT_EQ(AlgoColor("sges"), "#d62728");
+  EXPECT_EQ(AlgoTitle("other"), "other");
+  EXPECT_EQ(colors.count(AlgoColor("other")), 0u);
 }
 
 }  // namespace

@@ -43,6 +43,8 @@ bool HasLearningRate(const std::string& algo);
 
 /// Returns the name an algorithm has in the paper ("Vanilla ES", "SGES", ...; otherwise the name itself).
 std::string AlgoTitle(const std::string& algo);
+/// Returns the colour an algorithm's curves have in the figures (an orange for one without its own).
+std::string AlgoColor(const std::string& algo);
 /// Returns a function's name capitalised ("Sphere").
 std::string FuncTitle(const std::string& func);
 
