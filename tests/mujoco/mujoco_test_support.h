@@ -41,6 +41,20 @@ inline std::unique_ptr<MujocoEnv> MakeMujocoEnv(const std::string& name) {
   return std::unique_ptr<MujocoEnv>(raw);
 }
 
+/// A task's environment and an observation of its size, as ResetMujocoEnv returns them.
+struct EnvAndObservation {
+  std::unique_ptr<MujocoEnv> env;  ///< The task.
+  Eigen::VectorXd obs;             ///< Its observation after the reset.
+};
+
+/// Builds a task by id as a MujocoEnv and resets it with seed.
+inline EnvAndObservation ResetMujocoEnv(const std::string& name, std::uint64_t seed) {
+  EnvAndObservation e{MakeMujocoEnv(name), Eigen::VectorXd()};
+  e.obs.resize(e.env->observation_size());
+  e.env->Reset(seed, e.obs);
+  return e;
+}
+
 /// A deterministic action in the task's ctrlrange scaled by `scale` (values outside when scale > 1).
 inline Eigen::VectorXd TestAction(const MujocoEnv& env, std::uint64_t step, double scale = 1.0) {
   Rng rng(1234, RngDomain::kUser, step);

@@ -60,9 +60,7 @@ std::vector<double> ExpectedObservation(const std::string& name, const mjModel* 
 class ObservationTest : public MujocoTaskTest {};
 
 TEST_P(ObservationTest, LayoutIsTheReferences) {
-  std::unique_ptr<MujocoEnv> env = testing::MakeMujocoEnv(GetParam());
-  Eigen::VectorXd obs(env->observation_size());
-  env->Reset(21, obs);
+  auto [env, obs] = testing::ResetMujocoEnv(GetParam(), 21);
   for (int t = 0; t < 8; ++t) {
     env->Step(testing::TestAction(*env, t), obs);
     const std::vector<double> expected = ExpectedObservation(GetParam(), env->model(), env->data());
@@ -82,9 +80,7 @@ TEST_F(DerivedFieldsTest, HopperAndWalkerClipVelocitiesToTen) {
     int first_qvel;  // Index of qvel[0] in the observation.
   };
   for (const Case& c : {Case{"Hopper-v2", 5}, Case{"Walker2d-v2", 8}}) {
-    std::unique_ptr<MujocoEnv> env = testing::MakeMujocoEnv(c.name);
-    Eigen::VectorXd obs(env->observation_size());
-    env->Reset(21, obs);
+    auto [env, obs] = testing::ResetMujocoEnv(c.name, 21);
     env->mutable_data()->qvel[0] = 50.0;
     env->mutable_data()->qvel[1] = -50.0;
     env->mutable_data()->qvel[2] = 9.5;
@@ -97,9 +93,7 @@ TEST_F(DerivedFieldsTest, HopperAndWalkerClipVelocitiesToTen) {
 
 TEST_F(DerivedFieldsTest, CfrcExtStaysZeroSoAntAndHumanoidContactTermsVanish) {
   for (const char* name : {"Ant-v2", "Humanoid-v2"}) {
-    std::unique_ptr<MujocoEnv> env = testing::MakeMujocoEnv(name);
-    Eigen::VectorXd obs(env->observation_size());
-    env->Reset(4, obs);
+    auto [env, obs] = testing::ResetMujocoEnv(name, 4);
     int contacts = 0;
     for (int t = 0; t < 60; ++t) {
       env->Step(testing::TestAction(*env, t), obs);
@@ -114,9 +108,7 @@ TEST_F(DerivedFieldsTest, CfrcExtStaysZeroSoAntAndHumanoidContactTermsVanish) {
 TEST_F(DerivedFieldsTest, RungeKuttaTasksReadPositionsOfTheLastStageNotOfTheFinalState) {
   // gym builds obs and rewards without an mj_forward after the step; with RK4, xpos then belongs to
   // the 4th stage. If the library called mj_forward, the two would agree.
-  std::unique_ptr<MujocoEnv> env = testing::MakeMujocoEnv("Ant-v2");
-  Eigen::VectorXd obs(env->observation_size());
-  env->Reset(4, obs);
+  auto [env, obs] = testing::ResetMujocoEnv("Ant-v2", 4);
   for (int t = 0; t < 5; ++t) env->Step(testing::TestAction(*env, t), obs);
   DataPtr copy = MakeData(env->model());
   mj_copyData(copy.get(), env->model(), env->data());
@@ -128,9 +120,7 @@ TEST_F(DerivedFieldsTest, RungeKuttaTasksReadPositionsOfTheLastStageNotOfTheFina
 TEST_F(DerivedFieldsTest, AntsFirstObservationHoldsTheQuaternionAsMujocoLeftIt) {
   // The reset noise hits all four quaternion components; mj_forward (MuJoCo 2.2.2) then normalises
   // the quaternion in qpos, and the first observation reads qpos as it is.
-  std::unique_ptr<MujocoEnv> env = testing::MakeMujocoEnv("Ant-v2");
-  Eigen::VectorXd obs(env->observation_size());
-  env->Reset(8, obs);
+  auto [env, obs] = testing::ResetMujocoEnv("Ant-v2", 8);
   Eigen::VectorXd qpos(15), qvel(14);
   env->DrawResetState(8, qpos, qvel);
   EXPECT_GT(std::abs(qpos.segment<4>(3).norm() - 1.0), 1e-6) << "the drawn quaternion is not unit";

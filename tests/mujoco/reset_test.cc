@@ -115,9 +115,7 @@ TEST_P(ResetTest, NoiseScaleAndFamilyAreTheReferences) {
 }
 
 TEST_P(ResetTest, FirstObservationIsBuiltFromTheForwardedResetState) {
-  std::unique_ptr<MujocoEnv> env = testing::MakeMujocoEnv(GetParam());
-  Eigen::VectorXd obs(env->observation_size());
-  env->Reset(77, obs);
+  auto [env, obs] = testing::ResetMujocoEnv(GetParam(), 77);
   // Observe reads the same state again, and a second mj_forward finds it consistent.
   Eigen::VectorXd again(env->observation_size());
   env->Observe(again);

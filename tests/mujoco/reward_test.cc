@@ -67,9 +67,7 @@ double ExpectedReward(const std::string& name, const Before& b, const MujocoEnv&
 class RewardTest : public MujocoTaskTest {};
 
 TEST_P(RewardTest, StepRewardEqualsTheFormulaOfTheStateBeforeAndAfter) {
-  std::unique_ptr<MujocoEnv> env = testing::MakeMujocoEnv(GetParam());
-  Eigen::VectorXd obs(env->observation_size());
-  env->Reset(3, obs);
+  auto [env, obs] = testing::ResetMujocoEnv(GetParam(), 3);
   // Actions up to 1.5x the ctrlrange: MuJoCo clamps them, the costs see them raw (Humanoid: clipped).
   for (int t = 0; t < 12; ++t) {
     const Eigen::VectorXd a = testing::TestAction(*env, t, 1.5);
@@ -86,12 +84,25 @@ INSTANTIATE_TEST_SUITE_P(AllTasks, RewardTest, ::testing::ValuesIn(testing::AllT
 
 class ControlCostTest : public MujocoTest {};
 
+// Two environments of one task reset alike, to step one with an action and the other with its clipped copy.
+struct Twins {
+  explicit Twins(const std::string& name)
+      : raw(testing::MakeMujocoEnv(name)),
+        clipped(testing::MakeMujocoEnv(name)),
+        obs(raw->observation_size()) {
+    Reset();
+  }
+  void Reset() {
+    raw->Reset(5, obs);
+    clipped->Reset(5, obs);
+  }
+  std::unique_ptr<MujocoEnv> raw, clipped;
+  Eigen::VectorXd obs;
+};
+
 TEST_F(ControlCostTest, HumanoidChargesTheActionClippedToPointFour) {
-  std::unique_ptr<MujocoEnv> raw = testing::MakeMujocoEnv("Humanoid-v2");
-  std::unique_ptr<MujocoEnv> clipped = testing::MakeMujocoEnv("Humanoid-v2");
-  Eigen::VectorXd obs(raw->observation_size());
-  raw->Reset(5, obs);
-  clipped->Reset(5, obs);
+  Twins twins("Humanoid-v2");
+  auto& [raw, clipped, obs] = twins;
   const Eigen::VectorXd a = testing::TestAction(*raw, 0, 3.0);
   const Eigen::VectorXd a_clipped = a.cwiseMax(-0.4).cwiseMin(0.4);
   ASSERT_GT((a - a_clipped).norm(), 0.1);
@@ -99,19 +110,15 @@ TEST_F(ControlCostTest, HumanoidChargesTheActionClippedToPointFour) {
   EXPECT_EQ(raw->Step(a, obs).reward, clipped->Step(a_clipped, obs).reward);
   // The cost is at most 0.1 * 17 * 0.16 = 0.272 per step.
   const Eigen::VectorXd big = Eigen::VectorXd::Constant(17, 100.0);
-  raw->Reset(5, obs);
-  clipped->Reset(5, obs);
+  twins.Reset();
   const double r_big = raw->Step(big, obs).reward;
   const double r_edge = clipped->Step(Eigen::VectorXd::Constant(17, 0.4), obs).reward;
   EXPECT_EQ(r_big, r_edge);
 }
 
 TEST_F(ControlCostTest, AntChargesTheRawAction) {
-  std::unique_ptr<MujocoEnv> raw = testing::MakeMujocoEnv("Ant-v2");
-  std::unique_ptr<MujocoEnv> clipped = testing::MakeMujocoEnv("Ant-v2");
-  Eigen::VectorXd obs(raw->observation_size());
-  raw->Reset(5, obs);
-  clipped->Reset(5, obs);
+  Twins twins("Ant-v2");
+  auto& [raw, clipped, obs] = twins;
   const Eigen::VectorXd a = testing::TestAction(*raw, 0, 3.0);
   const Eigen::VectorXd a_clipped = a.cwiseMax(-1.0).cwiseMin(1.0);
   const double difference = raw->Step(a, obs).reward - clipped->Step(a_clipped, obs).reward;

@@ -22,9 +22,7 @@ class StabilityTest : public MujocoTaskTest {};
 
 TEST_P(StabilityTest, NanActionEndsTheEpisodeAsUnstableWithAFiniteObservation) {
   AllowWarnings();
-  std::unique_ptr<MujocoEnv> env = testing::MakeMujocoEnv(GetParam());
-  Eigen::VectorXd obs(env->observation_size());
-  env->Reset(1, obs);
+  auto [env, obs] = testing::ResetMujocoEnv(GetParam(), 1);
   Eigen::VectorXd action = Eigen::VectorXd::Zero(env->action_size());
   action[0] = std::numeric_limits<double>::quiet_NaN();
   const rl::StepResult r = env->Step(action, obs);
@@ -44,9 +42,7 @@ TEST_P(StabilityTest, NanActionEndsTheEpisodeAsUnstableWithAFiniteObservation) {
 
 TEST_P(StabilityTest, DivergingVelocityEndsTheEpisodeAsUnstable) {
   AllowWarnings();
-  std::unique_ptr<MujocoEnv> env = testing::MakeMujocoEnv(GetParam());
-  Eigen::VectorXd obs(env->observation_size());
-  env->Reset(1, obs);
+  auto [env, obs] = testing::ResetMujocoEnv(GetParam(), 1);
   env->mutable_data()->qvel[env->model()->nv - 1] = 1e12;  // Beyond mjMAXVAL: MuJoCo warns and resets.
   const rl::StepResult r = env->Step(Eigen::VectorXd::Zero(env->action_size()), obs);
   EXPECT_TRUE(r.unstable);
@@ -56,9 +52,7 @@ TEST_P(StabilityTest, DivergingVelocityEndsTheEpisodeAsUnstable) {
 }
 
 TEST_P(StabilityTest, HugeActionGivesANonFiniteRewardAndIsReportedUnstable) {
-  std::unique_ptr<MujocoEnv> env = testing::MakeMujocoEnv(GetParam());
-  Eigen::VectorXd obs(env->observation_size());
-  env->Reset(1, obs);
+  auto [env, obs] = testing::ResetMujocoEnv(GetParam(), 1);
   // MuJoCo clamps ctrl, so the physics is fine, but the quadratic control cost overflows (except for
   // Humanoid, whose cost uses the clipped action).
   const Eigen::VectorXd action = Eigen::VectorXd::Constant(env->action_size(), 1e200);

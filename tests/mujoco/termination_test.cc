@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "mujoco_test_support.h"
 
@@ -19,11 +20,9 @@ class TerminationTest : public MujocoTest {
  protected:
   // A freshly reset, healthy instance of the task.
   std::unique_ptr<MujocoEnv> Fresh(const std::string& name) {
-    std::unique_ptr<MujocoEnv> env = testing::MakeMujocoEnv(name);
-    Eigen::VectorXd obs(env->observation_size());
-    env->Reset(11, obs);
-    EXPECT_FALSE(env->Terminated()) << name << " is terminal right after Reset";
-    return env;
+    testing::EnvAndObservation fresh = testing::ResetMujocoEnv(name, 11);
+    EXPECT_FALSE(fresh.env->Terminated()) << name << " is terminal right after Reset";
+    return std::move(fresh.env);
   }
   // Terminated() with qpos[i] (or qvel[i] when vel) set to value on a fresh instance.
   bool TerminalWith(const std::string& name, int i, double value, bool vel = false) {
