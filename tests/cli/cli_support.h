@@ -45,6 +45,14 @@ inline Outcome Sges(const std::string& args, const std::string& prelude = "") {
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out};
 }
 
+/// Returns success if o is a usage error, exit status 2, whose output says text.
+inline ::testing::AssertionResult ExitsTwoSaying(const Outcome& o, const std::string& text) {
+  if (o.status == 2 && o.output.find(text) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << "exit status " << o.status << ", expected 2 with output saying '" << text << "'; the output:\n"
+         << o.output;
+}
+
 /// Starts sges with args (no shell), its output to /dev/null, with env_overrides set in its environment.
 inline pid_t SpawnSges(std::vector<std::string> args,
                        const std::map<std::string, std::string>& env_overrides = {}) {

@@ -40,6 +40,14 @@ bool HasLine(const std::string& output, const std::string& line) {
   return false;
 }
 
+// Returns success if o is a usage error (exit status 2) and one line of its output is exactly line.
+::testing::AssertionResult ExitsTwoWithLine(const Outcome& o, const std::string& line) {
+  if (o.status == 2 && HasLine(o.output, line)) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << "exit status " << o.status << ", expected 2 with the line '" << line << "'; the output:\n"
+         << o.output;
+}
+
 // The flag is named in the error line itself (as a word of it), not merely somewhere in the output.
 TEST(Cli, UnknownFlagExitsTwoNamingIt) {
   const Outcome o = Sges("run --bogus 3");
@@ -56,47 +64,37 @@ TEST(Cli, UnknownFlagExitsTwoNamingIt) {
 
 // Each refusal is one line that names the flag, the library field behind it and the value.
 TEST(Cli, BadValuesExitTwoNamingFieldAndValue) {
-  Outcome o = Sges("run --sigma -1 --seed 1 --dim 10 --k 3 --budget 100");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_TRUE(HasLine(o.output, "sges: --sigma: sigma = -1 must be a finite number > 0")) << o.output;
-  o = Sges("run --algo nope --seed 1");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_TRUE(HasLine(o.output, "sges: --algo: nope not in {es,sges,ges,asebo,cmaes,sep-cmaes}")) << o.output;
-  o = Sges("run --k 0 --seed 1 --dim 10 --budget 100");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_TRUE(HasLine(o.output, "sges: --k: subspace_dim = 0 must be >= 1")) << o.output;
-  o = Sges("run --dim abc");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_TRUE(HasLine(o.output, "sges: Could not convert: --dim = abc")) << o.output;
-  o = Sges("run --dim 0");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--dim: 0 must be >= 1"), std::string::npos) << o.output;
+  struct Case {
+    const char* args;
+    const char* says;
+    bool whole_line;  // the message is a line of its own
+  };
+  for (const Case& c : std::vector<Case>{
+           {"run --sigma -1 --seed 1 --dim 10 --k 3 --budget 100",
+            "sges: --sigma: sigma = -1 must be a finite number > 0", true},
+           {"run --algo nope --seed 1", "sges: --algo: nope not in {es,sges,ges,asebo,cmaes,sep-cmaes}",
+            true},
+           {"run --k 0 --seed 1 --dim 10 --budget 100", "sges: --k: subspace_dim = 0 must be >= 1", true},
+           {"run --dim abc", "sges: Could not convert: --dim = abc", true},
+           {"run --dim 0", "--dim: 0 must be >= 1", false},
+           {"run --budget 1.5", "--budget: 1.5 must be a whole number from 1 to 9e18", false},
+           {"run --budget 1e30", "--budget: 1e+30 must be a whole number from 1 to 9e18", false},
+           {"run --func ackley --seed 1", "sges: --func: ackley not in {sphere,rosenbrock,rastrigin,lunacek}",
+            true},
+           // CLI11 alone reads -1 into the unsigned seed as 2^64 - 1.
+           {"run --seed -1 --dim 10 --k 3 --budget 100",
+            "--seed: '-1' must be a whole number from 0 to 18446744073709551615", false},
+           // A pool of 1e5 threads took minutes to start before the bound.
+           {"run --threads 100000 --seed 1 --dim 10 --k 3 --budget 100",
+            "--threads: 100000 must be between 1 and 4096", false}}) {
+    SCOPED_TRACE(c.args);
+    const Outcome o = Sges(c.args);
+    EXPECT_TRUE(c.whole_line ? ExitsTwoWithLine(o, c.says) : sges_test::ExitsTwoSaying(o, c.says));
+  }
   // Without --seed the drawn seed is announced only for a run that goes ahead, not before a usage error.
-  o = Sges("run --algo nope");
+  const Outcome o = Sges("run --algo nope");
   EXPECT_EQ(o.status, 2);
   EXPECT_EQ(o.output.find("seed:"), std::string::npos) << o.output;
-  o = Sges("run --budget 1.5");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--budget: 1.5 must be a whole number from 1 to 9e18"), std::string::npos)
-      << o.output;
-  o = Sges("run --budget 1e30");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--budget: 1e+30 must be a whole number from 1 to 9e18"), std::string::npos)
-      << o.output;
-  o = Sges("run --func ackley --seed 1");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_TRUE(HasLine(o.output, "sges: --func: ackley not in {sphere,rosenbrock,rastrigin,lunacek}"))
-      << o.output;
-  // CLI11 alone reads -1 into the unsigned seed as 2^64 - 1.
-  o = Sges("run --seed -1 --dim 10 --k 3 --budget 100");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--seed: '-1' must be a whole number from 0 to 18446744073709551615"),
-            std::string::npos)
-      << o.output;
-  // A pool of 1e5 threads took minutes to start before the bound.
-  o = Sges("run --threads 100000 --seed 1 --dim 10 --k 3 --budget 100");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--threads: 100000 must be between 1 and 4096"), std::string::npos) << o.output;
 }
 
 // CLI11 alone clamps a seed above 2^64 - 1 to it, takes "" for no seed (one is drawn) and "010" for octal 8.
@@ -107,14 +105,11 @@ TEST(Cli, SeedsOutOfRangeOrEmptyExitTwoNamingSeedAndValue) {
                                      std::string("eval --policy no-such-policy.json")}) {
     SCOPED_TRACE(command);
     Outcome o = Sges(command + " --seed 18446744073709551616");
-    EXPECT_EQ(o.status, 2);
-    EXPECT_NE(o.output.find("--seed: '18446744073709551616'" + bound), std::string::npos) << o.output;
+    EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--seed: '18446744073709551616'" + bound));
     o = Sges(command + " --seed 99999999999999999999999");
-    EXPECT_EQ(o.status, 2);
-    EXPECT_NE(o.output.find("--seed: '99999999999999999999999'" + bound), std::string::npos) << o.output;
+    EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--seed: '99999999999999999999999'" + bound));
     o = Sges(command + " --seed ''");
-    EXPECT_EQ(o.status, 2);
-    EXPECT_NE(o.output.find("--seed: ''" + bound), std::string::npos) << o.output;
+    EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--seed: ''" + bound));
     EXPECT_EQ(o.output.find("(drawn"), std::string::npos) << o.output;  // none drawn
   }
   Outcome o = Sges("run --seed 18446744073709551615" + small);
@@ -127,12 +122,10 @@ TEST(Cli, SeedsOutOfRangeOrEmptyExitTwoNamingSeedAndValue) {
   const auto dir = TempDir();
   std::ofstream(dir / "big.json") << R"({"command": "run", "options": {"seed": 18446744073709551616}})";
   o = Sges("run --config " + (dir / "big.json").string());
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--seed: '1.8446744073709552e+19'" + bound), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--seed: '1.8446744073709552e+19'" + bound));
   std::ofstream(dir / "empty.json") << R"({"command": "run", "options": {"seed": ""}})";
   o = Sges("run --config " + (dir / "empty.json").string());
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--seed: ''" + bound), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--seed: ''" + bound));
   std::filesystem::remove_all(dir);
 }
 
@@ -169,8 +162,7 @@ TEST(Cli, RefusedRunOptionsWriteNothing) {
             "--pop: CmaesOptions: population = 1073741824 must be <= 1073741823 (lambda is 2 * pop)"}}) {
     SCOPED_TRACE(c.flags);
     const Outcome o = Sges("run --dim 10 --k 3 --budget 200 " + c.flags + " --out " + out);
-    EXPECT_EQ(o.status, 2) << o.output;
-    EXPECT_NE(o.output.find(c.expected), std::string::npos) << o.output;
+    EXPECT_TRUE(sges_test::ExitsTwoSaying(o, c.expected));
     EXPECT_EQ(o.output.find("(drawn"), std::string::npos) << o.output;
     EXPECT_FALSE(std::filesystem::exists(out)) << o.output;
   }
@@ -186,11 +178,9 @@ TEST(Cli, ResumeExcludesOutAndForce) {
   const auto dir = TempDir();
   std::ofstream(dir / "config.json") << R"({"command": "run", "options": {}})";
   Outcome o = Sges("run --resume " + dir.string() + " --force");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--force excludes --resume"), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--force excludes --resume"));
   o = Sges("run --resume " + dir.string() + " --out other-run");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--out excludes --resume"), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--out excludes --resume"));
   std::filesystem::remove_all(dir);
 }
 
@@ -210,8 +200,7 @@ TEST(Cli, RunWritesTheCsvAndConfigAndRefusesToOverwrite) {
   EXPECT_EQ(rows, 21);  // the start and 20 iterations of 100 evaluations
   EXPECT_TRUE(std::filesystem::exists(dir / "run.config.json"));
   o = Sges("run --dim 30 --k 3 --budget 2000 --seed 5 --out " + csv);
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("already holds a run"), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "already holds a run"));
   // The config re-runs the same result; a flag on the command line overrides it.
   const std::string again = (dir / "again.csv").string();
   std::filesystem::remove(again);
@@ -234,85 +223,80 @@ TEST(Cli, MalformedConfigExitsTwoNamingTheFile) {
   const std::string bad = (dir / "bad.json").string();
   std::ofstream(bad) << R"({"command": "run", "options": {"seed": 1, "no-such-flag": 3}})";
   Outcome o = Sges("run --config " + bad);
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--config: '" + bad + "' has an unknown option 'no-such-flag' for sges run"),
-            std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(
+      o, "--config: '" + bad + "' has an unknown option 'no-such-flag' for sges run"));
   EXPECT_EQ(o.output.find("INI"), std::string::npos) << o.output;
   const std::string broken = (dir / "broken.json").string();
   std::ofstream(broken) << "{\"seed\": ";
   o = Sges("run --config " + broken);
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--config: '" + broken + "' is not valid JSON ("), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--config: '" + broken + "' is not valid JSON ("));
   std::ofstream(broken) << "{";
   o = Sges("--config " + broken + " run");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--config: '" + broken + "' is not valid JSON ("), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--config: '" + broken + "' is not valid JSON ("));
   const std::string other = (dir / "other.json").string();
   std::ofstream(other) << R"({"command": "train", "options": {}})";
   o = Sges("run --config " + other);
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--config: '" + other + "' is for 'sges train', not this command"),
-            std::string::npos)
-      << o.output;
+  EXPECT_TRUE(
+      sges_test::ExitsTwoSaying(o, "--config: '" + other + "' is for 'sges train', not this command"));
   const std::string nested = (dir / "nested.json").string();
   std::ofstream(nested) << R"({"command": "run", "options": {"dim": {"n": 3}}})";
   o = Sges("run --config " + nested);
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--config: '" + nested + "' has an object for option 'dim'"), std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--config: '" + nested + "' has an object for option 'dim'"));
   std::filesystem::remove_all(dir);
+}
+
+// Options of sges run in a config file, and what the refusal says of them after naming the file.
+struct ConfigCase {
+  std::string options;   ///< JSON members of "options", such as "dim": -3.
+  std::string expected;  ///< What the message says after "sges: --config: '<file>': ".
+};
+
+// Writes each case's options after the members common (such as "budget": 100, ) to dir/<stem><i>.json and
+// expects `sges run --config` of the file to exit 2 naming the file, then saying what the case expects.
+void ExpectConfigRefusals(const std::filesystem::path& dir, const std::string& stem,
+                          const std::string& common, const std::vector<ConfigCase>& cases) {
+  int i = 0;
+  for (const ConfigCase& c : cases) {
+    SCOPED_TRACE(c.options);
+    const std::string file = (dir / (stem + std::to_string(i++) + ".json")).string();
+    std::ofstream(file) << R"({"command": "run", "options": {)" << common << c.options << "}}";
+    EXPECT_TRUE(sges_test::ExitsTwoSaying(Sges("run --config " + file),
+                                          "sges: --config: '" + file + "': " + c.expected));
+  }
 }
 
 // A value a config file gives is refused as on the command line, and the message names the file too; a flag
 // given on the command line overrides the file's value, and its message names no file.
 TEST(Cli, BadValueInAConfigExitsTwoNamingTheFile) {
   const auto dir = TempDir();
-  struct Case {
-    std::string options;
-    std::string expected;
-  };
-  int i = 0;
-  for (const Case& c : std::vector<Case>{{R"("dim": "abc")", "Could not convert: --dim = abc"},
-                                         {R"("dim": -3)", "--dim: -3 must be >= 1"},
-                                         {R"("seed": "x")", "--seed: 'x' must be a whole number"},
-                                         {R"("algo": "cmaes", "cmaes-pop": 1, "dim": 5)",
-                                          "--lambda: CmaesOptions: population = 1 must be >= 2"},
-                                         {R"("dim": 10, "k": 3, "variance-repeats": 1)",
-                                          "--variance-repeats: 1 must be 0 (off) or >= 2"}}) {
-    SCOPED_TRACE(c.options);
-    const std::string file = (dir / ("bad" + std::to_string(i++) + ".json")).string();
-    std::ofstream(file) << R"({"command": "run", "options": {"budget": 100, )" << c.options << "}}";
-    const Outcome o = Sges("run --config " + file);
-    EXPECT_EQ(o.status, 2) << o.output;
-    EXPECT_NE(o.output.find("sges: --config: '" + file + "': " + c.expected), std::string::npos) << o.output;
-  }
+  ExpectConfigRefusals(
+      dir, "bad", R"("budget": 100, )",
+      {{R"("dim": "abc")", "Could not convert: --dim = abc"},
+       {R"("dim": -3)", "--dim: -3 must be >= 1"},
+       {R"("seed": "x")", "--seed: 'x' must be a whole number"},
+       {R"("algo": "cmaes", "cmaes-pop": 1, "dim": 5)",
+        "--lambda: CmaesOptions: population = 1 must be >= 2"},
+       {R"("dim": 10, "k": 3, "variance-repeats": 1)", "--variance-repeats: 1 must be 0 (off) or >= 2"}});
   const std::string file = (dir / "dim.json").string();
   std::ofstream(file) << R"({"command": "run", "options": {"dim": -3}})";
   Outcome o = Sges("run --config " + file + " --dim -4");
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("sges: --dim: -4 must be >= 1"), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "sges: --dim: -4 must be >= 1"));
   EXPECT_EQ(o.output.find(file), std::string::npos) << o.output;
   // A bad command-line value is named alone, whatever else the file holds.
   o = Sges("run --config " + file + " --budget 0");
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("sges: --budget: 0 must be a whole number"), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "sges: --budget: 0 must be a whole number"));
   EXPECT_EQ(o.output.find(file), std::string::npos) << o.output;
   // The config.json that --resume reads is named after --resume; sges compare's compare.json too.
   const auto run = dir / "edited";
   std::filesystem::create_directories(run);
   std::ofstream(run / "config.json") << R"({"command": "run", "options": {"dim": -3}})";
   o = Sges("run --resume " + run.string());
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("sges: --resume: '" + (run / "config.json").string() + "': --dim: -3 must be >= 1"),
-            std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(
+      o, "sges: --resume: '" + (run / "config.json").string() + "': --dim: -3 must be >= 1"));
   std::ofstream(dir / "compare.json") << R"({"command": "compare", "options": {"pop": 0}})";
   o = Sges("compare --config " + (dir / "compare.json").string() + " --out " + (dir / "cmp").string());
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("sges: --config: '" + (dir / "compare.json").string() + "': --pop: 0 must be >= 1"),
-            std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(
+      o, "sges: --config: '" + (dir / "compare.json").string() + "': --pop: 0 must be >= 1"));
   std::filesystem::remove_all(dir);
 }
 
@@ -322,66 +306,52 @@ TEST(Cli, BadValueInAConfigExitsTwoNamingTheFile) {
 // name the flag and no file.
 TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
   const auto dir = TempDir();
-  struct Case {
-    std::string options;
-    std::string expected;
-  };
-  int i = 0;
-  for (const Case& c : std::vector<Case>{
-           {R"("sigma": "nan")", "--sigma: sigma = nan must be a finite number > 0"},
-           {R"("pop": 0)", "--pop: GradientEsOptions: num_directions = 0 must be >= 1"},
-           {R"("elite": 60)",
-            "--elite: GradientEsOptions: num_elite = 60 must be in [0, num_directions = 50]"},
-           {R"("noise-table": -5)", "--noise-table: GradientEsOptions: noise_table_size = -5 must be >= 1"},
-           {R"("noise-table": 5)",
-            "--noise-table: GradientEsOptions: noise_table_size = 5 must be >= the dimension n = 1000"},
-           {R"("normalization": "bogus")", "--normalization: bogus not in {gaussian,exact-norm}"},
-           {R"("lr": -0.5)", "--lr: StepOptions: learning_rate = -0.5 must be a finite number > 0"},
-           {R"("step": "momentum", "momentum": 1.5)",
-            "--momentum: StepOptions: momentum = 1.5 must be in [0, 1)"},
-           {R"("step": "bogus")", "--step: bogus not in {sgd,momentum,adam}"},
-           {R"("k": 0)", "--k: subspace_dim = 0 must be >= 1"},
-           {R"("dim": 10)", "--k: SelfGuidedOptions: subspace_dim = 20 must be < the dimension n = 10"},
-           {R"("alpha-min": 0.9, "alpha-max": 0.8)",
-            "--alpha-min: SelfGuidedOptions: alpha.alpha_min = 0.9 must be <= alpha_max = 0.8"},
-           {R"("delta": 0.5)", "--delta: AlphaRuleOptions: delta = 0.5 must be a finite number > 1"},
-           {R"("exploration": "bogus")", "--exploration: bogus not in {full,complement}"},
-           {R"("algo": "bogus")", "--algo: bogus not in {es,sges,ges,asebo,cmaes,sep-cmaes}"},
-           {R"("func": "ackley")", "--func: ackley not in {sphere,rosenbrock,rastrigin,lunacek}"},
-           {R"("algo": "ges", "ges-alpha": 2)",
-            "--ges-isotropic-weight: GuidedOptions: isotropic_weight = 2 must be in [0, 1]"},
-           {R"("algo": "asebo", "asebo-threshold": 1.5)",
-            "--asebo-threshold: AseboSamplerOptions: threshold = 1.5 must be in (0, 1]"},
-           {R"("algo": "asebo", "asebo-min-components": 0)",
-            "--asebo-min-components: AseboSamplerOptions: min_components = 0 must be >= 1"},
-           {R"("algo": "asebo", "asebo-alpha0": 0)",
-            "--asebo-isotropic-weight0: AseboSamplerOptions: isotropic_weight0 = 0 must be in (0, 1]"},
-           {R"("algo": "asebo", "asebo-truncation": 1)",
-            "--asebo-truncation: AseboSamplerOptions: truncation = 1 must be in [0, 1)"},
-           {R"("algo": "asebo", "asebo-ratio": "bogus")",
-            "--asebo-ratio: bogus not in {in-over-out,out-over-in}"},
-           {R"("algo": "asebo", "asebo-complement": "bogus")",
-            "--asebo-complement: bogus not in {full,history}"},
-           {R"("algo": "asebo", "warmup": 0)", "--warmup: warmup = 0 must be >= 1"},
-           {R"("algo": "cmaes", "sigma": -1)", "--sigma: sigma = -1 must be a finite number > 0"},
-           {R"("algo": "cmaes", "eigen-gap": -1)",
-            "--eigen-gap: CmaesOptions: eigen_gap = -1 must be a finite number >= 0"},
-           {R"("algo": "sep-cmaes", "cmaes-threads": 0)",
-            "--cmaes-threads: CmaesOptions: threads = 0 must be in [1, 4096]"},
-           {R"("algo": "cmaes", "cmaes-max-cond": -1)",
-            "--cmaes-max-cond: CmaesOptions: max_condition = -1 must be a finite number >= 1 (or 0 for no "
-            "stop)"},
-           {R"("cmaes-max-cond": 0.5)",  // checked for every algorithm
-            "--cmaes-max-cond: CmaesOptions: max_condition = 0.5 must be a finite number >= 1 (or 0 for no "
-            "stop)"}}) {
-    SCOPED_TRACE(c.options);
-    const std::string file = (dir / ("lib" + std::to_string(i++) + ".json")).string();
-    std::ofstream(file) << R"({"command": "run", "options": {"seed": 1, "budget": 100, )" << c.options
-                        << "}}";
-    const Outcome o = Sges("run --config " + file);
-    EXPECT_EQ(o.status, 2) << o.output;
-    EXPECT_NE(o.output.find("sges: --config: '" + file + "': " + c.expected), std::string::npos) << o.output;
-  }
+  ExpectConfigRefusals(
+      dir, "lib", R"("seed": 1, "budget": 100, )",
+      {{R"("sigma": "nan")", "--sigma: sigma = nan must be a finite number > 0"},
+       {R"("pop": 0)", "--pop: GradientEsOptions: num_directions = 0 must be >= 1"},
+       {R"("elite": 60)", "--elite: GradientEsOptions: num_elite = 60 must be in [0, num_directions = 50]"},
+       {R"("noise-table": -5)", "--noise-table: GradientEsOptions: noise_table_size = -5 must be >= 1"},
+       {R"("noise-table": 5)",
+        "--noise-table: GradientEsOptions: noise_table_size = 5 must be >= the dimension n = 1000"},
+       {R"("normalization": "bogus")", "--normalization: bogus not in {gaussian,exact-norm}"},
+       {R"("lr": -0.5)", "--lr: StepOptions: learning_rate = -0.5 must be a finite number > 0"},
+       {R"("step": "momentum", "momentum": 1.5)",
+        "--momentum: StepOptions: momentum = 1.5 must be in [0, 1)"},
+       {R"("step": "bogus")", "--step: bogus not in {sgd,momentum,adam}"},
+       {R"("k": 0)", "--k: subspace_dim = 0 must be >= 1"},
+       {R"("dim": 10)", "--k: SelfGuidedOptions: subspace_dim = 20 must be < the dimension n = 10"},
+       {R"("alpha-min": 0.9, "alpha-max": 0.8)",
+        "--alpha-min: SelfGuidedOptions: alpha.alpha_min = 0.9 must be <= alpha_max = 0.8"},
+       {R"("delta": 0.5)", "--delta: AlphaRuleOptions: delta = 0.5 must be a finite number > 1"},
+       {R"("exploration": "bogus")", "--exploration: bogus not in {full,complement}"},
+       {R"("algo": "bogus")", "--algo: bogus not in {es,sges,ges,asebo,cmaes,sep-cmaes}"},
+       {R"("func": "ackley")", "--func: ackley not in {sphere,rosenbrock,rastrigin,lunacek}"},
+       {R"("algo": "ges", "ges-alpha": 2)",
+        "--ges-isotropic-weight: GuidedOptions: isotropic_weight = 2 must be in [0, 1]"},
+       {R"("algo": "asebo", "asebo-threshold": 1.5)",
+        "--asebo-threshold: AseboSamplerOptions: threshold = 1.5 must be in (0, 1]"},
+       {R"("algo": "asebo", "asebo-min-components": 0)",
+        "--asebo-min-components: AseboSamplerOptions: min_components = 0 must be >= 1"},
+       {R"("algo": "asebo", "asebo-alpha0": 0)",
+        "--asebo-isotropic-weight0: AseboSamplerOptions: isotropic_weight0 = 0 must be in (0, 1]"},
+       {R"("algo": "asebo", "asebo-truncation": 1)",
+        "--asebo-truncation: AseboSamplerOptions: truncation = 1 must be in [0, 1)"},
+       {R"("algo": "asebo", "asebo-ratio": "bogus")",
+        "--asebo-ratio: bogus not in {in-over-out,out-over-in}"},
+       {R"("algo": "asebo", "asebo-complement": "bogus")", "--asebo-complement: bogus not in {full,history}"},
+       {R"("algo": "asebo", "warmup": 0)", "--warmup: warmup = 0 must be >= 1"},
+       {R"("algo": "cmaes", "sigma": -1)", "--sigma: sigma = -1 must be a finite number > 0"},
+       {R"("algo": "cmaes", "eigen-gap": -1)",
+        "--eigen-gap: CmaesOptions: eigen_gap = -1 must be a finite number >= 0"},
+       {R"("algo": "sep-cmaes", "cmaes-threads": 0)",
+        "--cmaes-threads: CmaesOptions: threads = 0 must be in [1, 4096]"},
+       {R"("algo": "cmaes", "cmaes-max-cond": -1)",
+        "--cmaes-max-cond: CmaesOptions: max_condition = -1 must be a finite number >= 1 (or 0 for no "
+        "stop)"},
+       {R"("cmaes-max-cond": 0.5)",  // checked for every algorithm
+        "--cmaes-max-cond: CmaesOptions: max_condition = 0.5 must be a finite number >= 1 (or 0 for no "
+        "stop)"}});
   // The command line's value overrides the file's, and its message names no file; so does one of a field
   // set by the command line that the message names before the file's (warmup, then k).
   const std::string file = (dir / "sigma.json").string();
@@ -395,8 +365,7 @@ TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
                 "': --k: SelfGuidedOptions: subspace_dim = 5 must be < the dimension n = 4"}}) {
     SCOPED_TRACE(flags);
     const Outcome o = Sges("run --config " + file + " " + flags);
-    EXPECT_EQ(o.status, 2) << o.output;
-    EXPECT_NE(o.output.find(expected), std::string::npos) << o.output;
+    EXPECT_TRUE(sges_test::ExitsTwoSaying(o, expected));
     if (expected.find(file) == std::string::npos) {
       EXPECT_EQ(o.output.find(file), std::string::npos) << o.output;
     }
@@ -409,21 +378,17 @@ TEST(Cli, LibraryRefusalOfAConfigValueNamesTheFile) {
   config["options"]["lr"] = -0.5;
   std::ofstream(run / "config.json") << config.dump(2);
   o = Sges("run --resume " + run.string());
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("sges: --resume: '" + (run / "config.json").string() +
-                          "': --lr: StepOptions: learning_rate = -0.5 must be a finite number > 0"),
-            std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(
+      o, "sges: --resume: '" + (run / "config.json").string() +
+             "': --lr: StepOptions: learning_rate = -0.5 must be a finite number > 0"));
   // sges compare: its preflight names --algos and --k, which no one gave here.
   std::ofstream(dir / "compare.json")
       << R"({"command": "compare", "options": {"dim": 50, "noise-table": 5}})";
   o = Sges("compare --config " + (dir / "compare.json").string() + " --out " + (dir / "cmp").string());
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("sges: --config: '" + (dir / "compare.json").string() +
-                          "': --algos es with --k 20: --noise-table: GradientEsOptions: noise_table_size = 5 "
-                          "must be >= the dimension n = 50"),
-            std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(
+      o, "sges: --config: '" + (dir / "compare.json").string() +
+             "': --algos es with --k 20: --noise-table: GradientEsOptions: noise_table_size = 5 "
+             "must be >= the dimension n = 50"));
   std::filesystem::remove_all(dir);
 }
 

@@ -215,11 +215,8 @@ TEST_F(CompareTest, ProgressOffATerminalIsOneLinePerRun) {
 TEST_F(CompareTest, RefusesAPreviousComparisonWithoutForce) {
   ASSERT_EQ(second_->status, 0) << second_->output;
   Outcome o = Sges(TinyGrid(*two_, 2));
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("sges: --out: '" + two_->string() +
-                          "' already holds a comparison (pass --force to replace it)\n"),
-            std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(
+      o, "sges: --out: '" + two_->string() + "' already holds a comparison (pass --force to replace it)\n"));
   EXPECT_TRUE(fs::exists(*two_ / "summary.csv"));  // untouched
   o = Sges(TinyGrid(*two_, 2, "sphere") + " --force");
   EXPECT_EQ(o.status, 0) << o.output;
@@ -259,8 +256,7 @@ TEST(Compare, UsageErrorsExitTwoNamingTheProblem) {
     EXPECT_FALSE(fs::exists(out)) << c.args;  // nothing written, not even an empty --out directory
   }
   const Outcome o = Sges("compare --dim 20");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("sges: --out: an output directory is required\n"), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "sges: --out: an output directory is required\n"));
   fs::remove_all(out.parent_path());
 }
 
@@ -379,10 +375,8 @@ TEST(Compare, CmaesMaxConditionStopsRunsAndTheReportSaysSo) {
   EXPECT_EQ(o.status, 0) << o.output;
   EXPECT_NE(o.output.find("already complete"), std::string::npos) << o.output;
   o = Sges(CmaesGrid(TempDir("max_cond_bad"), "--cmaes-max-cond -1"));
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("max_condition = -1 must be a finite number >= 1 (or 0 for no stop)"),
-            std::string::npos)
-      << o.output;
+  EXPECT_TRUE(
+      sges_test::ExitsTwoSaying(o, "max_condition = -1 must be a finite number >= 1 (or 0 for no stop)"));
   fs::remove_all(dir);
 }
 
@@ -405,16 +399,13 @@ TEST(Compare, ACompareJsonWithoutMaxConditionResumesWithTheDefault) {
 TEST(Compare, ResumeRefusesOtherOptionsAndMissingComparisons) {
   const fs::path dir = TempDir("resume_refusals");
   Outcome o = Sges("compare --resume " + dir.string());
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("holds nothing to resume"), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "holds nothing to resume"));
   ASSERT_EQ(Sges(TinyGrid(dir, 1, "sphere")).status, 0);
   o = Sges("compare --resume " + dir.string() + " --budget 4000");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("sges: --resume: the comparison in '" + dir.string() +
-                          "' was started with other options (budget differ); resume it with the options in " +
-                          (dir / "compare.json").string() + "\n"),
-            std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(
+      o, "sges: --resume: the comparison in '" + dir.string() +
+             "' was started with other options (budget differ); resume it with the options in " +
+             (dir / "compare.json").string() + "\n"));
   o = Sges("compare --resume " + dir.string() + " --out " + dir.string());
   EXPECT_EQ(o.status, 2);
   const std::string report = sges_test::ReadFile(dir / "report.md");
@@ -425,10 +416,8 @@ TEST(Compare, ResumeRefusesOtherOptionsAndMissingComparisons) {
   // A torn compare.json is named as such.
   fs::resize_file(dir / "compare.json", 20);
   o = Sges("compare --resume " + dir.string());
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--resume: '" + dir.string() + "/compare.json' is not valid JSON ("),
-            std::string::npos)
-      << o.output;
+  EXPECT_TRUE(
+      sges_test::ExitsTwoSaying(o, "--resume: '" + dir.string() + "/compare.json' is not valid JSON ("));
 }
 
 // SIGTERM (or SIGINT) ends a comparison at its runs' next iteration: the finished runs stay saved, the exit

@@ -229,18 +229,14 @@ TEST_F(TrainCli, BadBudgetsAndFlagsExitTwoNamingThem) {
   fs::create_directories(resumable);
   std::ofstream(resumable / "config.json") << R"({"command": "train", "options": {"env": "Swimmer-v2"}})";
   sges_test::Outcome o = Sges("train --resume " + resumable.string() + " --out " + dir.string());
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("--out excludes --resume"), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--out excludes --resume"));
   o = Sges("train --resume " + resumable.string() + " --force");
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("--force excludes --resume"), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--force excludes --resume"));
   const fs::path config = dir.parent_path() / "huge.json";
   std::ofstream(config) << R"({"command": "train", "options": {"env": "Swimmer-v2", "timesteps": 1e30}})";
   o = Sges("train --config " + config.string() + " --seed 1 --quiet --out " + dir.string());
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("--timesteps: TrainerOptions: max_timesteps = 1e+30 must be an integer from"),
-            std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(
+      o, "--timesteps: TrainerOptions: max_timesteps = 1e+30 must be an integer from"));
   const sges_test::Outcome help = Sges("train --help");
   EXPECT_NE(
       help.output.find("ars (ARS V2-t: Gaussian directions, plain SGD, a reset per rollout), ges, asebo, "
@@ -285,10 +281,8 @@ TEST_F(TrainCli, LibraryRefusalOfAConfigValueNamesTheFile) {
   }
   const std::string file = (dir / "lib0.json").string();
   sges_test::Outcome o = Sges("train --config " + file + " --lr -2");
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("sges: --lr: StepOptions: learning_rate = -2 must be a finite number > 0"),
-            std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(
+      o, "sges: --lr: StepOptions: learning_rate = -2 must be a finite number > 0"));
   EXPECT_EQ(o.output.find(file), std::string::npos) << o.output;
   // The config.json that --resume reads, edited after a short run.
   o = Sges(
@@ -299,11 +293,8 @@ TEST_F(TrainCli, LibraryRefusalOfAConfigValueNamesTheFile) {
   config["options"]["sigma"] = -0.5;
   std::ofstream(out / "config.json") << config.dump(2);
   o = Sges("train --resume " + out.string());
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("sges: --resume: '" + (out / "config.json").string() +
-                          "': --sigma: sigma = -0.5 must be a finite number > 0"),
-            std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "sges: --resume: '" + (out / "config.json").string() +
+                                               "': --sigma: sigma = -0.5 must be a finite number > 0"));
 }
 
 // A run killed before it reached its budget, resumed with a budget it has already passed: refused (as sges
@@ -316,15 +307,13 @@ TEST_F(TrainCli, UnfinishedRunResumedBelowWhatItHasDoneIsRefused) {
   const std::string progress = sges_test::ReadFile(killed / "progress.csv");
   const std::string config = sges_test::ReadFile(killed / "config.json");
   sges_test::Outcome o = Sges("train --resume " + killed.string() + " --timesteps 8000 --quiet");
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("--timesteps: 8000 is not above the "), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--timesteps: 8000 is not above the "));
   EXPECT_NE(o.output.find(" timesteps that the unfinished run in " + killed.string() +
                           " has already done; nothing was done"),
             std::string::npos)
       << o.output;
   o = Sges("train --resume " + killed.string() + " --iterations 1 --quiet");
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("--iterations: 1 is not above the "), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--iterations: 1 is not above the "));
   EXPECT_EQ(sges_test::ReadFile(killed / "progress.csv"), progress);
   EXPECT_EQ(sges_test::ReadFile(killed / "config.json"), config);
 }
@@ -674,16 +663,12 @@ TEST_F(TrainCli, EvalRefusesABadPolicyNamingTheFileAndField) {
     c.change(&doc);
     const std::string path = write(c.name, doc);
     o = Sges("eval --episodes 1 --policy " + path);
-    EXPECT_EQ(o.status, 2) << o.output;
-    EXPECT_NE(o.output.find("--policy: '" + path + "' is not a usable policy: "), std::string::npos)
-        << o.output;
+    EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--policy: '" + path + "' is not a usable policy: "));
     EXPECT_NE(o.output.find(c.expected), std::string::npos) << o.output;
   }
   // A directory read as an empty file: "is not valid JSON (... unexpected end of input ...)".
   o = Sges("eval --episodes 1 --policy " + dir.string());
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("--policy: cannot read '" + dir.string() + "': Is a directory"), std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--policy: cannot read '" + dir.string() + "': Is a directory"));
 }
 
 }  // namespace

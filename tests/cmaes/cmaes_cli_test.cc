@@ -86,8 +86,7 @@ TEST(CmaesCliStop, MaxConditionEndsTheRunWithStatusZeroAndResumeLeavesItAsItIs) 
   EXPECT_EQ(Rows(dir / "history.csv"), rows);
   // Another limit is another run.
   o = Sges("run --resume " + dir.string() + " --cmaes-max-cond 0");
-  EXPECT_EQ(o.status, 2) << o.output;
-  EXPECT_NE(o.output.find("belongs to another run"), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "belongs to another run"));
   // With the stop off, the same run spends its budget, along the same path until the stop.
   const auto off = sges_test::EmptyScratchDir("sges_cmaes_cli", "stop-off");
   o = Sges(RosenbrockRun("cmaes", "--budget 10000 --cmaes-max-cond 0 --out " + off.string()));
@@ -135,14 +134,10 @@ TEST(CmaesCliErrors, BadOptionsExitTwoNamingTheField) {
       << o.output;
   EXPECT_EQ(o.output.find("floor(3 ln n)"), std::string::npos) << o.output;
   o = Sges("run --algo sep-cmaes --eigen-gap -3 --seed 1 --dim 5 --budget 100");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("sges: --eigen-gap: CmaesOptions: eigen_gap = -3 must be "), std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "sges: --eigen-gap: CmaesOptions: eigen_gap = -3 must be "));
   o = Sges("run --algo cmaes --cmaes-threads 0 --seed 1 --dim 5 --budget 100");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("sges: --cmaes-threads: CmaesOptions: threads = 0 must be in [1, 4096]"),
-            std::string::npos)
-      << o.output;
+  EXPECT_TRUE(
+      sges_test::ExitsTwoSaying(o, "sges: --cmaes-threads: CmaesOptions: threads = 0 must be in [1, 4096]"));
   for (const char* bad : {"-1", "0.5", "inf", "nan"}) {
     o = Sges(std::string("run --algo sep-cmaes --cmaes-max-cond ") + bad + " --seed 1 --dim 5 --budget 100");
     EXPECT_EQ(o.status, 2) << bad;
