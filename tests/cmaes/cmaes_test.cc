@@ -1,5 +1,5 @@
-// Tests of Cmaes: convergence, the covariance invariants, step-size control, NaN ranking, options,
-// determinism and checkpoint/resume.
+// Tests of Cmaes: convergence, the covariance invariants, the condition stop, options, determinism and
+// checkpoint/resume (what holds for SepCmaes too: cmaes_family_test.cc).
 #include "sges/cmaes/cmaes.h"
 
 #include <gtest/gtest.h>
@@ -32,12 +32,9 @@ using testing::ExpectSameCandidatesFor;
 using testing::ExpectSameHistory;
 using testing::Iterate;
 using testing::LinearObjective;
-using testing::ReplaceBest;
 using testing::RunOn;
-using testing::SameCandidates;
 using testing::SavedState;
 using testing::SeededOptions;
-using testing::SigmaTrace;
 using testing::Values;
 
 TEST(Cmaes, DefaultParametersAreTheTutorials) {
@@ -274,39 +271,6 @@ TEST(Cmaes, TheStopSurvivesSaveAndLoad) {
   Cmaes looser(Eigen::VectorXd::Zero(3), AbsX0Options(0.0));
   looser.LoadState(state);
   EXPECT_EQ(looser.StopReason(), "");
-}
-
-TEST(Cmaes, StepSizeGrowsOnALinearFunction) {
-  const int n = 10;
-  Cmaes cma(Eigen::VectorXd::Zero(n), SeededOptions(3, 1e-3));
-  const std::vector<double> sigma = SigmaTrace(cma, LinearObjective(n), 60);
-  std::printf("linear n=10: sigma after 10, 30, 60 iterations: %.3g %.3g %.3g\n", sigma[10], sigma[30],
-              sigma[60]);
-  EXPECT_GT(sigma[10], sigma[0]);
-  EXPECT_GT(sigma[30], 10.0 * sigma[10]);
-  EXPECT_GT(sigma[60], 10.0 * sigma[30]);
-  for (int t = 10; t < 60; ++t) EXPECT_GT(sigma[t + 1], sigma[t]) << "iteration " << t;
-}
-
-TEST(Cmaes, NonFiniteValuesAreRankedWorst) {
-  const int n = 6;
-  Sphere f(n);
-  Cmaes with_nan(InitialPoint(5, n), SeededOptions(5, 0.3));
-  Cmaes with_huge(InitialPoint(5, n), SeededOptions(5, 0.3));
-  for (int t = 0; t < 15; ++t) {
-    const CandidateBatch& a = with_nan.Ask();
-    const CandidateBatch& b = with_huge.Ask();
-    ASSERT_TRUE(SameCandidates(a, b));
-    std::vector<double> va = Values(a, f), vb = va;
-    // The three best candidates become NaN, +inf and -inf (all worst) in one run and 1e300 in the other.
-    ReplaceBest({std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
-                 -std::numeric_limits<double>::infinity()},
-                &va, &vb);
-    with_nan.Tell(va);
-    with_huge.Tell(vb);
-    ExpectSameBaseState(with_nan, with_huge);
-    EXPECT_TRUE(with_nan.covariance() == with_huge.covariance());
-  }
 }
 
 TEST(Cmaes, AllNonFiniteValuesLeaveTheDistributionAsItIs) {

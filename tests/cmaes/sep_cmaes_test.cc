@@ -1,5 +1,5 @@
-// Tests of SepCmaes: the scaled learning rates, convergence, positive variances, step-size control, NaN
-// ranking, options, determinism and checkpoint/resume.
+// Tests of SepCmaes: the scaled learning rates, convergence, positive variances, the condition stop,
+// options, determinism and checkpoint/resume (what holds for Cmaes too: cmaes_family_test.cc).
 #include "sges/cmaes/sep_cmaes.h"
 
 #include <gtest/gtest.h>
@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <numeric>
 #include <string>
 #include <vector>
 
@@ -29,13 +28,9 @@ using testing::ExpectSameBaseState;
 using testing::ExpectSameCandidatesFor;
 using testing::ExpectSameHistory;
 using testing::Iterate;
-using testing::LinearObjective;
-using testing::ReplaceBest;
 using testing::RunOn;
-using testing::SameCandidates;
 using testing::SavedState;
 using testing::SeededOptions;
-using testing::SigmaTrace;
 using testing::Values;
 
 // f(x) = sum_i 10^(4 i / (n - 1)) x_i^2: separable, condition number 1e4.
@@ -99,37 +94,6 @@ TEST(SepCmaes, VariancesStayPositive) {
     sep.Tell(Values(sep.Ask(), f));
     ASSERT_TRUE(sep.variances().allFinite()) << "iteration " << t;
     ASSERT_GT(sep.variances().minCoeff(), 0.0) << "iteration " << t;
-  }
-}
-
-TEST(SepCmaes, StepSizeGrowsOnALinearFunction) {
-  const int n = 10;
-  SepCmaes sep(Eigen::VectorXd::Zero(n), SeededOptions(3, 1e-3));
-  const std::vector<double> sigma = SigmaTrace(sep, LinearObjective(n), 60);
-  std::printf("linear n=10 (sep): sigma after 10, 30, 60 iterations: %.3g %.3g %.3g\n", sigma[10], sigma[30],
-              sigma[60]);
-  EXPECT_GT(sigma[10], sigma[0]);
-  EXPECT_GT(sigma[30], 10.0 * sigma[10]);
-  EXPECT_GT(sigma[60], 10.0 * sigma[30]);
-}
-
-TEST(SepCmaes, NonFiniteValuesAreRankedWorst) {
-  const int n = 6;
-  Sphere f(n);
-  SepCmaes with_nan(InitialPoint(5, n), SeededOptions(5, 0.3));
-  SepCmaes with_huge(InitialPoint(5, n), SeededOptions(5, 0.3));
-  for (int t = 0; t < 15; ++t) {
-    const CandidateBatch& a = with_nan.Ask();
-    const CandidateBatch& b = with_huge.Ask();
-    ASSERT_TRUE(SameCandidates(a, b));
-    std::vector<double> va = Values(a, f), vb = va;
-    // The two best candidates become NaN and -inf (both worst) in one run and 1e300 in the other.
-    ReplaceBest({std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::infinity()}, &va,
-                &vb);
-    with_nan.Tell(va);
-    with_huge.Tell(vb);
-    ExpectSameBaseState(with_nan, with_huge);
-    EXPECT_TRUE(with_nan.variances() == with_huge.variances());
   }
 }
 
