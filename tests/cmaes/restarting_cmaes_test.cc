@@ -215,10 +215,8 @@ TEST(RestartingCmaes, SaveAndLoadAfterARestartContinuesBitIdentically) {
       while (straight.runs().size() < 3 || straight.model().iteration() < 7) {
         straight.Tell(Values(straight.Ask(), f));
       }
-      nlohmann::json state;
-      straight.SaveState(&state);
       RestartingCmaes resumed(Eigen::VectorXd::Zero(n), o, model);
-      resumed.LoadState(nlohmann::json::parse(state.dump()));
+      resumed.LoadState(nlohmann::json::parse(testing::SavedState(straight).dump()));
       EXPECT_EQ(resumed.iteration(), straight.iteration());
       EXPECT_EQ(resumed.runs().size(), straight.runs().size());
       testing::ExpectSameBaseState(resumed.model(), straight.model());
@@ -232,10 +230,8 @@ TEST(RestartingCmaes, SaveAndLoadAfterARestartContinuesBitIdentically) {
         straight.Tell(Values(a, f));
         resumed.Tell(Values(b, f));
       }
-      nlohmann::json x, y;
-      straight.SaveState(&x);
-      resumed.SaveState(&y);
-      EXPECT_EQ(nlohmann::json::to_cbor(x), nlohmann::json::to_cbor(y));
+      EXPECT_EQ(nlohmann::json::to_cbor(testing::SavedState(straight)),
+                nlohmann::json::to_cbor(testing::SavedState(resumed)));
     }
   }
 }
@@ -248,10 +244,9 @@ TEST(RestartingCmaes, LoadStateRefusesRunsThatDoNotFollowAndKeepsItsState) {
   const CmaesOptions o = Options(RestartKind::kBipop, 4);
   RestartingCmaes a(InitialPoint(4, n), o, CmaesModel::kFull);
   while (a.runs().size() < 4 || a.model().iteration() < 3) a.Tell(Values(a.Ask(), f));
-  nlohmann::json saved;
-  a.SaveState(&saved);
+  const nlohmann::json saved = testing::SavedState(a);
   RestartingCmaes b(InitialPoint(4, n), o, CmaesModel::kFull);
-  for (int t = 0; t < 5; ++t) b.Tell(Values(b.Ask(), f));
+  testing::Iterate(b, f, 5);
   ExpectRefusedAndKept(b, Edited(saved, "/runs/1/population", 17), "saved run 1 is not the run");
   ExpectRefusedAndKept(b, Edited(saved, "/runs/1/regime", "small"), "saved run 1 is not the run");
   ExpectRefusedAndKept(b, Edited(saved, "/runs/2/sigma0", 1.5), "saved run 2 is not the run");

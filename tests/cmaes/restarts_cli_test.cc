@@ -18,11 +18,7 @@ using sges_test::Outcome;
 using sges_test::ReadFile;
 using sges_test::Sges;
 
-fs::path Dir(const std::string& name) {
-  const fs::path d = sges_test::ScratchDir("sges_restarts_cli") / name;
-  fs::remove_all(d);
-  return d;
-}
+fs::path Dir(const std::string& name) { return sges_test::EmptyScratchDir("sges_restarts_cli", name); }
 
 // The lines of a file, without the seconds column if it is history.csv's.
 std::vector<std::string> Lines(const fs::path& file, bool drop_seconds = false) {
@@ -131,27 +127,20 @@ TEST(RestartsCli, CompareRunsIpopAndBipopAsSgesRunDoes) {
   }
   EXPECT_NE(Lines(dir / "runs" / "rastrigin" / "cmaes-1.csv", true), Lines(run / "history.csv", true));
   o = Sges("compare --funcs rastrigin --algos ipop --dim 5 --out " + Dir("compare-bad").string());
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--algos: not in the registry: ipop ("), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--algos: not in the registry: ipop ("));
 }
 
 TEST(RestartsCli, BadRestartOptionsExitTwoNamingTheFlag) {
   Outcome o = Sges("run --algo cmaes --restarts sometimes --dim 3 --budget 100 --seed 1");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(o.output.find("--restarts"), std::string::npos) << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(o, "--restarts"));
   o = Sges("run --algo cmaes --restarts ipop --restart-factor 1 --dim 3 --budget 100 --seed 1");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(
-      o.output.find("--restart-factor: RestartOptions: increase_factor = 1 must be a finite number > 1"),
-      std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(
+      o, "--restart-factor: RestartOptions: increase_factor = 1 must be a finite number > 1"));
   o = Sges("run --algo sep-cmaes --max-restarts 3 --dim 3 --budget 100 --seed 1");
-  EXPECT_EQ(o.status, 2);
-  EXPECT_NE(
-      o.output.find("--max-restarts: CmaesOptions: restart.max_restarts = 3 has no effect with restarts = "
-                    "none"),
-      std::string::npos)
-      << o.output;
+  EXPECT_TRUE(sges_test::ExitsTwoSaying(
+      o,
+      "--max-restarts: CmaesOptions: restart.max_restarts = 3 has no effect with restarts = "
+      "none"));
 }
 
 }  // namespace
