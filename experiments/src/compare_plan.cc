@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <set>
+#include <type_traits>
 
 #include "sges/core/format.h"
 
@@ -46,20 +47,60 @@ bool Contains(const std::vector<std::string>& v, const std::string& x) {
   return std::find(v.begin(), v.end(), x) != v.end();
 }
 
+// Parses text as a comma list of distinct positive numbers of type T (finite, and whole for an integral T);
+// an item that is not one is refused naming it.
+template <typename T>
+std::vector<T> ParsePositives(const std::string& flag, const std::string& text) {
+  std::vector<T> values;
+  for (const auto& item : SplitCommas(flag, text)) {
+    T value = 0;
+    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
+    if (ec != std::errc() || end != item.data() + item.size() || !std::isfinite(static_cast<double>(value)) ||
+        value <= 0) {
+      throw SettingsError(flag + ": '" + item + "' is not a positive " +
+                          (std::is_integral_v<T> ? "integer" : "number"));
+    }
+    values.push_back(value);
+  }
+  RejectDuplicates(flag, values, text);
+  return values;
+}
+
+// How the report and the figures show an algorithm: its name in the paper and its colour.
+struct AlgoLook {
+  const char* algo;
+  const char* title;
+  const char* color;
+};
+
+constexpr AlgoLook kAlgoLooks[] = {{"es", "Vanilla ES", "#555555"},
+                                   {"ges", "Guided ES", "#1f77b4"},
+                                   {"sges", "SGES", "#d62728"},
+                                   {"asebo", "ASEBO", "#2ca02c"},
+                                   {"cmaes", "CMA-ES", "#9467bd"},
+                                   {"sep-cmaes", "sep-CMA-ES", "#8c564b"},
+                                   {"ipop-cmaes", "IPOP-CMA-ES", "#e377c2"},
+                                   {"bipop-cmaes", "BIPOP-CMA-ES", "#17becf"}};
+
+const AlgoLook* FindLook(const std::string& algo) {
+  for (const AlgoLook& look : kAlgoLooks) {
+    if (algo == look.algo) return &look;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 bool HasLearningRate(const std::string& algo) { return algo.find("cmaes") == std::string::npos; }
 
 std::string AlgoTitle(const std::string& algo) {
-  if (algo == "es") return "Vanilla ES";
-  if (algo == "ges") return "Guided ES";
-  if (algo == "sges") return "SGES";
-  if (algo == "asebo") return "ASEBO";
-  if (algo == "cmaes") return "CMA-ES";
-  if (algo == "sep-cmaes") return "sep-CMA-ES";
-  if (algo == "ipop-cmaes") return "IPOP-CMA-ES";
-  if (algo == "bipop-cmaes") return "BIPOP-CMA-ES";
-  return algo;
+  const AlgoLook* look = FindLook(algo);
+  return look ? look->title : algo;
+}
+
+std::string AlgoColor(const std::string& algo) {
+  const AlgoLook* look = FindLook(algo);
+  return look ? look->color : "#ff7f0e";
 }
 
 std::string FuncTitle(const std::string& func) {
@@ -192,31 +233,11 @@ std::vector<std::uint64_t> ParseSeedList(const std::string& flag, const std::str
 }
 
 std::vector<double> ParsePositiveList(const std::string& flag, const std::string& text) {
-  std::vector<double> values;
-  for (const auto& item : SplitCommas(flag, text)) {
-    double value = 0.0;
-    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
-    if (ec != std::errc() || end != item.data() + item.size() || !std::isfinite(value) || value <= 0.0) {
-      throw SettingsError(flag + ": '" + item + "' is not a positive number");
-    }
-    values.push_back(value);
-  }
-  RejectDuplicates(flag, values, text);
-  return values;
+  return ParsePositives<double>(flag, text);
 }
 
 std::vector<int> ParsePositiveIntList(const std::string& flag, const std::string& text) {
-  std::vector<int> values;
-  for (const auto& item : SplitCommas(flag, text)) {
-    int value = 0;
-    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
-    if (ec != std::errc() || end != item.data() + item.size() || value < 1) {
-      throw SettingsError(flag + ": '" + item + "' is not a positive integer");
-    }
-    values.push_back(value);
-  }
-  RejectDuplicates(flag, values, text);
-  return values;
+  return ParsePositives<int>(flag, text);
 }
 
 }  // namespace sges::experiments

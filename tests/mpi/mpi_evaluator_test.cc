@@ -14,12 +14,14 @@
 #include <thread>
 #include <vector>
 
-#include "point_env.h"
+#include "eval/confused_objective.h"
+#include "point_training.h"
+#include "same_rows.h"
 #include "sges/driver.h"
 #include "sges/es/factories.h"
 #include "sges/mpi/mpi_context.h"
 #include "sges/problems/functions.h"
-#include "sges/rl/trainer.h"
+#include "throws.h"
 
 namespace sges::mpi {
 namespace {
@@ -71,29 +73,15 @@ TEST(MpiEvaluator, RejectsZeroThreads) {
 
 // Every rank refuses an objective whose thread_safety() is no ThreadSafety before any message is sent.
 TEST(MpiEvaluator, RefusesAThreadSafetyOutsideTheEnumOnEveryRank) {
-  class Confused final : public Objective {
-   public:
-    int dimension() const override { return 20; }
-    double Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const EvalKey&) const override {
-      return x.sum();
-    }
-    ThreadSafety thread_safety() const override { return static_cast<ThreadSafety>(3); }
-    std::string name() const override { return "confused"; }
-  };
-  const Confused f;
+  const testing::ConfusedObjective f(20);
   auto strategy = Sphere20Sges(5);
   const CandidateBatch& batch = strategy->Ask();
   std::vector<double> values(static_cast<size_t>(batch.size()));
   MpiEvaluator ev(MPI_COMM_WORLD, MpiEvaluatorOptions{.threads = 2});
-  try {
-    ev.Evaluate(f, batch, values);
-    ADD_FAILURE() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(
-        std::string(e.what()),
-        "MpiEvaluator::Evaluate: thread_safety() = 3 of objective 'confused' is not a ThreadSafety (none or "
-        "const)");
-  }
+  sges_test::ExpectRefused(
+      [&] { ev.Evaluate(f, batch, values); },
+      "MpiEvaluator::Evaluate: thread_safety() = 3 of objective 'confused' is not a ThreadSafety (none or "
+      "const)");
   auto sphere = MakeBenchmarkFunction("sphere", 20);
   EXPECT_NO_THROW(ev.Evaluate(*sphere, batch, values));  // the evaluator is still usable
 }
@@ -115,48 +103,12 @@ TEST(MpiEvaluator, SameHistoryAndIterateAsSerialForOneAndTwoThreads) {
 
 // The RL objective's side data (episode results and observation statistics) reaches every rank.
 TEST(MpiEvaluator, TrainerGivesTheSameRowsWeightsAndFilterAsSerial) {
-  auto train = [](Evaluator& ev, Eigen::VectorXd* weights, Eigen::VectorXd* filter_mean) {
-    SgesOptions o;
-    o.es.seed = 3;
-    o.es.num_directions = 8;
-    o.es.num_elite = 4;
-    o.es.sigma = 0.1;
-    o.es.normalize_by_std = true;
-    o.es.normalization = Normalization::kExactNorm;
-    o.es.noise_table_size = NoiseTable::kBlockSize;
-    o.sampler.subspace_dim = 3;
-    o.sampler.warmup = 4;
-    o.step.kind = StepKind::kMomentum;
-    o.step.learning_rate = 0.05;
-    rl::TrainerOptions t;
-    t.seed = 11;
-    t.max_iterations = 15;
-    t.eval_every = 5;
-    t.eval_episodes = 6;
-    rl::Trainer trainer(std::make_unique<rl::testing::PointEnv>(), MakeSges(Eigen::VectorXd::Zero(8), o), t,
-                        &ev);
-    std::vector<rl::TrainRecord> rows;
-    while (!trainer.Done()) rows.push_back(trainer.Step());
-    *weights = trainer.strategy().current();
-    *filter_mean = trainer.filter().snapshot().mean;
-    return rows;
-  };
   SerialEvaluator serial;
   Eigen::VectorXd w1, m1, w2, m2;
-  const auto one = train(serial, &w1, &m1);
+  const auto one = rl::testing::TrainOnPoint(serial, 15, &w1, &m1);
   MpiEvaluator ev(MPI_COMM_WORLD, MpiEvaluatorOptions{.threads = 2});
-  const auto many = train(ev, &w2, &m2);
-  EXPECT_EQ(one.size(), many.size());
-  for (size_t i = 0; i < std::min(one.size(), many.size()); ++i) {
-    EXPECT_EQ(one[i].timesteps, many[i].timesteps) << i;
-    EXPECT_EQ(one[i].unstable_episodes, many[i].unstable_episodes) << i;
-    EXPECT_EQ(one[i].train_return_mean, many[i].train_return_mean) << i;
-    EXPECT_EQ(one[i].eval.episodes, many[i].eval.episodes) << i;
-    if (one[i].eval.episodes > 0) {
-      EXPECT_EQ(one[i].eval.mean, many[i].eval.mean) << i;
-    }
-    EXPECT_EQ(one[i].alpha, many[i].alpha) << i;
-  }
+  const auto many = rl::testing::TrainOnPoint(ev, 15, &w2, &m2);
+  rl::testing::ExpectSameRows(one, many);
   EXPECT_EQ(w1, w2);
   EXPECT_EQ(m1, m2);
 }
