@@ -1,10 +1,11 @@
 // libFuzzer target: LoadState, given a saved state with fuzzer-chosen edits, either refuses it
 // (std::invalid_argument or a JSON error) and keeps the state it had, or loads a state that can run on: three
-// more iterations, whose saved state loads again. The subjects are the strategies (on Sphere), an RL trainer
-// of SGES on a toy task (its filter and counters too), sges run's checkpoint (SGES and the run's result, run
-// on by Minimize), and the policy reader (sges eval's input), whose accepted policies must evaluate to a
-// finite return. Anything else (a crash, a sanitizer report, another exception, a refused state that changed
-// the subject, a loaded one that cannot be saved and loaded back) is a finding.
+// more iterations, whose saved state loads again. The subjects are the strategies (on Sphere; CMA-ES with
+// restarts among them), an RL trainer of SGES on a toy task (its filter and counters too), sges run's
+// checkpoint (SGES and the run's result, run on by Minimize), and the policy reader (sges eval's input),
+// whose accepted policies must evaluate to a finite return. Anything else (a crash, a sanitizer report,
+// another exception, a refused state that changed the subject, a loaded one that cannot be saved and loaded
+// back) is a finding.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -21,6 +22,7 @@
 
 #include "rl/point_env.h"
 #include "sges/cmaes/cmaes.h"
+#include "sges/cmaes/restarting_cmaes.h"
 #include "sges/cmaes/sep_cmaes.h"
 #include "sges/core/noise_table.h"
 #include "sges/driver.h"
@@ -82,10 +84,25 @@ std::unique_ptr<sges::Strategy> MakeStrategy(int which, int n) {
       if (which == 4) return std::make_unique<sges::Cmaes>(x0, o);
       return std::make_unique<sges::SepCmaes>(x0, o);
     }
+    case 6:
+    case 7: {
+      // Restarts: max_condition 1 ends a run at its first measured condition number above 1, so that the
+      // saved state holds several runs, and max_restarts bounds their growing populations.
+      sges::CmaesOptions o;
+      o.seed = 3;
+      o.population = 6;
+      o.sigma0 = 0.3;
+      o.max_condition = 1.0;
+      o.restart.restarts = which == 6 ? sges::RestartKind::kIpop : sges::RestartKind::kBipop;
+      o.restart.max_restarts = which == 6 ? 3 : 5;
+      o.restart.spread = which == 6 ? 0.0 : 0.5;
+      return std::make_unique<sges::RestartingCmaes>(
+          x0, o, which == 6 ? sges::CmaesModel::kFull : sges::CmaesModel::kSeparable);
+    }
   }
   return nullptr;
 }
-constexpr int kStrategies = 6;
+constexpr int kStrategies = 8;
 
 double Sphere(const Eigen::VectorXd& x) { return x.squaredNorm(); }
 

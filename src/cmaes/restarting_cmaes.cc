@@ -278,8 +278,10 @@ void RestartingCmaes::LoadStateUnchecked(const nlohmann::json& state) {
     r.stop = j.at("stop").get<std::string>();
     const std::int64_t first = runs.empty() ? 0 : runs.back().first_iteration + runs.back().iterations;
     const bool last = i + 1 == saved.size();
+    // iterations <= 2^53 / population keeps the product exact (and without overflow).
     if (r.first_iteration != first || r.iterations < (last ? 0 : 1) ||
-        r.evaluations != r.iterations * r.population || r.stop.empty() != last) {
+        r.iterations > kMaxSavedCount / r.population || r.evaluations != r.iterations * r.population ||
+        r.stop.empty() != last) {
       throw std::invalid_argument(at + ": first_iteration " + Str(r.first_iteration) + ", iterations " +
                                   Str(r.iterations) + ", evaluations " + Str(r.evaluations) + ", stop '" +
                                   r.stop + "' (expected first_iteration " + Str(first) +
