@@ -136,6 +136,8 @@ TEST(OptionFlags, EveryStrategyFieldIsAFlagThatReachesConfigJsonAndNamesItselfWh
       std::string base = "run --algo " + a.name + " --func sphere --dim 30 --budget 40 --seed 1";
       if (f.key != "k") base += " --k 3";
       if (f.key != "pop") base += " --pop 4";
+      // The restart options other than restarts are refused without restarts (they would do nothing).
+      if (f.name.rfind("restart.", 0) == 0 && f.key != "restarts") base += " --restarts ipop";
       const OptionValue v = f.Checked(OtherValue(f));
       const auto out = dir / f.key;
       sges_test::Outcome o = sges_test::Sges(base + " " + Flag(f, v) + " --out " + out.string());
@@ -149,6 +151,7 @@ TEST(OptionFlags, EveryStrategyFieldIsAFlagThatReachesConfigJsonAndNamesItselfWh
       const auto file = dir / (f.key + ".json");
       nlohmann::json bad_config = {{"command", "run"},
                                    {"options", {{"algo", a.name}, {"dim", 30}, {"seed", 1}}}};
+      if (base.find("--restarts") != std::string::npos) bad_config["options"]["restarts"] = "ipop";
       bad_config["options"][f.key] = bad;
       std::ofstream(file) << bad_config.dump();
       o = sges_test::Sges("run --config " + file.string());
@@ -157,7 +160,7 @@ TEST(OptionFlags, EveryStrategyFieldIsAFlagThatReachesConfigJsonAndNamesItselfWh
           << o.output;
     }
   }
-  EXPECT_GE(seen.size(), 30u);  // the walk covers the algorithms' fields (37 besides the seed)
+  EXPECT_GE(seen.size(), 30u);  // the walk covers the algorithms' fields (41 besides the seed)
   std::filesystem::remove_all(dir);
 }
 
