@@ -65,6 +65,8 @@ std::vector<CLI::ConfigItem> JsonConfig::from_config(std::istream& input) const 
     item.name = it.key();
     if (it.value().is_array()) {
       for (const auto& v : it.value()) item.inputs.push_back(Scalar(v, it.key()));
+      // An empty list (bounds that are not given) is one empty text: CLI11 takes no item without a value.
+      if (item.inputs.empty()) item.inputs.push_back("");
     } else if (it.value().is_object()) {
       throw JsonConfigError("has an object for option '" + it.key() + "' (expected a value or an array)");
     } else {

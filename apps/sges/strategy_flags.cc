@@ -43,6 +43,13 @@ void OptionFlags::Add(CLI::App* app, const std::vector<OptionField>& fields,
       flag->option = app->add_option(name, flag->text, field.doc)->default_str(shown);
       if (field.kind == OptionKind::kChoice) {
         flag->option->check(CLI::IsMember(field.choices));
+      } else if (field.kind == OptionKind::kNumbers) {
+        // "--lower 1,2,3", or a config file's array [1, 2, 3]: one text, "1,2,3", for the field to parse.
+        flag->option->type_name("LIST")
+            ->delimiter(',')
+            ->multi_option_policy(CLI::MultiOptionPolicy::Join)
+            ->expected(1)
+            ->check(FieldValidator(field));
       } else {
         flag->option->type_name(field.kind == OptionKind::kDouble ? "FLOAT" : "INT")
             ->check(FieldValidator(field));

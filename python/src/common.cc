@@ -9,11 +9,27 @@
 #include "sges/cmaes/cmaes.h"
 #include "sges/cmaes/cmaes_options.h"
 #include "sges/cmaes/sep_cmaes.h"
+#include "sges/core/bounds_options.h"
 #include "sges/es/factories.h"
 
 namespace sges::python {
 
 namespace {
+
+// Returns a list or an array of numbers as a list of numbers; throws py::type_error naming keyword for
+// anything else, py::value_error unless it is 1-D.
+std::vector<double> ListOfNumbers(py::handle value, const std::string& keyword) {
+  DoubleArray a = DoubleArray::ensure(value);
+  if (!a) {
+    PyErr_Clear();
+    throw py::type_error("keyword " + keyword + " takes numbers, not " + py::repr(value).cast<std::string>());
+  }
+  if (a.ndim() != 1) {
+    throw py::value_error("keyword " + keyword + " must be a number or 1-D, not of shape " +
+                          py::str(py::tuple(a.attr("shape"))).cast<std::string>());
+  }
+  return std::vector<double>(a.data(), a.data() + a.shape(0));
+}
 
 // Returns true if word is one of Python's reserved words ("lambda").
 bool Reserved(const std::string& word) {
@@ -39,6 +55,11 @@ std::string KeyOf(const std::string& keyword) {
 OptionValue ToOptionValue(py::handle value, const std::string& keyword) {
   PyObject* p = value.ptr();
   if (PyBool_Check(p)) return p == Py_True;
+  // A list, a tuple or an array of one dimension: a list of numbers (bounds per coordinate).
+  if (PyList_Check(p) || PyTuple_Check(p) ||
+      (py::hasattr(value, "ndim") && value.attr("ndim").cast<int>() >= 1)) {
+    return ListOfNumbers(value, keyword);
+  }
   if (py::hasattr(value, "dtype")) {  // a numpy scalar or a 0-d array
     const char kind = value.attr("dtype").attr("kind").cast<std::string>()[0];
     if (kind == 'b') return value.attr("item")().cast<bool>();
@@ -59,7 +80,7 @@ OptionValue ToOptionValue(py::handle value, const std::string& keyword) {
   }
   if (PyFloat_Check(p)) return PyFloat_AsDouble(p);
   if (PyUnicode_Check(p)) return value.cast<std::string>();
-  throw py::type_error("keyword " + keyword + " takes a bool, a number or a string, not " +
+  throw py::type_error("keyword " + keyword + " takes a bool, a number, a string or a list of numbers, not " +
                        py::str(py::type::of(value).attr("__name__")).cast<std::string>());
 }
 

@@ -266,7 +266,7 @@ namespace {
 py::list FieldsOf(const Algorithm& a) {
   py::list out;
   auto add = [&](const OptionField& f) {
-    static const char* kinds[] = {"bool", "int", "unsigned", "float", "choice"};
+    static const char* kinds[] = {"bool", "int", "unsigned", "float", "choice", "numbers"};
     py::dict d;
     d["keyword"] = Keyword(f.key);
     d["key"] = f.key;

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <vector>
 
 #include "sges/core/format.h"
 
@@ -141,6 +142,29 @@ OptionValue OptionField::Checked(const OptionValue& value) const {
       if (!range.Accepts(d)) Refuse(*this, text, "must be " + range.Text(false));
       return d;
     }
+    case OptionKind::kNumbers: {
+      std::vector<double> list;
+      if (const auto* p = std::get_if<std::vector<double>>(&value)) {
+        list = *p;
+      } else if (const auto* d = std::get_if<double>(&value)) {
+        list = {*d};
+      } else if (const auto* i = std::get_if<std::int64_t>(&value)) {
+        list = {static_cast<double>(*i)};
+      } else if (const auto* u = std::get_if<std::uint64_t>(&value)) {
+        list = {static_cast<double>(*u)};
+      } else {
+        Refuse(*this, text, "must be " + Accepted());
+      }
+      for (std::size_t j = 0; j < list.size(); ++j) {
+        if (!range.Accepts(list[j])) {
+          Refuse(*this, text,
+                 list.size() == 1 ? "must be " + range.Text(false)
+                                  : "has entry " + std::to_string(j) + " = " + Num(list[j]) +
+                                        ": each must be " + range.Text(false));
+        }
+      }
+      return list;
+    }
   }
   Refuse(*this, text, "has an unknown kind");
 }
@@ -179,6 +203,26 @@ OptionValue OptionField::Parse(const std::string& text) const {
       if (text.empty() || stop != text.c_str() + text.size()) Refuse(*this, text, "must be a number");
       return Checked(d);
     }
+    case OptionKind::kNumbers: {
+      // Comma-separated numbers with spaces around each allowed; blank text is the empty list.
+      std::vector<double> list;
+      if (text.find_first_not_of(' ') == std::string::npos) return Checked(list);
+      for (std::size_t at = 0;;) {
+        const std::size_t comma = text.find(',', at);
+        const std::string item = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+        const std::size_t first = item.find_first_not_of(' ');
+        const std::string number =
+            first == std::string::npos ? "" : item.substr(first, item.find_last_not_of(' ') - first + 1);
+        char* stop = nullptr;
+        const double d = std::strtod(number.c_str(), &stop);
+        if (number.empty() || stop != number.c_str() + number.size())
+          Refuse(*this, text, "must be " + Accepted());
+        list.push_back(d);
+        if (comma == std::string::npos) break;
+        at = comma + 1;
+      }
+      return Checked(list);
+    }
   }
   Refuse(*this, text, "has an unknown kind");
 }
@@ -201,6 +245,8 @@ std::string OptionField::Accepted() const {
       return range.Text(true);
     case OptionKind::kDouble:
       return range.Text(false);
+    case OptionKind::kNumbers:
+      return "a comma list of numbers (or one number), each " + range.Text(false);
   }
   return "";
 }
@@ -215,6 +261,13 @@ std::string ToText(const OptionValue& value) {
           return v;
         } else if constexpr (std::is_same_v<V, double>) {
           return Num(v);
+        } else if constexpr (std::is_same_v<V, std::vector<double>>) {
+          std::string text;
+          for (std::size_t j = 0; j < v.size(); ++j) {
+            if (j > 0) text += ',';
+            text += Num(v[j]);
+          }
+          return text;
         } else {
           return std::to_string(v);
         }
@@ -232,6 +285,14 @@ OptionValue FromJsonValue(const nlohmann::json& json, const OptionField& field) 
   if (json.is_number_integer()) return json.get<std::int64_t>();
   if (json.is_number_float()) return json.get<double>();
   if (json.is_string()) return json.get<std::string>();
+  if (json.is_array()) {
+    std::vector<double> list;
+    for (const auto& entry : json) {
+      if (!entry.is_number()) Refuse(field, json.dump(), "must be " + field.Accepted());
+      list.push_back(entry.get<double>());
+    }
+    return list;
+  }
   Refuse(field, json.dump(), "must be " + field.Accepted());
 }
 

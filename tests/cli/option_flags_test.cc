@@ -48,6 +48,8 @@ OptionValue OtherValue(const OptionField& f) {
       }
       break;
     }
+    case OptionKind::kNumbers:
+      return std::vector<double>{1.5};
   }
   ADD_FAILURE() << f.key << ": no other accepted value";
   return f.default_value;

@@ -203,5 +203,54 @@ TEST(NumberRange, TextSaysWhatIsAccepted) {
   EXPECT_FALSE(NumberRange::AtLeast(2).Or(0, "auto").Accepts(1.0));
 }
 
+// A struct with a list of numbers, each checked by its range.
+struct Weights {
+  Eigen::VectorXd values;
+};
+
+const OptionsDescription<Weights>& WeightsDescription() {
+  static const auto d = OptionsDescription<Weights>("Weights").AddNumbers(
+      &Weights::values, "values", "weights", "Some weights", NumberRange::AtLeast(0));
+  return d;
+}
+
+TEST(OptionsDescription, AListOfNumbersIsACommaListOnTheCommandLineAndAnArrayInJson) {
+  const auto& d = WeightsDescription();
+  const OptionField& f = *d.Find("weights");
+  EXPECT_EQ(f.kind, OptionKind::kNumbers);
+  EXPECT_EQ(std::get<std::vector<double>>(f.default_value), std::vector<double>{});
+  EXPECT_EQ(f.Accepted(), "a comma list of numbers (or one number), each a finite number >= 0");
+  Weights w;
+  d.SetText(&w, "weights", "0.5,2, 3e1");
+  EXPECT_EQ(w.values, Eigen::Vector3d(0.5, 2, 30));
+  EXPECT_EQ(ToText(d.Get(w, "weights")), "0.5,2,30");
+  EXPECT_EQ(d.ToJson(w), nlohmann::json::parse(R"({"weights": [0.5, 2.0, 30.0]})"));
+  d.Set(&w, "weights", std::int64_t{4});  // one number is a list of one
+  EXPECT_EQ(w.values, Eigen::VectorXd::Constant(1, 4.0));
+  d.FromJson(nlohmann::json::parse(R"({"weights": [1, 2.5]})"), &w);
+  EXPECT_EQ(w.values, Eigen::Vector2d(1, 2.5));
+  d.SetText(&w, "weights", " ");
+  EXPECT_EQ(w.values.size(), 0);
+  d.Set(&w, "weights", std::vector<double>{7, 8});
+  for (const std::string bad : {"1,-2", "x", "1,,2", ",1", "nan"}) {
+    try {
+      d.SetText(&w, "weights", bad);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const OptionError& e) {
+      EXPECT_EQ(e.key(), "weights");
+      EXPECT_EQ(e.value(), bad);
+    }
+  }
+  EXPECT_EQ(w.values, Eigen::Vector2d(7, 8));  // a refused value leaves the field as it was
+  try {
+    d.Set(&w, "weights", std::vector<double>{1, -2, 3});
+    ADD_FAILURE() << "accepted";
+  } catch (const OptionError& e) {
+    EXPECT_STREQ(e.what(), "Weights: values = 1,-2,3 has entry 1 = -2: each must be a finite number >= 0");
+  }
+  EXPECT_THROW(d.Set(&w, "weights", std::string("1")), OptionError);  // text goes through SetText
+  EXPECT_THROW(d.FromJson(nlohmann::json::parse(R"({"weights": [1, true]})"), &w), OptionError);
+}
+
 }  // namespace
 }  // namespace sges

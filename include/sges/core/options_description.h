@@ -3,6 +3,7 @@
 // config files, checkpoints, the Python keyword arguments and the structured refusals all come from it.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -18,8 +19,8 @@
 
 namespace sges {
 
-/// An option's value as the command line, a config file or Python gives it.
-using OptionValue = std::variant<bool, std::int64_t, std::uint64_t, double, std::string>;
+/// An option's value as the command line, a config file or Python gives it (a list of numbers for kNumbers).
+using OptionValue = std::variant<bool, std::int64_t, std::uint64_t, double, std::string, std::vector<double>>;
 
 /// What an option field holds.
 enum class OptionKind {
@@ -28,6 +29,7 @@ enum class OptionKind {
   kUnsigned,  ///< An unsigned 64-bit integer (seeds).
   kDouble,    ///< A number; finite unless its range says otherwise.
   kChoice,    ///< One of a list of names (an enum member).
+  kNumbers,   ///< A list of numbers, each checked by the range (an Eigen::VectorXd member; empty by default).
 };
 
 /// The numbers a field accepts: an interval, and optionally one value outside it with a meaning of its own
@@ -85,12 +87,12 @@ struct OptionField {
   std::string Accepted() const;
 };
 
-/// Returns value as text: "true", "3", "0.5", "sgd".
+/// Returns value as text: "true", "3", "0.5", "sgd", "1,2.5" (a list of numbers; "" if empty).
 std::string ToText(const OptionValue& value);
 /// Returns value as JSON.
 nlohmann::json ToJsonValue(const OptionValue& value);
-/// Returns json as an option value; throws OptionError naming field (owner, member, key) for an object,
-/// array or null.
+/// Returns json as an option value (an array of numbers as a list of numbers); throws OptionError naming
+/// field (owner, member, key) for an object, null, or an array with anything but numbers.
 OptionValue FromJsonValue(const nlohmann::json& json, const OptionField& field);
 
 /// The fields of options struct T, each declared once.
@@ -157,6 +159,26 @@ class OptionsDescription {
     f.kind = OptionKind::kBool;
     Entry e{std::move(f), [member](const T& o) -> OptionValue { return !(o.*member); },
             [member](T& o, const OptionValue& v) { o.*member = !std::get<bool>(v); }};
+    return Push(std::move(e));
+  }
+
+  /// Declares a list of numbers held in an Eigen::VectorXd member, each entry checked by range; the command
+  /// line writes it as a comma list ("1,2.5,3"), JSON as an array, and one number is a list of one.
+  OptionsDescription& AddNumbers(Eigen::VectorXd T::*member, std::string name, std::string key,
+                                 std::string doc, NumberRange range = {}) {
+    OptionField f = Field(name, std::move(key), std::move(doc));
+    f.kind = OptionKind::kNumbers;
+    f.range = range;
+    Entry e{std::move(f),
+            [member](const T& o) -> OptionValue {
+              const Eigen::VectorXd& v = o.*member;
+              return std::vector<double>(v.data(), v.data() + v.size());
+            },
+            [member](T& o, const OptionValue& v) {
+              const auto& list = std::get<std::vector<double>>(v);
+              o.*member =
+                  Eigen::Map<const Eigen::VectorXd>(list.data(), static_cast<Eigen::Index>(list.size()));
+            }};
     return Push(std::move(e));
   }
 
