@@ -26,7 +26,12 @@ CmaesBase::CmaesBase(const std::string& who, Eigen::VectorXd x0, const CmaesOpti
   const int n = static_cast<int>(mean_.size());
   if (n < 1) throw std::invalid_argument(who_ + ": x0 is empty");
   if (!mean_.allFinite()) throw std::invalid_argument(who_ + ": x0 has non-finite entries");
-  internal::Validated("CmaesOptions", options_);
+  internal::Validated("CmaesOptions", options_, n);
+  box_ = Box(options_.bounds, n, BoxRepair::kTransformation);
+  if (box_.bounded()) {
+    box_.Genotype(mean_);
+    UpdatePhenotype();
+  }
   const int lambda = options_.ResolvedPopulation(n);
   params_ = CmaesParameters::Make(n, lambda, options_.active, scale(n));
   sigma_ = options_.ResolvedSigma0(n);
@@ -52,6 +57,7 @@ const CandidateBatch& CmaesBase::Ask() {
   Transform(z_, &y_);
   batch_.Clear();
   batch_.center = &mean_;
+  batch_.box = box_.bounded() ? &box_ : nullptr;
   batch_.iteration = static_cast<std::uint64_t>(iteration_);
   for (int i = 0; i < lambda; ++i) {
     batch_.directions.push_back(y_.col(i).data());
@@ -94,6 +100,7 @@ void CmaesBase::Tell(std::span<const double> values) {
     y_w_.noalias() += p.weights[r] * y_.col(order[r]);
   }
   mean_.noalias() += (p.c_m * sigma_) * y_w_;
+  UpdatePhenotype();
 
   Whiten(z_w_, &white_);
   p_sigma_ = (1.0 - p.c_sigma) * p_sigma_ + std::sqrt(p.c_sigma * (2.0 - p.c_sigma) * p.mu_eff) * white_;
@@ -119,6 +126,12 @@ void CmaesBase::Tell(std::span<const double> values) {
   sigma_ *= std::exp((p.c_sigma / p.d_sigma) * (ps_norm / p.chi_n - 1.0));
   ++iteration_;
   EndIteration(iteration_);
+}
+
+void CmaesBase::UpdatePhenotype() {
+  if (!box_.bounded()) return;
+  phenotype_ = mean_;
+  box_.Repair(phenotype_);
 }
 
 StrategyInfo CmaesBase::info() const {
@@ -204,6 +217,7 @@ void CmaesBase::LoadStateUnchecked(const nlohmann::json& state) {
     }
   }
   mean_ = std::move(mean);
+  UpdatePhenotype();
   p_sigma_ = std::move(p_sigma);
   p_c_ = std::move(p_c);
   sigma_ = sigma;

@@ -27,13 +27,25 @@ const OptionsDescription<CmaesOptions>& CmaesOptions::Description() {
                "CMA-ES threads for its n x n products (same results)", NumberRange::Closed(1, kMaxThreads))
           .Add(&O::max_condition, "max_condition", "cmaes-max-cond",
                "CMA-ES: stop once C's condition number exceeds this (pycma's tolconditioncov)",
-               NumberRange::AtLeast(1).Or(0, "no stop"));
+               NumberRange::AtLeast(1).Or(0, "no stop"))
+          .Nest(&O::bounds, "bounds", BoundsOptions::Description());
   return d;
 }
 
 bool CmaesOptions::IsValid(Refusal* why) const {
   const auto fail = internal::Refuser(why, Description());
   if (Refusal r = Description().Check(*this)) return fail(std::move(r));
+  return true;
+}
+
+bool CmaesOptions::IsValid(int n, Refusal* why) const {
+  if (!IsValid(why)) return false;
+  Refusal r;
+  if (!bounds.IsValid(n, &r)) {
+    r.field = "bounds." + r.field;
+    if (why) *why = std::move(r);
+    return false;
+  }
   return true;
 }
 

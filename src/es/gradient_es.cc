@@ -46,7 +46,8 @@ const OptionsDescription<GradientEsOptions>& GradientEsOptions::Description() {
           .AddChoice(&O::fitness_shaping, "fitness_shaping", "fitness-shaping",
                      "What the estimate reads: the values (none) or their centered ranks in [-0.5, 0.5] "
                      "(centered-ranks, OpenAI-ES)",
-                     "FitnessShaping", FitnessShapingNames());
+                     "FitnessShaping", FitnessShapingNames())
+          .Nest(&O::bounds, "bounds", BoundsOptions::Description());
   return d;
 }
 
@@ -58,6 +59,10 @@ bool GradientEsOptions::IsValid(int n, Refusal* why) const {
   }
   if (noise_table_size < n) {
     return fail("noise_table_size", Str(noise_table_size), "must be >= the dimension n = " + Str(n));
+  }
+  if (Refusal r; !bounds.IsValid(n, &r)) {
+    r.field = "bounds." + r.field;
+    return fail(std::move(r));
   }
   return true;
 }
@@ -75,6 +80,8 @@ GradientEs::GradientEs(Eigen::VectorXd x0, const GradientEsOptions& options,
   if (!x_.allFinite()) throw std::invalid_argument("GradientEs: x0 has non-finite entries");
   if (!sampler_) throw std::invalid_argument("GradientEs: sampler is null");
   internal::Validated("GradientEsOptions", options, n);
+  box_ = Box(options.bounds, n, BoxRepair::kProjection);
+  box_.Repair(x_);
   if (!table_) table_ = NoiseTable::Shared(options.seed, options.noise_table_size);
   if (table_->size() < n) {
     throw std::invalid_argument("GradientEs: noise table has " + Str(table_->size()) +
@@ -142,6 +149,7 @@ void GradientEs::Build(RngDomain domain, std::uint64_t first_index, int count, b
   if (keep) std::swap(drawn_, *dirs);
   batch->Clear();
   batch->center = &x_;
+  batch->box = box_.bounded() ? &box_ : nullptr;
   batch->iteration = static_cast<std::uint64_t>(iteration_);
   batch->directions = dirs->raw;
   for (int i = 0; i < dirs->size(); ++i) {
@@ -261,6 +269,7 @@ void GradientEs::Tell(std::span<const double> values) {
   feedback.estimate = &estimate_;
   sampler_->Observe(feedback);
   step_.Apply(estimate_, x_);
+  box_.Repair(x_);
   ++iteration_;
   asked_ = false;
 }
@@ -310,6 +319,7 @@ Eigen::VectorXd GradientEs::ProbeEstimate(std::span<const double> values) {
 void GradientEs::set_current(const Eigen::Ref<const Eigen::VectorXd>& x) {
   if (x.size() != x_.size()) throw std::invalid_argument("GradientEs::set_current: wrong size");
   x_ = x;
+  box_.Repair(x_);
 }
 
 StrategyInfo GradientEs::info() const {
@@ -359,7 +369,13 @@ void GradientEs::LoadStateUnchecked(const nlohmann::json& state) {
     throw std::invalid_argument("GradientEs: state has dimension " + Str(static_cast<int>(x.size())) +
                                 ", expected " + Str(dimension()));
   }
-  // x and the estimate are not checked: an overflowing run can leave either non-finite (and saves it).
+  // x and the estimate are not checked for finiteness: an overflowing run can leave either non-finite (and
+  // saves it). With bounds, x is always projected onto the box.
+  if (const int i = box_.FirstOutside(Eigen::Map<const Eigen::VectorXd>(x.data(), dimension())); i >= 0) {
+    throw std::invalid_argument("GradientEs: saved x[" + Str(i) + "] = " + Str(x[static_cast<size_t>(i)]) +
+                                " is outside the bounds [" + Str(box_.lower()[i]) + ", " +
+                                Str(box_.upper()[i]) + "] (the iterate is projected onto them)");
+  }
   const auto iteration = JsonCounter(state.at("iteration"));
   if (iteration < 0)
     throw std::invalid_argument("GradientEs: saved iteration = " + Str(iteration) + " must be >= 0");

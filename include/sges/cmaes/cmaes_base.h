@@ -10,6 +10,7 @@
 
 #include "sges/cmaes/cmaes_options.h"
 #include "sges/cmaes/cmaes_parameters.h"
+#include "sges/core/box.h"
 #include "sges/strategy.h"
 
 namespace sges {
@@ -20,12 +21,18 @@ namespace sges {
 /// y_i ~ N(0, C)) and offers x_i = m + sigma y_i. Tell ranks the values (NaN and infinities last, ties by
 /// index), moves the mean by sigma <y>_w, updates p_sigma with C^{-1/2} <y>_w, p_c with the h_sigma stall
 /// rule, hands the weighted update of C to the model, then applies cumulative step-size adaptation.
+///
+/// With bounds (CmaesOptions::bounds) the distribution lives on the unbounded genotype: each candidate is
+/// offered as the phenotype TransformIntoBounds(m + sigma y_i), pycma's BoundTransform, and the update is
+/// the one above, unchanged, on the genotypes. current() is then the phenotype of the mean, and the mean
+/// starts at the genotype whose phenotype is x0 (projected onto the box if it is outside).
 class CmaesBase : public Strategy {
  public:
   int dimension() const override { return static_cast<int>(mean_.size()); }
   const CandidateBatch& Ask() override;
   void Tell(std::span<const double> values) override;
-  const Eigen::VectorXd& current() const override { return mean_; }
+  /// Returns the mean, or with bounds its phenotype (in the box).
+  const Eigen::VectorXd& current() const override { return box_.bounded() ? phenotype_ : mean_; }
   std::int64_t iteration() const override { return iteration_; }
   StrategyInfo info() const override;
   void SaveState(nlohmann::json* state) const override;
@@ -36,6 +43,10 @@ class CmaesBase : public Strategy {
 
   /// Returns the condition number of C as last measured (see the subclass), 1 at the start.
   virtual double condition_number() const = 0;
+  /// Returns the mean m of the search distribution: the genotype, which with bounds may lie outside them.
+  const Eigen::VectorXd& mean() const { return mean_; }
+  /// Returns the box of the bounds (unbounded without them), with the boundary transformation.
+  const Box& box() const { return box_; }
   /// Returns the current step size sigma.
   double sigma() const { return sigma_; }
   /// Returns the step-size evolution path p_sigma (n).
@@ -90,11 +101,15 @@ class CmaesBase : public Strategy {
  private:
   // LoadState without the restore on failure.
   void LoadStateUnchecked(const nlohmann::json& state);
+  // With bounds, sets phenotype_ to the transformation of mean_.
+  void UpdatePhenotype();
 
   std::string who_;
   CmaesOptions options_;
   CmaesParameters params_;
   Eigen::VectorXd mean_;
+  Box box_;                    // unbounded without bounds
+  Eigen::VectorXd phenotype_;  // with bounds: the transformation of mean_, a function of it
   double sigma_ = 0.0;
   Eigen::VectorXd p_sigma_;
   Eigen::VectorXd p_c_;

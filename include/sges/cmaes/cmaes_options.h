@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "sges/core/bounds_options.h"
 #include "sges/core/options_description.h"
 
 namespace sges {
@@ -19,11 +20,17 @@ struct CmaesOptions {
   int threads = 1;  ///< Threads for Cmaes's n x n matrix products, >= 1; results do not depend on it.
   /// Stop (StopReason) once the condition number of C exceeds this, pycma's tolconditioncov; 0: never.
   double max_condition = 1e14;
+  /// Box bounds on the candidates, by pycma's boundary transformation of the sampled genotypes; none by
+  /// default.
+  BoundsOptions bounds;
 
   /// Returns the description of the fields: keys, docs, defaults and checks.
   static const OptionsDescription<CmaesOptions>& Description();
   /// Returns true if usable; otherwise writes the offending field and its value to why.
   bool IsValid(Refusal* why = nullptr) const;
+  /// Returns true if usable for dimension n (the bounds' sizes included); otherwise writes the offending
+  /// field and its value to why.
+  bool IsValid(int n, Refusal* why) const;
   /// Returns lambda for dimension n (population, or 4 + floor(3 ln n) if it is 0).
   int ResolvedPopulation(int n) const;
   /// Returns sigma0 for dimension n (sigma0, or 0.01 / sqrt(n) if it is 0).

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "sges/core/bounds_options.h"
+#include "sges/core/box.h"
 #include "sges/core/noise_table.h"
 #include "sges/core/options_description.h"
 #include "sges/es/direction_sampler.h"
@@ -26,6 +28,8 @@ struct GradientEsOptions {
   Normalization normalization = Normalization::kGaussian;    ///< How directions are scaled.
   std::int64_t noise_table_size = NoiseTable::kDefaultSize;  ///< Entries of the shared noise table.
   FitnessShaping fitness_shaping = FitnessShaping::kNone;    ///< What the estimate reads of the values.
+  BoundsOptions
+      bounds;  ///< Box bounds: candidates clipped into them, the iterate projected; none by default.
 
   /// Returns the description of the fields: keys, docs, defaults and checks.
   static const OptionsDescription<GradientEsOptions>& Description();
@@ -36,6 +40,10 @@ struct GradientEsOptions {
 /// The antithetic ES loop: Ask draws P directions from the sampler and asks for x +/- sigma eps; Tell
 /// estimates g = 1/(2 sigma m) sum (f+ - f-) eps over the m kept pairs, lets the sampler learn, and
 /// applies the step rule. Only the DirectionSampler differs between the ES-family algorithms.
+///
+/// With bounds (GradientEsOptions::bounds) every candidate is evaluated at its projection onto the box, each
+/// of the pair x +/- sigma eps clipped on its own, the estimate is made from those values as above, and the
+/// iterate is projected onto the box after each step (projected gradient descent); x0 is projected too.
 ///
 /// What the sampler gives is checked before it is used, and refused with std::invalid_argument naming the
 /// field and value, the strategy left as it was (a batch still waiting for its values included): at Ask
@@ -61,7 +69,7 @@ class GradientEs final : public Strategy {
   const CandidateBatch& AskProbe(int repeat) override;
   Eigen::VectorXd ProbeEstimate(std::span<const double> values) override;
 
-  /// Replaces the iterate (for callers that project or reset it); size must match.
+  /// Replaces the iterate (for callers that project or reset it), projected onto the bounds; size must match.
   void set_current(const Eigen::Ref<const Eigen::VectorXd>& x);
   /// Returns the options.
   const GradientEsOptions& options() const { return options_; }
@@ -71,6 +79,8 @@ class GradientEs final : public Strategy {
   const DirectionSet& directions() const { return dirs_; }
   /// Returns the noise table in use.
   const NoiseTable& noise_table() const { return *table_; }
+  /// Returns the box of the bounds (unbounded without them), with the projection.
+  const Box& box() const { return box_; }
 
  private:
   // Returns the sampler's number of directions for this iteration; throws std::invalid_argument unless it is
@@ -98,6 +108,7 @@ class GradientEs final : public Strategy {
 
   Eigen::VectorXd x_;
   GradientEsOptions options_;
+  Box box_;  // unbounded without bounds
   std::unique_ptr<DirectionSampler> sampler_;
   StepRule step_;
   std::shared_ptr<const NoiseTable> table_;
