@@ -14,6 +14,7 @@
 #include "sges/checkpoint.h"
 #include "sges/cmaes/cmaes_options.h"
 #include "sges/config.h"
+#include "sges/core/bounds_options.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 #include "sges/driver.h"
@@ -68,6 +69,17 @@ nlohmann::json ResolvedOptions(const RunFlags& flags, nlohmann::json strategy_op
 const std::vector<std::string> kBudgetKeys = {"budget", "max-iterations"};
 // The options that do not change the run's results.
 const std::vector<std::string> kFreeKeys = {"checkpoint-every", "threads"};
+
+// Returns StartOutsideNote for the bounds the recorded options give: pycma warns when x0 is outside them (the
+// strategies start from its projection onto the box).
+std::string StartOutside(const nlohmann::json& options, const Eigen::VectorXd& x0) {
+  BoundsOptions bounds;
+  const auto& d = BoundsOptions::Description();
+  for (const char* key : {"lower", "upper"}) {
+    if (options.contains(key)) d.Set(&bounds, key, FromJsonValue(options.at(key), *d.Find(key)));
+  }
+  return StartOutsideNote(bounds, x0);
+}
 
 int Run(const RunFlags& flags) {
   BudgetFlag(flags.budget);
@@ -169,6 +181,10 @@ int Run(const RunFlags& flags) {
   if (!run.IsValid(&why)) throw std::invalid_argument("RunOptions: " + why);
   // Said once the options are known to be valid, so that a usage error is not preceded by it.
   if (!flags.seed && IsOutputRank()) std::cout << "seed: " << seed << " (drawn; pass --seed to fix it)\n";
+  if (!resume && IsOutputRank()) {
+    const std::string note = StartOutside(options, InitialPoint(seed, flags.dim));
+    if (!note.empty()) std::fprintf(stderr, "sges: note: %s\n", note.c_str());
+  }
   run.stop_requested = AgreedStop(InstallStopHandlers());
   if (flags.progress > 0) {
     run.on_iteration = [&](const IterationRecord& r, const Strategy&) {

@@ -141,6 +141,24 @@ std::map<std::string, OptionValue> ValuesFromKwargs(const Algorithm& algo, const
   return values;
 }
 
+void WarnIfStartOutside(const std::map<std::string, OptionValue>& values, const Eigen::VectorXd& x0,
+                        const std::string& who) {
+  BoundsOptions bounds;
+  try {
+    for (const char* key : {"lower", "upper"}) {
+      const auto it = values.find(key);
+      if (it != values.end()) BoundsOptions::Description().Set(&bounds, key, it->second);
+    }
+  } catch (const OptionError&) {
+    return;
+  }
+  if (!bounds.IsValid(static_cast<int>(x0.size()))) return;
+  const std::string note = StartOutsideNote(bounds, x0);
+  if (!note.empty() && PyErr_WarnEx(PyExc_UserWarning, (who + ": " + note).c_str(), 2) != 0) {
+    throw py::error_already_set();
+  }
+}
+
 std::uint64_t DrawSeed() {
   std::random_device rd;
   return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();

@@ -65,6 +65,12 @@ struct Settings {
 std::map<std::string, OptionValue> ValuesFromKwargs(const Algorithm& algo, const py::dict& kwargs,
                                                     const std::string& who);
 
+/// Warns (UserWarning), as pycma does, if x0 lies outside the bounds that values give (keys "lower" and
+/// "upper"): the strategy starts from its projection onto the box. Silent if the bounds are refused (Build
+/// refuses them); throws py::error_already_set if warnings are errors.
+void WarnIfStartOutside(const std::map<std::string, OptionValue>& values, const Eigen::VectorXd& x0,
+                        const std::string& who);
+
 /// Returns a seed drawn from the system's entropy, as `sges run` draws one without --seed.
 std::uint64_t DrawSeed();
 /// Returns the seed in values, checked, and removes it; a drawn one if values has none.

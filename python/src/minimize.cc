@@ -204,6 +204,7 @@ PyResult Minimize(py::object f, py::handle x0, const std::string& algo_name, dou
     }
   }
   const Objective& objective = builtin ? static_cast<const Objective&>(*builtin) : *own;
+  WarnIfStartOutside(values, x, who);
   BuiltStrategy built = Build(Settings{algo.name, run_seed, n, values}, std::move(x), who);
 
   run.on_iteration = [&](const IterationRecord& r, const Strategy& s) -> bool {

@@ -21,6 +21,7 @@ class PyStrategy {
     values_ = ValuesFromKwargs(algo_, kwargs, who_);
     seed_ = TakeSeed(&values_, who_);
     n_ = static_cast<int>(x.size());
+    WarnIfStartOutside(values_, x, who_);
     Create(std::move(x));
     Row0();
   }
