@@ -16,6 +16,12 @@ namespace sges::python {
 
 namespace {
 
+// Returns true for a list, a tuple or an array of one or more dimensions (not a numpy scalar).
+bool ListLike(py::handle value) {
+  return PyList_Check(value.ptr()) || PyTuple_Check(value.ptr()) ||
+         (py::hasattr(value, "ndim") && value.attr("ndim").cast<int>() >= 1);
+}
+
 // Returns a list or an array of numbers as a list of numbers; throws py::type_error naming keyword for
 // anything else, py::value_error unless it is 1-D.
 std::vector<double> ListOfNumbers(py::handle value, const std::string& keyword) {
@@ -55,11 +61,6 @@ std::string KeyOf(const std::string& keyword) {
 OptionValue ToOptionValue(py::handle value, const std::string& keyword) {
   PyObject* p = value.ptr();
   if (PyBool_Check(p)) return p == Py_True;
-  // A list, a tuple or an array of one dimension: a list of numbers (bounds per coordinate).
-  if (PyList_Check(p) || PyTuple_Check(p) ||
-      (py::hasattr(value, "ndim") && value.attr("ndim").cast<int>() >= 1)) {
-    return ListOfNumbers(value, keyword);
-  }
   if (py::hasattr(value, "dtype")) {  // a numpy scalar or a 0-d array
     const char kind = value.attr("dtype").attr("kind").cast<std::string>()[0];
     if (kind == 'b') return value.attr("item")().cast<bool>();
@@ -80,7 +81,7 @@ OptionValue ToOptionValue(py::handle value, const std::string& keyword) {
   }
   if (PyFloat_Check(p)) return PyFloat_AsDouble(p);
   if (PyUnicode_Check(p)) return value.cast<std::string>();
-  throw py::type_error("keyword " + keyword + " takes a bool, a number, a string or a list of numbers, not " +
+  throw py::type_error("keyword " + keyword + " takes a bool, a number or a string, not " +
                        py::str(py::type::of(value).attr("__name__")).cast<std::string>());
 }
 
@@ -131,12 +132,16 @@ std::map<std::string, OptionValue> ValuesFromKwargs(const Algorithm& algo, const
       if (f.key == given || std::find(f.aliases.begin(), f.aliases.end(), given) != f.aliases.end())
         key = f.key;
     }
+    // A list of numbers (the bounds) also takes a list or a 1-D array, one entry per coordinate.
+    bool numbers = false;
+    for (const OptionField& f : algo.fields)
+      numbers = numbers || (f.key == key && f.kind == OptionKind::kNumbers);
     if (algo.cma && given == "pop") key = given;
     if (key.empty() || keyword != Keyword(given)) {
       throw py::type_error(who + "() got an unexpected keyword argument '" + keyword + "'");
     }
     if (v.is_none()) continue;  // None: the default
-    values[key] = ToOptionValue(v, keyword);
+    values[key] = numbers && ListLike(v) ? OptionValue(ListOfNumbers(v, keyword)) : ToOptionValue(v, keyword);
   }
   return values;
 }
