@@ -6,11 +6,33 @@
 #include <limits>
 #include <random>
 
+#include "sges/core/bounds_options.h"
 #include "sges/es/gradient_es.h"
 
 namespace sges::python {
 
 namespace {
+
+// Returns true for a list, a tuple or an array of one or more dimensions (not a numpy scalar).
+bool ListLike(py::handle value) {
+  return PyList_Check(value.ptr()) || PyTuple_Check(value.ptr()) ||
+         (py::hasattr(value, "ndim") && value.attr("ndim").cast<int>() >= 1);
+}
+
+// Returns a list or an array of numbers as a list of numbers; throws py::type_error naming keyword for
+// anything else, py::value_error unless it is 1-D.
+std::vector<double> ListOfNumbers(py::handle value, const std::string& keyword) {
+  DoubleArray a = DoubleArray::ensure(value);
+  if (!a) {
+    PyErr_Clear();
+    throw py::type_error("keyword " + keyword + " takes numbers, not " + py::repr(value).cast<std::string>());
+  }
+  if (a.ndim() != 1) {
+    throw py::value_error("keyword " + keyword + " must be a number or 1-D, not of shape " +
+                          py::str(py::tuple(a.attr("shape"))).cast<std::string>());
+  }
+  return std::vector<double>(a.data(), a.data() + a.shape(0));
+}
 
 // Returns true if word is one of Python's reserved words ("lambda").
 bool Reserved(const std::string& word) {
@@ -105,14 +127,36 @@ std::map<std::string, OptionValue> ValuesFromKwargs(const Algorithm& algo, const
       if (f.key == given || std::find(f.aliases.begin(), f.aliases.end(), given) != f.aliases.end())
         key = f.key;
     }
+    // A list of numbers (the bounds) also takes a list or a 1-D array, one entry per coordinate.
+    bool numbers = false;
+    for (const OptionField& f : algo.fields)
+      numbers = numbers || (f.key == key && f.kind == OptionKind::kNumbers);
     if (algo.cma && given == "pop") key = given;
     if (key.empty() || keyword != Keyword(given)) {
       throw py::type_error(who + "() got an unexpected keyword argument '" + keyword + "'");
     }
     if (v.is_none()) continue;  // None: the default
-    values[key] = ToOptionValue(v, keyword);
+    values[key] = numbers && ListLike(v) ? OptionValue(ListOfNumbers(v, keyword)) : ToOptionValue(v, keyword);
   }
   return values;
+}
+
+void WarnIfStartOutside(const std::map<std::string, OptionValue>& values, const Eigen::VectorXd& x0,
+                        const std::string& who) {
+  BoundsOptions bounds;
+  try {
+    for (const char* key : {"lower", "upper"}) {
+      const auto it = values.find(key);
+      if (it != values.end()) BoundsOptions::Description().Set(&bounds, key, it->second);
+    }
+  } catch (const OptionError&) {
+    return;
+  }
+  if (!bounds.IsValid(static_cast<int>(x0.size()))) return;
+  const std::string note = StartOutsideNote(bounds, x0);
+  if (!note.empty() && PyErr_WarnEx(PyExc_UserWarning, (who + ": " + note).c_str(), 2) != 0) {
+    throw py::error_already_set();
+  }
 }
 
 std::uint64_t DrawSeed() {

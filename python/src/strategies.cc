@@ -41,6 +41,7 @@ class PyStrategy {
     values_ = ValuesFromKwargs(algo_, kwargs, who_);
     seed_ = TakeSeed(&values_, who_);
     n_ = static_cast<int>(x.size());
+    WarnIfStartOutside(values_, x, who_);
     Create(std::move(x));
     Row0();
   }
@@ -287,7 +288,7 @@ namespace {
 py::list FieldsOf(const Algorithm& a) {
   py::list out;
   auto add = [&](const OptionField& f) {
-    static const char* kinds[] = {"bool", "int", "unsigned", "float", "choice"};
+    static const char* kinds[] = {"bool", "int", "unsigned", "float", "choice", "numbers"};
     py::dict d;
     d["keyword"] = Keyword(f.key);
     d["key"] = f.key;

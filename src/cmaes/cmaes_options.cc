@@ -28,7 +28,8 @@ const OptionsDescription<CmaesOptions>& CmaesOptions::Description() {
           .Add(&O::max_condition, "max_condition", "cmaes-max-cond",
                "CMA-ES: stop once C's condition number exceeds this (pycma's tolconditioncov)",
                NumberRange::AtLeast(1).Or(0, "no stop"))
-          .Nest(&O::restart, "restart", RestartOptions::Description());
+          .Nest(&O::restart, "restart", RestartOptions::Description())
+          .Nest(&O::bounds, "bounds", BoundsOptions::Description());
   return d;
 }
 
@@ -36,6 +37,17 @@ bool CmaesOptions::IsValid(Refusal* why) const {
   const auto fail = internal::Refuser(why, Description());
   if (Refusal r = Description().Check(*this)) return fail(std::move(r));
   if (Refusal r; !restart.IsValid(&r)) return fail(Refusal{"restart." + r.field, r.key, r.value, r.reason});
+  return true;
+}
+
+bool CmaesOptions::IsValid(int n, Refusal* why) const {
+  if (!IsValid(why)) return false;
+  Refusal r;
+  if (!bounds.IsValid(n, &r)) {
+    r.field = "bounds." + r.field;
+    if (why) *why = std::move(r);
+    return false;
+  }
   return true;
 }
 

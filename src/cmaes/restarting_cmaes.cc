@@ -28,7 +28,7 @@ Rng RestartRng(std::uint64_t seed, int restart, std::uint64_t draw) {
 
 // The options, checked, and refused unless they ask for restarts.
 const CmaesOptions& Checked(const CmaesOptions& options, const Eigen::VectorXd& x0) {
-  internal::Validated("CmaesOptions", options);
+  internal::Validated("CmaesOptions", options, static_cast<int>(x0.size()));
   if (options.restart.restarts == RestartKind::kNone) {
     throw OptionError("CmaesOptions", Refusal{"restart.restarts", "restarts", "none",
                                               "must be ipop or bipop for RestartingCmaes"});

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "sges/cmaes/restart_options.h"
+#include "sges/core/bounds_options.h"
 #include "sges/core/options_description.h"
 
 namespace sges {
@@ -23,11 +24,17 @@ struct CmaesOptions {
   /// Restarts (IPOP, BIPOP) once the stop rules fire; Cmaes and SepCmaes refuse any but none (MakeCmaes,
   /// MakeSepCmaes build a RestartingCmaes for them).
   RestartOptions restart;
+  /// Box bounds on the candidates, by pycma's boundary transformation of the sampled genotypes; none by
+  /// default.
+  BoundsOptions bounds;
 
   /// Returns the description of the fields: keys, docs, defaults and checks.
   static const OptionsDescription<CmaesOptions>& Description();
   /// Returns true if usable; otherwise writes the offending field and its value to why.
   bool IsValid(Refusal* why = nullptr) const;
+  /// Returns true if usable for dimension n (the bounds' sizes included); otherwise writes the offending
+  /// field and its value to why.
+  bool IsValid(int n, Refusal* why) const;
   /// Returns lambda for dimension n (population, or 4 + floor(3 ln n) if it is 0).
   int ResolvedPopulation(int n) const;
   /// Returns sigma0 for dimension n (sigma0, or 0.01 / sqrt(n) if it is 0).
