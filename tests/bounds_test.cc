@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sges/cmaes/cmaes.h"
+#include "sges/cmaes/restarting_cmaes.h"
 #include "sges/cmaes/sep_cmaes.h"
 #include "sges/core/bounds_options.h"
 #include "sges/core/box.h"
@@ -22,7 +23,8 @@
 namespace sges {
 namespace {
 
-const char* const kAlgorithms[] = {"es", "sges", "ges", "asebo", "cmaes", "sep-cmaes"};
+const char* const kAlgorithms[] = {"es",    "sges",      "ges",        "asebo",
+                                   "cmaes", "sep-cmaes", "ipop-cmaes", "bipop-cmaes"};
 
 // The settings of `sges run` for n (sigma = 0.01 / sqrt(n), lr = 0.5 / n, lambda = 2P), with k = 3 so that
 // the subspace methods use their subspace at n = 10; sigma0 sets CMA-ES's initial step size (0: sigma).
@@ -54,7 +56,11 @@ std::unique_ptr<Strategy> Make(const std::string& algo, const Eigen::VectorXd& x
   o.sigma0 = sigma0 > 0 ? sigma0 : sigma;
   o.bounds = bounds;
   if (algo == "cmaes") return std::make_unique<Cmaes>(x0, o);
-  return std::make_unique<SepCmaes>(x0, o);
+  if (algo == "sep-cmaes") return std::make_unique<SepCmaes>(x0, o);
+  // Restarts from x0 + U[-2, 2]^n, outside the box in some coordinates, each restarted run under the bounds.
+  o.restart.restarts = algo == "ipop-cmaes" ? RestartKind::kIpop : RestartKind::kBipop;
+  o.restart.spread = 2.0;
+  return MakeCmaes(x0, o);
 }
 
 // sum (x - c)^2, counting every point it is given and every one outside box (a NaN included).
@@ -125,7 +131,9 @@ TEST(Bounds, NoPointTheObjectiveSeesIsOutsideTheBoxForAnyStrategySeedOrBox) {
           auto strategy = Make(algo, InitialPoint(seed, n), seed, c.bounds, sigma0);
           SerialEvaluator ev;
           RunOptions run;
-          run.max_evaluations = 3000;
+          // A restarting CMA-ES converges and restarts within 3e4 evaluations here (checked below).
+          const bool restarts = std::string(algo).find("ipop") != std::string::npos;
+          run.max_evaluations = restarts ? 30000 : 3000;
           const RunResult r = Minimize(*strategy, f, ev, run);
           ASSERT_EQ(r.termination, Termination::kBudgetExhausted) << r.message;
           EXPECT_EQ(f.outside(), 0) << "first outside: " << f.first_outside().transpose();
@@ -134,6 +142,9 @@ TEST(Bounds, NoPointTheObjectiveSeesIsOutsideTheBoxForAnyStrategySeedOrBox) {
           EXPECT_EQ(f.box().FirstOutside(r.final_x), -1);
           EXPECT_EQ(f.box().FirstOutside(r.best_x), -1);
           EXPECT_EQ(f.box().FirstOutside(strategy->current()), -1);
+          if (const auto* restarting = dynamic_cast<const RestartingCmaes*>(strategy.get())) {
+            EXPECT_GT(restarting->runs().size(), 1u);  // the restarted runs were bounded too
+          }
         }
       }
     }
