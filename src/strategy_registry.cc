@@ -100,9 +100,9 @@ const std::vector<AlgorithmEntry>& Algorithms() {
       {"asebo", "ASEBO: directions around the principal subspace of a decayed gradient covariance",
        AseboOptions::Description().fields(), EsFactory<AseboOptions>(MakeAsebo)},
       {"cmaes", "CMA-ES: full covariance, lambda = 2P, sigma0 = sigma, lazy eigendecomposition", CmaFields(),
-       CmaFactory(MakeCmaes)},
+       CmaFactory(MakeCmaes), AlgorithmFamily::kCmaes},
       {"sep-cmaes", "sep-CMA-ES: diagonal covariance, O(n lambda) per iteration", CmaFields(),
-       CmaFactory(MakeSepCmaes)},
+       CmaFactory(MakeSepCmaes), AlgorithmFamily::kCmaes},
   };
   return entries;
 }
@@ -113,28 +113,37 @@ std::string AlgorithmNames() {
   return names;
 }
 
+const AlgorithmEntry& FindAlgorithm(const std::string& name) {
+  for (const auto& e : Algorithms()) {
+    if (e.name == name) return e;
+  }
+  throw OptionError("algorithm", Refusal{"algo", "algo", name, "is not one of " + AlgorithmNames()});
+}
+
 std::unique_ptr<Strategy> MakeStrategy(const StrategySettings& settings, Eigen::VectorXd x0,
                                        std::shared_ptr<const NoiseTable> table, nlohmann::json* recorded) {
-  for (const auto& e : Algorithms()) {
-    if (e.name != settings.algo) continue;
-    nlohmann::json options;
-    auto strategy = e.make(settings, std::move(x0), std::move(table), &options);
-    if (recorded != nullptr) {
-      *recorded = {{"algo", settings.algo}};
-      recorded->update(options);
-    }
-    return strategy;
+  const AlgorithmEntry& e = FindAlgorithm(settings.algo);
+  nlohmann::json options;
+  auto strategy = e.make(settings, std::move(x0), std::move(table), &options);
+  if (recorded != nullptr) {
+    *recorded = {{"algo", settings.algo}};
+    recorded->update(options);
   }
-  throw OptionError("algorithm", Refusal{"algo", "algo", settings.algo, "is not one of " + AlgorithmNames()});
+  return strategy;
 }
 
 std::int64_t NoiseTableSize(const StrategySettings& settings) {
   const OptionField& field = *GradientEsOptions::Description().Find("noise-table");
   const auto given = settings.values.find("noise-table");
   GradientEsOptions o;
-  o.noise_table_size =
-      std::get<std::int64_t>(field.Checked(given == settings.values.end() ? field.default_value : given->second));
+  o.noise_table_size = std::get<std::int64_t>(
+      field.Checked(given == settings.values.end() ? field.default_value : given->second));
   return o.ResolvedNoiseTableSize(settings.n);
+}
+
+std::shared_ptr<const NoiseTable> MakeNoiseTable(const StrategySettings& settings, int threads) {
+  if (FindAlgorithm(settings.algo).family != AlgorithmFamily::kGradientEs) return nullptr;
+  return NoiseTable::Shared(settings.seed, NoiseTableSize(settings), threads);
 }
 
 }  // namespace sges

@@ -134,7 +134,7 @@ int Run(const RunFlags& flags) {
   const std::uint64_t seed = session.Seed(flags.seed);
   auto f = MakeBenchmarkFunction(flags.func, flags.dim);
   const StrategySettings settings{flags.algo, seed, flags.dim, flags.strategy.Given()};
-  auto table = NoiseTable::Shared(seed, NoiseTableSize(settings), flags.threads);
+  auto table = MakeNoiseTable(settings, flags.threads);
   nlohmann::json strategy_options;
   auto strategy = MakeStrategy(settings, InitialPoint(seed, flags.dim), table, &strategy_options);
   const nlohmann::json options = ResolvedOptions(flags, std::move(strategy_options));

@@ -13,7 +13,6 @@
 #include "commands.h"
 #include "parallel.h"
 #include "recorded_options.h"
-#include "sges/strategy_registry.h"
 #include "sges/checkpoint.h"
 #include "sges/config.h"
 #include "sges/core/atomic_file.h"
@@ -25,6 +24,7 @@
 #include "sges/rl/trainer.h"
 #include "sges/session/resume_budget.h"
 #include "sges/session/run_session.h"
+#include "sges/strategy_registry.h"
 #include "sges_git_commit.h"
 #include "signals.h"
 #include "strategy_flags.h"
@@ -270,7 +270,7 @@ int Train(const TrainFlags& f) {
   session.Open();
 
   auto evaluator = MakeRunEvaluator(f.threads);
-  auto table = NoiseTable::Shared(seed, NoiseTableSize(settings), f.threads);
+  auto table = MakeNoiseTable(settings, f.threads);
   nlohmann::json strategy_options;
   auto strategy = MakeStrategy(settings, initial, table, &strategy_options);
   // Said once the options are known to be valid, so that a usage error is not preceded by it.

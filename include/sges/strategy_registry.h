@@ -33,18 +33,27 @@ struct StrategySettings {
 using StrategyFactory = std::function<std::unique_ptr<Strategy>(
     const StrategySettings&, Eigen::VectorXd, std::shared_ptr<const NoiseTable>, nlohmann::json* recorded)>;
 
+/// The family of an algorithm: what it is built on, and so what it needs besides its options.
+enum class AlgorithmFamily {
+  kGradientEs,  ///< A GradientEs: draws its directions from a shared NoiseTable.
+  kCmaes,       ///< CMA-ES or sep-CMA-ES (restarting or not): draws its own samples.
+};
+
 /// One registered algorithm.
 struct AlgorithmEntry {
-  std::string name;                 ///< Name given to --algo.
-  std::string description;          ///< One line for `sges list`.
-  std::vector<OptionField> fields;  ///< Its options' fields, from their description.
-  StrategyFactory make;             ///< Its factory.
+  std::string name;                                       ///< Name given to --algo.
+  std::string description;                                ///< One line for `sges list`.
+  std::vector<OptionField> fields;                        ///< Its options' fields, from their description.
+  StrategyFactory make;                                   ///< Its factory.
+  AlgorithmFamily family = AlgorithmFamily::kGradientEs;  ///< What it is built on.
 };
 
 /// Returns every registered algorithm.
 const std::vector<AlgorithmEntry>& Algorithms();
 /// Returns the names of the registered algorithms, comma-separated.
 std::string AlgorithmNames();
+/// Returns the entry of the algorithm named name; throws OptionError (field algo) for an unknown name.
+const AlgorithmEntry& FindAlgorithm(const std::string& name);
 /// Builds the strategy settings.algo names; throws OptionError for an unknown name or a refused value.
 /// recorded, when not null, receives {"algo": ..., key: value, ...} for every option of the algorithm.
 std::unique_ptr<Strategy> MakeStrategy(const StrategySettings& settings, Eigen::VectorXd x0,
@@ -52,5 +61,9 @@ std::unique_ptr<Strategy> MakeStrategy(const StrategySettings& settings, Eigen::
                                        nlohmann::json* recorded = nullptr);
 /// Returns the noise table size settings give (noise-table), checked; NoiseTable::SizeFor(n) for 0 or none.
 std::int64_t NoiseTableSize(const StrategySettings& settings);
+/// Returns the noise table the algorithm of settings draws from, NoiseTableSize(settings) entries filled on
+/// threads threads, or null for an algorithm that draws none (AlgorithmFamily::kCmaes); throws OptionError
+/// as MakeStrategy does.
+std::shared_ptr<const NoiseTable> MakeNoiseTable(const StrategySettings& settings, int threads = 1);
 
 }  // namespace sges

@@ -94,7 +94,7 @@ const std::vector<Algorithm>& Algorithms() {
   static const std::vector<Algorithm> algorithms = [] {
     std::vector<Algorithm> list;
     for (const AlgorithmEntry& e : sges::Algorithms()) {
-      const bool cma = e.name == "cmaes" || e.name == "sep-cmaes";
+      const bool cma = e.family == AlgorithmFamily::kCmaes;
       list.push_back({e.name, kClassNames.at(e.name), e.description, e.fields, cma});
     }
     return list;
@@ -187,8 +187,7 @@ void RaiseRefusal(const OptionError& e, const std::string& who) {
 BuiltStrategy Build(const Settings& settings, Eigen::VectorXd x0, const std::string& who) {
   return Refusing(who, [&] {
     BuiltStrategy b;
-    const bool es_family = settings.algo != "cmaes" && settings.algo != "sep-cmaes";
-    if (es_family) b.table = NoiseTable::Shared(settings.seed, NoiseTableSize(settings));
+    b.table = MakeNoiseTable(settings);
     b.strategy = MakeStrategy(settings, std::move(x0), b.table, &b.options);
     return b;
   });
