@@ -22,6 +22,7 @@
 #include "sges/rl/paper_options.h"
 #include "sges/rl/presets.h"
 #include "sges/rl/trainer.h"
+#include "sges/rl/training_setup.h"
 #include "sges/session/resume_budget.h"
 #include "sges/session/run_session.h"
 #include "sges/strategy_registry.h"
@@ -187,7 +188,7 @@ std::map<std::string, std::string> PresetDefaults() {
 int Train(const TrainFlags& f) {
   CheckThreadsFlag(f.threads);
   if (f.save_every < 1) throw UsageError("--save-every: " + Str(f.save_every) + " must be >= 1");
-  if (f.preset != "paper" && f.preset != "authors-code" && f.preset != "none") {
+  if (!rl::IsTrainingPreset(f.preset)) {
     throw UsageError("--preset: unknown value '" + f.preset + "' (expected paper, authors-code or none)");
   }
   std::unique_ptr<rl::Environment> env;
@@ -197,57 +198,14 @@ int Train(const TrainFlags& f) {
     if (dynamic_cast<const UsageError*>(&e) != nullptr) throw;
     throw UsageError("--env: " + std::string(e.what()));
   }
-  const bool paper = f.preset != "none";  // the preset's numbers apply
-  const bool authors = f.preset == "authors-code";
-  const rl::RlPreset preset = authors ? rl::AuthorsCodePreset(env->name()) : rl::PresetFor(env->name());
   const std::uint64_t seed = DrawSeed(f.seed, SessionRanks());
-  // The authors' settings for the task (rl/paper_options.h): with --preset none our P, b, sigma, eta, k and
-  // Tw stand in for the task's, and the conventions the authors' code uses on every task stay. ars is Vanilla
-  // ES with ARS V2-t's conventions: Gaussian directions, plain SGD and a reset per rollout.
-  const bool ars = f.algo == "ars";
-  const SgesOptions paper_options =
-      authors ? rl::AuthorsCodeSgesOptions(env->name(), seed) : rl::PaperSgesOptions(preset, seed);
-  const rl::TrainerOptions paper_trainer =
-      authors ? rl::AuthorsCodeTrainerOptions(env->name(), seed) : rl::PaperTrainerOptions(preset, seed);
-  const VanillaEsOptions ars_options = rl::ArsOptions(preset, seed);
-  // The trainer's options first: the policy's hidden layers fix the number of parameters n.
-  rl::TrainerOptions t = paper_trainer;
-  if (ars) t.pair_resets = rl::PairResets::kIndependent;
-  if (!paper) {
-    t.max_timesteps = 1000000;
-    t.max_iterations = 0;
-  }
   const std::map<std::string, OptionValue> given = f.options.Given();
-  const auto& trainer_fields = rl::TrainerOptions::Description();
-  for (const auto& [key, value] : given) {
-    if (key != "seed" && trainer_fields.Find(key) != nullptr) trainer_fields.Set(&t, key, value);
-  }
-  if (Refusal why; !t.IsValid(&why)) throw OptionError("TrainerOptions", why);
-  const Eigen::VectorXd initial = rl::InitialPolicy(*env, t);
-  const int n = static_cast<int>(initial.size());
-  // The preset's options, then the ones given (flags, config file); with --preset none our small P, b,
-  // sigma, eta, k and Tw = 2k stand in for the task's.
   const auto is_given = [&given](const char* key) { return given.count(key) > 0; };
-  SgesOptions base = paper_options;
-  if (!paper) {
-    base.es.num_directions = 8;
-    base.es.sigma = 0.02;
-    base.step.learning_rate = 0.01;
-    base.es.num_elite = 0;
-    base.sampler.subspace_dim = 4;
-  }
-  if (ars) {
-    base.step.kind = ars_options.step.kind;
-    base.es.normalization = ars_options.es.normalization;
-  }
-  StrategySettings settings{ars ? "es" : f.algo, seed, n, {}};
-  const auto& sges_fields = SgesOptions::Description();
-  for (const auto& e : sges_fields.entries()) settings.values[e.field.key] = e.get(base);
-  for (const auto& [key, value] : given) settings.values[key] = value;
-  if (!paper && !is_given("warmup")) {
-    settings.values["warmup"] =
-        2 * std::get<std::int64_t>(sges_fields.Find("k")->Checked(settings.values["k"]));
-  }
+  const rl::TrainingSetup setup = rl::MakeTrainingSetup(*env, f.algo, f.preset, seed, given);
+  const rl::TrainerOptions& t = setup.trainer;
+  const Eigen::VectorXd& initial = setup.initial;
+  const int n = static_cast<int>(initial.size());
+  const StrategySettings& settings = setup.strategy;
 
   const bool resume = !f.resume.empty();
   if (f.checkpoint_every < 0)

@@ -11,6 +11,7 @@
 #include "sges/rl/paper_options.h"
 #include "sges/rl/presets.h"
 #include "sges/rl/trainer.h"
+#include "sges/rl/training_setup.h"
 #if SGES_HAS_MUJOCO
 #include "sges/mujoco/environments.h"
 #include "sges/mujoco/error.h"
@@ -240,7 +241,7 @@ py::object JsonToPython(const nlohmann::json& j) {
 py::dict Train(py::handle env, const std::string& algo_name, const std::string& preset_name,
                py::object seed_arg, int threads, py::object callback, const py::dict& kwargs) {
   const std::string who = "sges.rl.train";
-  if (preset_name != "paper" && preset_name != "authors-code" && preset_name != "none") {
+  if (!rl::IsTrainingPreset(preset_name)) {
     throw py::value_error(who + ": preset='" + preset_name + "' is not one of paper, authors-code, none");
   }
   if (threads < 1)
@@ -257,61 +258,12 @@ py::dict Train(py::handle env, const std::string& algo_name, const std::string& 
 
   Task task = MakeTask(env);
   if (task.python) threads = 1;  // a Python task holds the GIL
-  const bool paper = preset_name != "none";
-  const bool authors = preset_name == "authors-code";
+  const rl::TrainingSetup setup =
+      Refusing(who, [&] { return rl::MakeTrainingSetup(*task.env, algo_name, preset_name, seed, given); });
+  const rl::TrainerOptions& t = setup.trainer;
   const std::string env_name = task.env->name();
-  rl::RlPreset preset{};
-  SgesOptions base;
-  rl::TrainerOptions t;
-  VanillaEsOptions ars_options;
-  Refusing(who, [&] {
-    if (paper) {
-      preset = authors ? rl::AuthorsCodePreset(env_name) : rl::PresetFor(env_name);
-      base = authors ? rl::AuthorsCodeSgesOptions(env_name, seed) : rl::PaperSgesOptions(preset, seed);
-      t = authors ? rl::AuthorsCodeTrainerOptions(env_name, seed) : rl::PaperTrainerOptions(preset, seed);
-      ars_options = rl::ArsOptions(preset, seed);
-    } else {
-      // `sges train --preset none`: the authors' conventions with small P, b, sigma, eta, k and Tw = 2k.
-      rl::RlPreset small = rl::PresetFor("Swimmer-v2");
-      base = rl::PaperSgesOptions(small, seed);
-      t = rl::PaperTrainerOptions(small, seed);
-      ars_options = rl::ArsOptions(small, seed);
-      base.es.num_directions = 8;
-      base.es.sigma = 0.02;
-      base.step.learning_rate = 0.01;
-      base.es.num_elite = 0;
-      base.sampler.subspace_dim = 4;
-      t.max_timesteps = 1000000;
-      t.max_iterations = 0;
-    }
-  });
-  if (ars) {
-    base.step.kind = ars_options.step.kind;
-    base.es.normalization = ars_options.es.normalization;
-    t.pair_resets = rl::PairResets::kIndependent;
-  }
-  // The trainer's options first: the policy's hidden layers fix the number of parameters n.
-  const auto& trainer_fields = rl::TrainerOptions::Description();
-  for (const auto& [key, value] : given) {
-    if (trainer_fields.Find(key) != nullptr) Refusing(who, [&] { trainer_fields.Set(&t, key, value); });
-  }
-  t.seed = seed;
-  if (Refusal why; !t.IsValid(&why)) RaiseRefusal(OptionError("TrainerOptions", why), who);
-  const Eigen::VectorXd initial = Refusing(who, [&] { return rl::InitialPolicy(*task.env, t); });
-  const int n = static_cast<int>(initial.size());
-  Settings settings{algo.name, seed, n, {}};
-  const auto& sges_fields = SgesOptions::Description();
-  for (const auto& e : sges_fields.entries()) settings.values[e.field.key] = e.get(base);
-  for (const auto& [key, value] : given) {
-    if (trainer_fields.Find(key) == nullptr) settings.values[key] = value;
-  }
-  if (!paper && given.count("warmup") == 0) {
-    settings.values["warmup"] = Refusing(who, [&] {
-      return OptionValue(2 * std::get<std::int64_t>(sges_fields.Find("k")->Checked(settings.values["k"])));
-    });
-  }
   // The CMA-ES options take no pop from SGES's values unless given: lambda = 2 P of the preset.
-  BuiltStrategy built = Build(settings, initial, who);
+  BuiltStrategy built = Build(setup.strategy, setup.initial, who);
   std::unique_ptr<Evaluator> evaluator = MakeEvaluator(threads);
   std::vector<rl::TrainRecord> rows;
   bool interrupted = false;
