@@ -305,6 +305,31 @@ TEST(Resume, ResumedWithAHigherIterationLimitRunsOn) {
   EXPECT_EQ(History(extended), History(whole));
 }
 
+// The options beyond the paper's (fitness shaping, weight decay, box bounds, restarts) are recorded and
+// restored: a run stopped early and resumed equals the run given the whole limit from the start.
+TEST(Resume, ShapingWeightDecayBoundsAndRestartsResumeAsIfRunWhole) {
+  const std::vector<std::vector<std::string>> runs = {
+      {"--algo", "es", "--fitness-shaping", "centered-ranks", "--weight-decay", "0.1"},
+      {"--algo", "sges", "--k", "3", "--step", "adam", "--weight-decay", "0.01", "--lower", "-0.5", "--upper",
+       "0.5"},
+      {"--algo", "cmaes", "--lower", "-1", "--upper", "0.25", "--restarts", "bipop"},
+      {"--algo", "sep-cmaes", "--lower", "-2"}};
+  int i = 0;
+  for (const auto& options : runs) {
+    SCOPED_TRACE(options[1]);
+    const std::vector<std::string> small =
+        With({"run", "--func", "rastrigin", "--dim", "30", "--seed", "6"}, options);
+    const fs::path whole = Dir("whole_beyond_" + std::to_string(i)),
+                   part = Dir("part_beyond_" + std::to_string(i));
+    ++i;
+    ASSERT_EQ(Sges(With(small, {"--max-iterations", "40", "--out", whole.string()})), 0);
+    ASSERT_EQ(Sges(With(small, {"--max-iterations", "15", "--out", part.string()})), 0);
+    EXPECT_LT(History(part).size(), History(whole).size());
+    ASSERT_EQ(Sges({"run", "--resume", part.string(), "--max-iterations", "40"}), 0);
+    EXPECT_EQ(History(part), History(whole));
+  }
+}
+
 // A run killed while it wrote one of its files leaves "<file>.tmp.<pid>" behind. The next process that
 // writes the run removes those of the run's own files whose process is gone, and nothing else: not those of
 // a live process, of other files, or of another run in a directory the run shares.
