@@ -9,14 +9,11 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <optional>
 
 #include "sges/cmaes/cmaes_options.h"
 #include "sges/config.h"
-#include "sges/core/atomic_file.h"
 #include "sges/core/format.h"
 #include "sges/core/option_error.h"
-#include "sges/core/output_lock.h"
 #include "sges/experiments/compare_figures.h"
 #include "sges/experiments/compare_report.h"
 #include "sges/experiments/compare_results.h"
@@ -25,6 +22,9 @@
 #include "sges/experiments/progress_meter.h"
 #include "sges/history_csv.h"
 #include "sges/problems/functions.h"
+#include "sges/session/output_directory.h"
+#include "sges/session/recorded_options.h"
+#include "sges/session/session_record.h"
 #include "sges_git_commit.h"
 
 namespace sges::experiments {
@@ -87,29 +87,22 @@ void Preflight(const CompareSettings& s, const StrategyMaker& make,
   }
 }
 
-void CheckOutput(const fs::path& out, bool force) {
-  if (fs::exists(out) && !fs::is_directory(out)) {
-    throw SettingsError("--out: '" + out.string() + "' exists and is not a directory");
-  }
-  bool previous = false;
-  for (const char* name : kOutputs) previous |= fs::exists(out / name);
-  if (previous && !force) {
-    throw SettingsError("--out: '" + out.string() +
-                        "' already holds a comparison (pass --force to replace it)");
-  }
+// The paths of a comparison's own outputs in out.
+std::vector<std::string> OutputPaths(const fs::path& out) {
+  std::vector<std::string> paths;
+  for (const char* name : kOutputs) paths.push_back((out / name).string());
+  return paths;
 }
 
-// Removes the temporaries left in out by a comparison killed while it wrote a file (they are never read, but
-// would pile up): those of its own outputs whose process is gone, and nothing else.
-void RemoveStaleOutputTemporaries(const fs::path& out) {
-  for (const char* name : kOutputs) RemoveStaleTemporaries((out / name).string());
-  RemoveStaleTemporariesUnder((out / "runs").string());
-  RemoveStaleTemporariesUnder((out / "figures").string());
-}
-
-void ClearOutput(const fs::path& out) {
-  for (const char* name : kOutputs) fs::remove_all(out / name);
-  fs::create_directories(out);
+// The output directory of job: any of the comparison's outputs there says it holds one.
+OutputDirectoryOptions DirectoryOf(const CompareJob& job) {
+  return {.directory = job.out.string(),
+          .out = job.out.string(),
+          .markers = OutputPaths(job.out),
+          .holds = "a comparison",
+          .force_hint = "pass --force to replace it",
+          .resume = job.resume,
+          .force = job.force};
 }
 
 std::string FullCommand(const CompareSettings& s, int threads, const std::string& out) {
@@ -146,11 +139,7 @@ nlohmann::json ConfigJson(const CompareSettings& s, int threads, const std::stri
                             {"noise-table", s.noise_table},
                             {"cmaes-max-cond", s.cmaes_max_condition}};
   if (s.sigma) options["sigma"] = *s.sigma;
-  return {{"command", "compare"},
-          {"version", SGES_VERSION},
-          {"commit", SGES_GIT_COMMIT},
-          {"status", status},
-          {"options", options}};
+  return SessionRecord("compare", options, {{"commit", SGES_GIT_COMMIT}, {"status", status}});
 }
 
 // Refuses to resume a comparison under other options than it was started with (the thread count aside);
@@ -172,13 +161,8 @@ nlohmann::json CheckResumable(const fs::path& out, const nlohmann::json& options
     throw SettingsError("--resume: " + file.string() + " is not a comparison's record (" + e.what() + ")");
   }
   std::string differ;
-  for (const auto& [key, value] : options.items()) {
-    if (key == "threads") continue;
-    if (!before.contains(key) || before.at(key) != value) differ += (differ.empty() ? "" : ", ") + key;
-  }
-  for (const auto& [key, value] : before.items()) {
-    if (key != "threads" && !options.contains(key)) differ += (differ.empty() ? "" : ", ") + key;
-  }
+  for (const std::string& key : DifferingKeys(before, options, {"threads"}))
+    differ += (differ.empty() ? "" : ", ") + key;
   if (!differ.empty()) {
     throw SettingsError("--resume: the comparison in '" + out.string() +
                         "' was started with other options (" + differ +
@@ -195,11 +179,9 @@ CompareEnd RunComparison(const CompareSettings& s, const CompareJob& job) {
   const fs::path& out = job.out;
   const std::string started = UtcTimestamp();
   const std::string load_start = LoadAverage();
-  std::optional<OutputLock> lock;
-  bool created = false;  // whether this comparison made the output directory
+  OutputDirectory directory(DirectoryOf(job));
+  directory.Open();
   if (resume) {
-    if (fs::is_directory(out) && lock.emplace(out).busy())
-      throw SettingsError(DirectoryInUse("--resume", out));
     const nlohmann::json before = CheckResumable(out, ConfigJson(s, threads, "running").at("options"));
     if (before.at("status") == "complete") {
       std::printf("sges compare: %s is already complete (report: %s)\n", out.string().c_str(),
@@ -213,11 +195,6 @@ CompareEnd RunComparison(const CompareSettings& s, const CompareJob& job) {
                    "saved runs are kept as they are\n",
                    out.string().c_str(), commit.c_str(), SGES_GIT_COMMIT);
     }
-  } else {
-    CheckOutput(out, job.force);
-    created = !fs::exists(out);
-    fs::create_directories(out);
-    if (lock.emplace(out).busy()) throw SettingsError(DirectoryInUse("--out", out));
   }
   const auto t0 = std::chrono::steady_clock::now();
 
@@ -227,24 +204,22 @@ CompareEnd RunComparison(const CompareSettings& s, const CompareJob& job) {
   if (needs_tables) {
     for (auto seed : s.seeds) tables[seed] = NoiseTable::Shared(seed, s.noise_table, threads);
   }
-  try {
-    Preflight(s, job.make_strategy, tables);
-    // The first iteration of every algorithm evaluates 2 * --pop points (CMA-ES's lambda is 2 * --pop too);
-    // checked after Preflight, whose messages about --pop say more.
-    if (const std::int64_t batch = 2 * std::int64_t{s.pop}; s.budget < batch) {
-      throw SettingsError("--budget: " + Str(s.budget) + " is less than one iteration's " + Str(batch) +
-                          " evaluations (2 x --pop): every run would end before its first iteration");
-    }
-  } catch (const SettingsError&) {
-    // A refused option leaves no trace: the directory made for it goes again (it is still empty).
-    lock.reset();
-    std::error_code ignored;
-    if (created) fs::remove(out, ignored);
-    throw;
+  Preflight(s, job.make_strategy, tables);
+  // The first iteration of every algorithm evaluates 2 * --pop points (CMA-ES's lambda is 2 * --pop too);
+  // checked after Preflight, whose messages about --pop say more.
+  if (const std::int64_t batch = 2 * std::int64_t{s.pop}; s.budget < batch) {
+    throw SettingsError("--budget: " + Str(s.budget) + " is less than one iteration's " + Str(batch) +
+                        " evaluations (2 x --pop): every run would end before its first iteration");
   }
-  if (!resume) ClearOutput(out);
-  RemoveStaleOutputTemporaries(out);
-  WriteFileAtomically((out / "compare.json").string(), ConfigJson(s, threads, "running").dump(2) + "\n");
+  // Only now that every option is accepted, so that a refused one leaves no directory behind.
+  directory.Lock();
+  if (!resume) {
+    for (const std::string& path : OutputPaths(out)) fs::remove_all(path);
+  }
+  // Temporaries left by a comparison killed while it wrote a file (never read, but they would pile up): those
+  // of its own outputs whose process is gone, and nothing else.
+  directory.RemoveStaleTemporaries(OutputPaths(out), {(out / "runs").string(), (out / "figures").string()});
+  WriteSessionRecord((out / "compare.json").string(), ConfigJson(s, threads, "running"));
   const std::atomic<bool>* stop = job.stop_flag ? job.stop_flag() : nullptr;
   const RunAllOptions run_all{stop, resume};
 
@@ -267,8 +242,7 @@ CompareEnd RunComparison(const CompareSettings& s, const CompareJob& job) {
   auto interrupted = [&] {
     if (stop == nullptr || !stop->load()) return false;
     progress.Close();
-    nlohmann::json partial = ConfigJson(s, threads, "interrupted");
-    WriteFileAtomically((out / "compare.json").string(), partial.dump(2) + "\n");
+    WriteSessionRecord((out / "compare.json").string(), ConfigJson(s, threads, "interrupted"));
     return true;
   };
 
@@ -356,7 +330,7 @@ CompareEnd RunComparison(const CompareSettings& s, const CompareJob& job) {
   nlohmann::json done = ConfigJson(s, threads, figures_failed ? "figures failed" : "complete");
   done["runs"] = ctx.runs;
   done["seconds"] = ctx.wall_seconds;
-  WriteFileAtomically((out / "compare.json").string(), done.dump(2) + "\n");
+  WriteSessionRecord((out / "compare.json").string(), done);
 
   for (const auto& r : rows) {
     std::printf("%-10s %-9s median final loss %-12.6g [%.6g, %.6g]  median %.2fs%s\n", r.func.c_str(),

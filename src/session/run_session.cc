@@ -1,14 +1,11 @@
 #include "sges/session/run_session.h"
 
-#include <filesystem>
 #include <utility>
 
 #include "sges/checkpoint.h"
-#include "sges/config.h"
-#include "sges/core/atomic_file.h"
 #include "sges/loop/loop.h"
 #include "sges/session/recorded_options.h"
-#include "sges/session/session_error.h"
+#include "sges/session/session_record.h"
 
 namespace sges {
 namespace {
@@ -34,31 +31,27 @@ class SessionCheckpointer : public Observer {
   std::function<nlohmann::json(const RunResult&, const Strategy&)> state_;
 };
 
+// The output of a session's files: its rows or its config say that a run is there.
+OutputDirectoryOptions DirectoryOf(const SessionOptions& options) {
+  return {.directory = options.files.directory,
+          .out = options.out,
+          .markers = {options.files.rows, options.files.config},
+          .resume = options.resume,
+          .force = options.force,
+          .ranks = options.ranks};
+}
+
 }  // namespace
 
-RunSession::RunSession(SessionOptions options) : options_(std::move(options)) {}
+RunSession::RunSession(SessionOptions options)
+    : options_(std::move(options)), directory_(DirectoryOf(options_)) {}
 
 RunSession::~RunSession() = default;
 
 void RunSession::Open() {
-  const RunFiles& files = options_.files;
-  const OutputRank& ranks = options_.ranks;
   if (!has_output()) return;
-  if (options_.resume) {
-    bool busy = false;
-    if (!files.directory.empty() && ranks.is_output() && std::filesystem::is_directory(files.directory))
-      busy = lock_.emplace(files.directory).busy();
-    if (ranks.agree(busy)) throw SessionError(DirectoryInUse("--resume", files.directory));
-    checkpoint_ = ReadCheckpoint(files.checkpoint);
-    return;
-  }
-  if (options_.force) return;
-  const bool holds =
-      ranks.is_output() && (std::filesystem::exists(files.rows) || std::filesystem::exists(files.config));
-  if (ranks.agree(holds)) {
-    throw SessionError("--out: '" + options_.out +
-                       "' already holds a run (pass --force to overwrite it, --resume to continue it)");
-  }
+  directory_.Open();
+  if (options_.resume) checkpoint_ = ReadCheckpoint(options_.files.checkpoint);
 }
 
 void RunSession::CheckBelongs(const nlohmann::json& options) const {
@@ -73,16 +66,7 @@ void RunSession::CheckBelongs(const nlohmann::json& options) const {
   }
 }
 
-void RunSession::Lock() {
-  const std::string& dir = options_.files.directory;
-  bool busy = false;
-  options_.ranks.on_output([&] {
-    if (dir.empty()) return;
-    std::filesystem::create_directories(dir);
-    if (!lock_) busy = lock_.emplace(dir).busy();
-  });
-  if (options_.ranks.agree(busy)) throw SessionError(DirectoryInUse(Flag(), dir));
-}
+void RunSession::Lock() { directory_.Lock(); }
 
 void RunSession::Begin(std::uint64_t seed, const nlohmann::json& options, const nlohmann::json& extra) {
   if (!has_output()) return;
@@ -96,12 +80,11 @@ void RunSession::Begin(std::uint64_t seed, const nlohmann::json& options, const 
     // those of this run's files whose process is gone, and nothing else of a directory other runs may share.
     std::vector<std::string> own = {files.rows, files.config, files.checkpoint};
     own.insert(own.end(), files.others.begin(), files.others.end());
-    for (const std::string& file : own) RemoveStaleTemporaries(file);
+    directory_.RemoveStaleTemporaries(own);
     if (write_config) {
-      nlohmann::json doc = {
-          {"command", options_.command}, {"version", SGES_VERSION}, {"seed", seed}, {"options", options}};
-      if (extra.is_object()) doc.update(extra);
-      WriteFileAtomically(files.config, doc.dump(2) + "\n");
+      nlohmann::json fields = {{"seed", seed}};
+      if (extra.is_object()) fields.update(extra);
+      WriteSessionRecord(files.config, SessionRecord(options_.command, options, fields));
     }
     writer_ = std::make_unique<CheckpointWriter>(
         files.checkpoint,

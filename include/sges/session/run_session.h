@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "sges/core/output_lock.h"
 #include "sges/driver.h"
 #include "sges/session/checkpoint_writer.h"
+#include "sges/session/output_directory.h"
 #include "sges/session/output_rank.h"
 #include "sges/session/run_files.h"
 #include "sges/session/seed.h"
@@ -50,16 +50,16 @@ class RunSession {
 
   /// Returns DrawSeed(given) with the session's ranks (collective).
   std::uint64_t Seed(std::optional<std::uint64_t> given) const { return DrawSeed(given, options_.ranks); }
-  /// Before anything is built. A resume locks the directory if it exists (refusing one another process
-  /// holds) and reads the checkpoint; a fresh run refuses an output that holds a run unless force.
+  /// Before anything is built: OutputDirectory::Open (the run's rows or config say a run is there), then, on
+  /// resume, reads the checkpoint (collective).
   void Open();
   /// Returns the checkpoint read by Open (on resume; null otherwise).
   const nlohmann::json& checkpoint() const { return checkpoint_; }
   /// On resume: throws CheckpointError unless the checkpoint is of this command and records the run options
   /// describe (SameRun, the budget and free keys aside).
   void CheckBelongs(const nlohmann::json& options) const;
-  /// Makes the directory (once every option is accepted, so that a refused one leaves none) and takes its
-  /// lock, refusing one another process holds (collective).
+  /// OutputDirectory::Lock: makes the directory (once every option is accepted, so that a refused one leaves
+  /// none) and takes its lock, refusing one another process holds (collective).
   void Lock();
   /// Lock(), then removes the stale temporaries of the run's files and writes config.json ({command,
   /// version, seed, options} and the fields of extra), unless a resume keeps its budget (collective).
@@ -88,12 +88,9 @@ class RunSession {
   std::int64_t checkpoints_written() const { return writer_ ? writer_->written() : 0; }
 
  private:
-  // Returns the flag that named the output: --resume or --out.
-  std::string Flag() const { return options_.resume ? "--resume" : "--out"; }
-
   SessionOptions options_;
+  OutputDirectory directory_;  // the checks and the lock of files.directory
   nlohmann::json checkpoint_;
-  std::optional<OutputLock> lock_;
   std::unique_ptr<CheckpointWriter> writer_;  // made by Begin on the output process
   bool owed_ = false;                         // a checkpoint was due while the writer was busy
   std::unique_ptr<Observer> observer_;        // made by AttachTo

@@ -35,8 +35,8 @@ enum class CompareEnd {
 };
 
 /// Runs the comparison of settings into job.out, printing its progress on stderr and its summary on stdout;
-/// throws SettingsError for settings or an output directory it refuses (before it writes anything) and
-/// std::runtime_error on I/O errors.
+/// throws SettingsError for settings and SessionError for an output directory it refuses (before it writes
+/// anything: the checks and lock of sges::OutputDirectory), and std::runtime_error on I/O errors.
 CompareEnd RunComparison(const CompareSettings& settings, const CompareJob& job);
 
 }  // namespace sges::experiments
