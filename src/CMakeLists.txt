@@ -7,8 +7,9 @@ add_library(sges::sges ALIAS sges)
 set_target_properties(sges PROPERTIES EXPORT_NAME sges POSITION_INDEPENDENT_CODE ON)
 target_compile_features(sges PUBLIC cxx_std_20)
 # internal/ holds the headers that the library shares with the project's own targets (the command line, the
-# experiments, tests and benchmarks: atomic writes, JSON integers, the tall product kernel) but does not
-# install; src/ holds those only the library itself includes (core/enum_names.h).
+# experiments, tests and benchmarks: atomic writes, JSON integers, binary exponents, the rank-one eigen-solver,
+# the tall product kernel) but does not install; src/ holds those only the library itself includes
+# (core/enum_names.h).
 target_include_directories(sges PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/internal>

@@ -9,9 +9,11 @@
 #include <utility>
 #include <vector>
 
+#include "sges/core/binary_exponent.h"
 #include "sges/core/finite.h"
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
+#include "sges/es/rank_one_eigen.h"
 
 namespace sges {
 namespace {
@@ -48,6 +50,21 @@ DecayedCovariance::DecayedCovariance(int n, double decay, double truncation, int
   }
   b_.resize(n, 8);
 }
+
+DecayedCovariance::Solver::Solver() : solver_(std::make_unique<RankOneEigenSolver>()) {}
+
+DecayedCovariance::Solver::Solver(const Solver& other)
+    : solver_(other.solver_ ? std::make_unique<RankOneEigenSolver>(*other.solver_)
+                            : std::make_unique<RankOneEigenSolver>()) {}
+
+DecayedCovariance::Solver& DecayedCovariance::Solver::operator=(const Solver& other) {
+  if (this != &other) *this = Solver(other);
+  return *this;
+}
+
+DecayedCovariance::Solver::Solver(Solver&& other) noexcept = default;
+DecayedCovariance::Solver& DecayedCovariance::Solver::operator=(Solver&& other) noexcept = default;
+DecayedCovariance::Solver::~Solver() = default;
 
 void DecayedCovariance::Push(const Eigen::Ref<const Eigen::VectorXd>& g) {
   if (g.size() != n_) {
@@ -142,11 +159,11 @@ void DecayedCovariance::PushScaled(const Eigen::Ref<const Eigen::VectorXd>& g) {
     dasc(0) = 0.0;
     zasc(0) = gamma;
   }
-  if (!solver_.Compute(dasc, zasc, rho)) {
+  if (!solver_->Compute(dasc, zasc, rho)) {
     healthy_ = false;
     return;
   }
-  const auto values = solver_.values();
+  const auto values = solver_->values();
   int first = 0;  // eigenpairs [first, cols) are kept
   while (first < cols) {
     const double v = values(first);
@@ -162,7 +179,7 @@ void DecayedCovariance::PushScaled(const Eigen::Ref<const Eigen::VectorXd>& g) {
   }
   m0_ = rows;
   Reserve(&r_, Eigen::Index{rows} * keep);
-  Eigen::Map<Eigen::MatrixXd>(r_.data(), rows, keep).noalias() = r_ext * solver_.vectors().rightCols(keep);
+  Eigen::Map<Eigen::MatrixXd>(r_.data(), rows, keep).noalias() = r_ext * solver_->vectors().rightCols(keep);
   d_ = values.tail(keep);
   trace_ = trace;
   dropped_ = dropped;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <utility>
 #include <vector>
 
 #include "edited_state.h"
@@ -83,6 +84,31 @@ TEST(DecayedCovariance, SaveLoadContinuesBitIdentically) {
   EXPECT_EQ(a.ToDense(), b.ToDense());
   DecayedCovariance other(n, 0.8, 1e-3);
   EXPECT_THROW(other.LoadState(state), std::invalid_argument);
+}
+
+// A copy (its eigen-solver's storage included) goes on as the original would, apart from it.
+TEST(DecayedCovariance, ACopyContinuesBitIdenticallyAndApart) {
+  const int n = 30;
+  DecayedCovariance a(n, 0.9, 1e-3);
+  for (int t = 0; t < 40; ++t) a.Push(Estimate(n, t));
+  DecayedCovariance copied(a);
+  DecayedCovariance assigned(5, 0.5, 0.0);
+  assigned = a;
+  DecayedCovariance temporary(a);
+  DecayedCovariance moved(std::move(temporary));
+  for (int t = 40; t < 60; ++t) {
+    a.Push(Estimate(n, t));
+    copied.Push(Estimate(n, t));
+    assigned.Push(Estimate(n, t));
+    moved.Push(Estimate(n, t));
+  }
+  EXPECT_EQ(copied.ToDense(), a.ToDense());
+  EXPECT_EQ(assigned.ToDense(), a.ToDense());
+  EXPECT_EQ(moved.ToDense(), a.ToDense());
+  const Eigen::MatrixXd before = a.ToDense();
+  copied.Push(Estimate(n, 99));
+  EXPECT_EQ(a.ToDense(), before);
+  EXPECT_NE(copied.ToDense(), before);
 }
 
 TEST(DecayedCovariance, LoadStateRefusesANegativePushCount) {

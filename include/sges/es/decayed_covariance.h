@@ -3,12 +3,12 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json_fwd.hpp>
 
-#include "sges/core/binary_exponent.h"
-#include "sges/es/rank_one_eigen.h"
-
 namespace sges {
+
+class RankOneEigenSolver;
 
 /// C_t = decay C_{t-1} + (1 - decay) g_t g_t^T, C_0 = 0, kept as its eigen-decomposition Q diag(d) Q^T.
 ///
@@ -88,6 +88,22 @@ class DecayedCovariance {
   void LoadState(const nlohmann::json& state);
 
  private:
+  // The eigen-solver of Push, owned through a pointer so that its header stays internal (not installed),
+  // and copied with the covariance.
+  class Solver {
+   public:
+    Solver();
+    Solver(const Solver& other);
+    Solver& operator=(const Solver& other);
+    Solver(Solver&& other) noexcept;
+    Solver& operator=(Solver&& other) noexcept;
+    ~Solver();
+    RankOneEigenSolver* operator->() const { return solver_.get(); }
+
+   private:
+    std::unique_ptr<RankOneEigenSolver> solver_;  // null only once moved from
+  };
+
   Eigen::Map<const Eigen::MatrixXd> R() const { return {r_.data(), m0_, rank()}; }
   void CheckRank(int r) const;
   void Compact();
@@ -114,7 +130,7 @@ class DecayedCovariance {
   bool healthy_ = true;
   int exponent_ = 0;  // d_, trace_ and dropped_ hold 4^-exponent_ times the true values
   // Scratch of Push, kept so that the sizes changing by one each push cost no allocation.
-  RankOneEigenSolver solver_;
+  Solver solver_;
   Eigen::VectorXd r_ext_;
   Eigen::VectorXd resid_;
   Eigen::VectorXd scaled_;  // g times 2^-exponent_, when that is not 0
