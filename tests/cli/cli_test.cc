@@ -184,6 +184,26 @@ TEST(Cli, ResumeExcludesOutAndForce) {
   std::filesystem::remove_all(dir);
 }
 
+// An --out that is a file is refused before anything runs, --force or not (sges compare refuses it alike).
+TEST(Cli, AnOutputThatIsAFileExitsTwo) {
+  const auto file = TempDir() / "a-file";
+  std::ofstream(file) << "x";
+  for (const std::string force : {"", " --force"}) {
+    const Outcome o =
+        Sges("run --algo es --func sphere --dim 10 --budget 400 --seed 1 --out " + file.string() + force);
+    EXPECT_TRUE(
+        sges_test::ExitsTwoSaying(o, "sges: --out: '" + file.string() + "' exists and is not a directory"));
+  }
+  const Outcome o = Sges(
+      "compare --funcs sphere --algos es --seeds 1 --lrs 0.5 --dim 10 --budget 400 --ks none "
+      "--variance-repeats 0 --noise-table 65536 --out " +
+      file.string());
+  EXPECT_TRUE(
+      sges_test::ExitsTwoSaying(o, "sges: --out: '" + file.string() + "' exists and is not a directory"));
+  EXPECT_EQ(sges_test::ReadFile(file), "x");
+  std::filesystem::remove(file);
+}
+
 TEST(Cli, RunWritesTheCsvAndConfigAndRefusesToOverwrite) {
   const auto dir = TempDir();
   const std::string csv = (dir / "run.csv").string();
