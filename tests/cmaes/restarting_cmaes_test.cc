@@ -106,7 +106,9 @@ TEST(RestartingCmaes, RestartsStartAtX0OrWithinTheSpreadAndNumberTheirBatchesOnw
         EXPECT_LE((s - x0).lpNorm<Eigen::Infinity>(), spread);
       }
     }
-    if (spread > 0.0) EXPECT_FALSE(starts[0] == starts[1]);  // a new point for each restart
+    if (spread > 0.0) {
+      EXPECT_FALSE(starts[0] == starts[1]);  // a new point for each restart
+    }
   }
 }
 
