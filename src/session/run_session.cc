@@ -1,5 +1,6 @@
 #include "sges/session/run_session.h"
 
+#include <chrono>
 #include <utility>
 
 #include "sges/checkpoint.h"
@@ -96,7 +97,9 @@ bool RunSession::CheckpointDue(std::int64_t iteration) {
   const int every = options_.checkpoint_every;
   if (!has_output() || every <= 0 || (!owed_ && iteration % every != 0)) return false;
   const OutputRank& ranks = options_.ranks;
-  owed_ = !ranks.agree(ranks.is_output() && writer_ && !writer_->Busy());
+  // The output process decides (the writer and the clock are its own), and every process follows.
+  owed_ = !ranks.agree(ranks.is_output() && writer_ && !writer_->Busy() &&
+                       std::chrono::steady_clock::now() >= next_state_);
   return !owed_;
 }
 
@@ -104,7 +107,15 @@ void RunSession::Checkpoint(const std::function<nlohmann::json()>& state) {
   if (!has_output()) return;
   options_.ranks.on_output([&] {
     writer_->ThrowIfFailed();
-    if (!writer_->Busy()) writer_->Offer(state());
+    if (writer_->Busy()) return;
+    const auto start = std::chrono::steady_clock::now();
+    nlohmann::json made = state();
+    const auto end = std::chrono::steady_clock::now();
+    const double share = options_.checkpoint_share;
+    next_state_ = share > 0 ? end + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                        std::chrono::duration<double>((end - start) / share))
+                            : end;
+    writer_->Offer(std::move(made));
   });
 }
 

@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "scratch_dir.h"
 #include "sges/checkpoint.h"
@@ -131,7 +135,9 @@ TEST(RunSession, AResumeRecordsANewBudgetOnly) {
 // made is written: none is serialized to be dropped. The last one is always written.
 TEST(RunSession, CheckpointsCoalesceWhileTheWriterIsBusy) {
   const fs::path dir = Dir("coalesce");
-  RunSession session(InDir(dir, /*checkpoint_every=*/1));
+  SessionOptions options = InDir(dir, /*checkpoint_every=*/1);
+  options.checkpoint_share = 0;  // the writer alone decides
+  RunSession session(options);
   session.Open();
   session.Begin(3, kOptions);
   int made = 0;
@@ -153,7 +159,9 @@ TEST(RunSession, CheckpointsCoalesceWhileTheWriterIsBusy) {
 
 TEST(RunSession, ACheckpointIsDueEveryNIterationsAndOwedWhileTheWriterIsBusy) {
   const fs::path dir = Dir("due");
-  RunSession session(InDir(dir, /*checkpoint_every=*/10));
+  SessionOptions options = InDir(dir, /*checkpoint_every=*/10);
+  options.checkpoint_share = 0;  // the writer alone decides
+  RunSession session(options);
   session.Open();
   session.Begin(3, kOptions);
   EXPECT_FALSE(session.CheckpointDue(9));
@@ -169,6 +177,35 @@ TEST(RunSession, ACheckpointIsDueEveryNIterationsAndOwedWhileTheWriterIsBusy) {
   EXPECT_FALSE(session.CheckpointDue(22));
   RunSession none(InDir(Dir("none"), /*checkpoint_every=*/0));
   EXPECT_FALSE(none.CheckpointDue(10));
+}
+
+// checkpoint_share bounds the run thread's time in making states: after a state that took s seconds, none
+// is made for s / share seconds, whatever the writer's speed; the owed checkpoint comes once that has passed.
+TEST(RunSession, AStateIsMadeNoSoonerThanItsCostOverTheShareAfterThePreviousOne) {
+  using Clock = std::chrono::steady_clock;
+  SessionOptions options = InDir(Dir("share"), /*checkpoint_every=*/1);
+  options.checkpoint_share = 0.05;
+  RunSession session(options);
+  session.Open();
+  session.Begin(3, kOptions);
+  std::vector<std::pair<Clock::time_point, Clock::time_point>> made;  // when each state began and ended
+  const auto give_up = Clock::now() + std::chrono::seconds(60);
+  for (int i = 1; made.size() < 4 && Clock::now() < give_up; ++i) {
+    if (!session.CheckpointDue(i)) continue;
+    session.Checkpoint([&] {
+      const auto start = Clock::now();
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));  // a state that costs at least 2 ms
+      made.emplace_back(start, Clock::now());
+      return nlohmann::json{{"iteration", i}};
+    });
+  }
+  ASSERT_EQ(made.size(), 4u) << "fewer than 4 states in 60 s";
+  for (std::size_t k = 1; k < made.size(); ++k) {
+    const auto cost = made[k - 1].second - made[k - 1].first;
+    EXPECT_GE(made[k].first - made[k - 1].second, cost / options.checkpoint_share) << "state " << k;
+  }
+  session.FinalCheckpoint([] { return nlohmann::json{{"iteration", 0}}; });
+  EXPECT_EQ(session.checkpoints_written(), 5);
 }
 
 TEST(RunSession, WithoutFilesEveryStepIsANoOp) {

@@ -3,6 +3,7 @@
 // written in the background as fast as the disk allows, the last one always.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -34,6 +35,10 @@ struct SessionOptions {
   std::vector<std::string> free_keys;
   int checkpoint_every = 0;  ///< A checkpoint at most every this many iterations (0: only the last).
   OutputRank ranks;          ///< Which process writes (the default: this one).
+  /// The most of the run's wall time that making checkpoint states may take on its thread: after a state that
+  /// took s seconds to make, the next is made no sooner than s / checkpoint_share later (0: whenever the
+  /// writer is free). It bounds what checkpoints cost a run of short iterations; the last one is always made.
+  double checkpoint_share = 0.02;
 };
 
 /// One run's output, from the checks before anything is built to the last checkpoint. The output process
@@ -91,9 +96,10 @@ class RunSession {
   SessionOptions options_;
   OutputDirectory directory_;  // the checks and the lock of files.directory
   nlohmann::json checkpoint_;
-  std::unique_ptr<CheckpointWriter> writer_;  // made by Begin on the output process
-  bool owed_ = false;                         // a checkpoint was due while the writer was busy
-  std::unique_ptr<Observer> observer_;        // made by AttachTo
+  std::unique_ptr<CheckpointWriter> writer_;            // made by Begin on the output process
+  bool owed_ = false;                                   // a checkpoint was due while the writer was busy
+  std::chrono::steady_clock::time_point next_state_{};  // no state is made before it (checkpoint_share)
+  std::unique_ptr<Observer> observer_;                  // made by AttachTo
 };
 
 }  // namespace sges
