@@ -10,7 +10,7 @@ gnuplot <<GP
 $(rl_plot_preamble "$png" "$title")
 set key bottom right
 plot "$tmp/curve-es.dat" using 1:3:4 with filledcurves fs transparent solid 0.2 lc rgb "#9400d3" notitle, \
-     "$tmp/curve-es.dat" using 1:2 with lines lw 2 lc rgb "#9400d3" title "Vanilla ES (ARS V2-t)", \
+     "$tmp/curve-es.dat" using 1:2 with lines lw 2 lc rgb "#9400d3" title "Vanilla ES (ours)", \
      "$tmp/curve-sges.dat" using 1:3:4 with filledcurves fs transparent solid 0.2 lc rgb "#009e73" notitle, \
      "$tmp/curve-sges.dat" using 1:2 with lines lw 2 lc rgb "#009e73" title "SGES"
 GP
