@@ -13,6 +13,7 @@
 #include "sges/core/json_integer.h"
 #include "sges/core/load_or_keep.h"
 #include "sges/core/rng.h"
+#include "sges/core/saved_state.h"
 #include "state_json.h"
 
 namespace sges {
@@ -175,19 +176,9 @@ void CmaesBase::LoadState(const nlohmann::json& state) {
 }
 
 void CmaesBase::LoadStateUnchecked(const nlohmann::json& state) {
-  const std::string strategy = state.at("strategy").get<std::string>();
-  if (strategy != name()) {
-    throw std::invalid_argument(who_ + ": state is of strategy '" + strategy + "', not '" + name() + "'");
-  }
-  const auto seed = JsonInteger<std::uint64_t>(state.at("seed"));
-  if (seed != options_.seed) {
-    throw std::invalid_argument(who_ + ": state has seed " + std::to_string(seed) + ", this run has " +
-                                std::to_string(options_.seed));
-  }
-  const int n = JsonInteger<int>(state.at("dimension"));
-  if (n != dimension()) {
-    throw std::invalid_argument(who_ + ": state has dimension " + Str(n) + ", expected " + Str(dimension()));
-  }
+  internal::RequireSavedStrategy(state, who_, name());
+  internal::RequireSavedSeed(state, who_, options_.seed);
+  const int n = internal::RequireSavedDimension(state, who_, dimension());
   const int lambda = JsonInteger<int>(state.at("population"));
   if (lambda != params_.lambda) {
     throw std::invalid_argument(who_ + ": state has population " + Str(lambda) + ", expected " +

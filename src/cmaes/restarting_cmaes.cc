@@ -13,6 +13,7 @@
 #include "sges/core/json_integer.h"
 #include "sges/core/load_or_keep.h"
 #include "sges/core/rng.h"
+#include "sges/core/saved_state.h"
 #include "state_json.h"
 
 namespace sges {
@@ -235,19 +236,9 @@ void RestartingCmaes::LoadState(const nlohmann::json& state) {
 
 void RestartingCmaes::LoadStateUnchecked(const nlohmann::json& state) {
   const std::string who = name();
-  const std::string strategy = state.at("strategy").get<std::string>();
-  if (strategy != who) {
-    throw std::invalid_argument(who + ": state is of strategy '" + strategy + "', not '" + who + "'");
-  }
-  const auto seed = JsonInteger<std::uint64_t>(state.at("seed"));
-  if (seed != options_.seed) {
-    throw std::invalid_argument(who + ": state has seed " + std::to_string(seed) + ", this run has " +
-                                std::to_string(options_.seed));
-  }
-  const int n = JsonInteger<int>(state.at("dimension"));
-  if (n != dimension()) {
-    throw std::invalid_argument(who + ": state has dimension " + Str(n) + ", expected " + Str(dimension()));
-  }
+  internal::RequireSavedStrategy(state, who, who);
+  internal::RequireSavedSeed(state, who, options_.seed);
+  const int n = internal::RequireSavedDimension(state, who, dimension());
   Eigen::VectorXd x0 = cmaes_internal::VectorFromJson(state, "x0", n, who);
   RequireFinite(who + ": saved x0", {x0.data(), static_cast<std::size_t>(n)});
   const nlohmann::json& saved = state.at("runs");

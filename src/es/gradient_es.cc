@@ -10,6 +10,7 @@
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 #include "sges/core/load_or_keep.h"
+#include "sges/core/saved_state.h"
 
 namespace sges {
 namespace {
@@ -358,15 +359,8 @@ void GradientEs::LoadState(const nlohmann::json& state) {
 }
 
 void GradientEs::LoadStateUnchecked(const nlohmann::json& state) {
-  if (state.at("strategy").get<std::string>() != name()) {
-    throw std::invalid_argument("GradientEs: state is of strategy '" +
-                                state.at("strategy").get<std::string>() + "', not '" + name() + "'");
-  }
-  if (JsonInteger<std::uint64_t>(state.at("seed")) != options_.seed) {
-    throw std::invalid_argument("GradientEs: state has seed " +
-                                std::to_string(JsonInteger<std::uint64_t>(state.at("seed"))) +
-                                ", this run has " + std::to_string(options_.seed));
-  }
+  internal::RequireSavedStrategy(state, "GradientEs", name());
+  internal::RequireSavedSeed(state, "GradientEs", options_.seed);
   const auto x = state.at("x").get<std::vector<double>>();
   const auto g = state.at("estimate").get<std::vector<double>>();
   if (static_cast<int>(x.size()) != dimension() || static_cast<int>(g.size()) != dimension()) {

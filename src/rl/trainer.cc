@@ -13,6 +13,7 @@
 #include "sges/core/format.h"
 #include "sges/core/json_integer.h"
 #include "sges/core/load_or_keep.h"
+#include "sges/core/saved_state.h"
 
 namespace sges::rl {
 namespace {
@@ -338,11 +339,7 @@ void Trainer::LoadStateUnchecked(const nlohmann::json& state) {
     throw std::invalid_argument("Trainer: state is for " + state.at("env").get<std::string>() + ", not " +
                                 objective_.name());
   }
-  if (JsonInteger<std::uint64_t>(state.at("seed")) != options_.seed) {
-    throw std::invalid_argument("Trainer: state has seed " +
-                                std::to_string(JsonInteger<std::uint64_t>(state.at("seed"))) +
-                                ", this run has " + std::to_string(options_.seed));
-  }
+  internal::RequireSavedSeed(state, "Trainer", options_.seed);
   const std::vector<int> hidden = state.contains("hidden") ? Widths(state.at("hidden")) : std::vector<int>{};
   if (hidden != network().hidden()) {
     throw std::invalid_argument("Trainer: state is for the policy with hidden layers " + WidthsText(hidden) +
