@@ -262,7 +262,7 @@ py::dict Train(py::handle env, const std::string& algo_name, const std::string& 
       Refusing(who, [&] { return rl::MakeTrainingSetup(*task.env, algo_name, preset_name, seed, given); });
   const rl::TrainerOptions& t = setup.trainer;
   const std::string env_name = task.env->name();
-  // The CMA-ES options take no pop from SGES's values unless given: lambda = 2 P of the preset.
+  // CMA-ES reads the preset's pop from these values: lambda = 2 P unless lambda is given.
   BuiltStrategy built = Build(setup.strategy, setup.initial, who);
   std::unique_ptr<Evaluator> evaluator = MakeEvaluator(threads);
   std::vector<rl::TrainRecord> rows;
